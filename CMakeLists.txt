@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.16)
+project(entrain VERSION 0.1.0 LANGUAGES C CXX)
+
+# Like fmt: tests, benchmarks and install only when entrain is the top-level project.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(ENTRAIN_TOP_LEVEL ON)
+else()
+  set(ENTRAIN_TOP_LEVEL OFF)
+endif()
+
+option(ENTRAIN_BUILD_TESTS    "Build the GoogleTest suite and examples" ${ENTRAIN_TOP_LEVEL})
+option(ENTRAIN_BUILD_BENCH    "Build the Google Benchmark programs"      ${ENTRAIN_TOP_LEVEL})
+option(ENTRAIN_BUILD_TOOLS    "Build the DEM engine and the calibrate executable" ${ENTRAIN_TOP_LEVEL})
+option(ENTRAIN_BUILD_FORTRAN  "Build the Fortran module and example"     ON)
+option(ENTRAIN_INSTALL        "Generate the install target"              ${ENTRAIN_TOP_LEVEL})
+option(ENTRAIN_SANITIZE       "Build everything with ASan + UBSan"       OFF)
+option(ENTRAIN_FUZZ           "Build the libFuzzer targets (clang only)" OFF)
+option(ENTRAIN_MPI            "Build calibrate with MPI (OpenMPI)"       OFF)
+option(ENTRAIN_NATIVE_ARCH    "Tune the DEM kernels for this CPU (-march=native)" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Warning flags every entrain target links; the build is kept warning-free with them.
+add_library(entrain_warnings INTERFACE)
+target_compile_options(entrain_warnings INTERFACE -Wall -Wextra)
+
+if(ENTRAIN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(ENTRAIN_BUILD_FORTRAN)
+  include(CheckLanguage)
+  check_language(Fortran)
+  if(CMAKE_Fortran_COMPILER)
+    enable_language(Fortran)
+  else()
+    set(ENTRAIN_BUILD_FORTRAN OFF)
+  endif()
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+# The runtime library that hosts link (issue: runtime). Depends on neither dem/ nor calibrate/.
+add_subdirectory(src)
+
+if(ENTRAIN_BUILD_TOOLS)
+  foreach(part dem calibrate)
+    if(EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
+      add_subdirectory(${part})
+    endif()
+  endforeach()
+endif()
+
+if(ENTRAIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
+    add_subdirectory(examples)
+  endif()
+endif()
+
+if(ENTRAIN_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

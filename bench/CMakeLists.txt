@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+foreach(part runtime dem experiment calibrate)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+# Placeholder until the runtime library lands: the runtime helper replaces this file.
