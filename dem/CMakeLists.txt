@@ -1,0 +1,36 @@
+# entrain_dem: the DEM engine library. Sources are picked up by folder so that the layout
+# (core/, contact/, fluid/, bed/, experiment/, scene/) is the architecture.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP)
+
+file(GLOB_RECURSE ENTRAIN_DEM_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/contact/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fluid/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/bed/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/experiment/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+
+add_library(entrain_dem STATIC ${ENTRAIN_DEM_SOURCES})
+add_library(entrain::dem ALIAS entrain_dem)
+# Headers are included as "dem/core/...", "dem/fluid/..." from the repository root.
+target_include_directories(entrain_dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(entrain_dem PUBLIC nlohmann_json::nlohmann_json PRIVATE entrain_warnings)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(entrain_dem PUBLIC OpenMP::OpenMP_CXX)
+endif()
+if(ENTRAIN_NATIVE_ARCH)
+  target_compile_options(entrain_dem PRIVATE -march=native)
+endif()
+
+# Commands: one main file per command in app/ (entrain-dem, entrain-experiment, ...).
+file(GLOB ENTRAIN_DEM_APPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_main.cpp)
+foreach(app_src ${ENTRAIN_DEM_APPS})
+  get_filename_component(app_name ${app_src} NAME_WE)
+  string(REPLACE "_main" "" app_name ${app_name})
+  string(REPLACE "_" "-" app_name ${app_name})
+  add_executable(entrain-${app_name} ${app_src})
+  target_link_libraries(entrain-${app_name} PRIVATE entrain_dem CLI11::CLI11 entrain_warnings)
+endforeach()
