@@ -13,6 +13,10 @@ file(GLOB_RECURSE ENTRAIN_DEM_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
 
+if(NOT ENTRAIN_DEM_SOURCES)
+  return()  # nothing written yet
+endif()
+
 add_library(entrain_dem STATIC ${ENTRAIN_DEM_SOURCES})
 add_library(entrain::dem ALIAS entrain_dem)
 # Headers are included as "dem/core/...", "dem/fluid/..." from the repository root.
