@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs what entrain builds, tests and plots with (Debian packages). Skips the install when
+# everything is already there, so the set-up commands stay fast on a prepared machine.
+set -euo pipefail
+pkgs=(cmake make g++ gfortran clang libclang-rt-14-dev libgtest-dev libgmock-dev libbenchmark-dev
+      libeigen3-dev libgsl-dev nlohmann-json3-dev librandom123-dev libcli11-dev libomp-dev
+      libopenmpi-dev openmpi-bin gnuplot-nox pkg-config)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#pkgs[@]} packages present" >&2
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

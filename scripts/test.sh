@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# The test command (README, CI): installs what is missing, then
+#   1. Release build (-Wall -Wextra, warnings are errors) and the whole ctest suite, hard cases included;
+#   2. ASan + UBSan build and the whole suite again (MFEM style: examples are tests, all sanitized);
+#   3. a bounded libFuzzer run of the scheme loader.
+# Usage: scripts/test.sh [--no-sanitize] [--no-fuzz] [--fuzz-seconds N]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+sanitize=1; fuzz=1; fuzz_seconds=60
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --no-sanitize) sanitize=0 ;;
+    --no-fuzz) fuzz=0 ;;
+    --fuzz-seconds) fuzz_seconds="$2"; shift ;;
+    *) echo "test.sh: unknown option '$1' (allowed: --no-sanitize --no-fuzz --fuzz-seconds N)" >&2; exit 2 ;;
+  esac
+  shift
+done
+scripts/install-deps.sh
+jobs=$(nproc)
+export CTEST_OUTPUT_ON_FAILURE=1
+# Oversubscription is expected on small CI machines for the mpirun test.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+
+step() { printf '\n== %s (%s)\n' "$1" "$(date -u +%H:%M:%S)" >&2; }
+
+step "release build"
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DENTRAIN_BUILD_BENCH=ON \
+      -DENTRAIN_MPI=ON -DCMAKE_CXX_FLAGS="-Werror" >build/release.configure.log 2>&1 \
+  || { cat build/release.configure.log; exit 1; }
+cmake --build build/release -j"$jobs"
+step "release tests"
+ctest --test-dir build/release -j"$jobs" --timeout 900
+
+if [ "$sanitize" -eq 1 ]; then
+  step "sanitizer build (ASan + UBSan)"
+  cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENTRAIN_SANITIZE=ON \
+        -DENTRAIN_BUILD_BENCH=OFF >build/sanitize.configure.log 2>&1 \
+    || { cat build/sanitize.configure.log; exit 1; }
+  cmake --build build/sanitize -j"$jobs"
+  step "sanitizer tests"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build/sanitize -j"$jobs" --timeout 1800
+fi
+
+if [ "$fuzz" -eq 1 ] && [ -x scripts/run-fuzz.sh ]; then
+  step "fuzzing the scheme loader for ${fuzz_seconds}s"
+  scripts/run-fuzz.sh "$fuzz_seconds"
+fi
+step "all passed"
