@@ -18,6 +18,7 @@ while [ $# -gt 0 ]; do
 done
 scripts/install-deps.sh
 jobs=$(nproc)
+mkdir -p build
 export CTEST_OUTPUT_ON_FAILURE=1
 # Oversubscription is expected on small CI machines for the mpirun test.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
