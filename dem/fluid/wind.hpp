@@ -1,0 +1,46 @@
+// Mean wind profiles above the bed (seed Sec. 2.3).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace entrain::dem::fluid {
+
+/// Stream-wise wind u_x(z) with z measured above the bed height H_bed (Eq. 10's origin).
+/// Two kinds:
+///  - log law (Eq. 10): u = u*/kappa ln(z/z0) for z > z0, zero for z <= z0;
+///  - table: (z_i, u_i) pairs, linear in between, u_0 held below z_0 (down to z = 0),
+///    the last value held above the last point, zero for z <= 0 (inside the bed).
+class WindProfile {
+ public:
+  /// Eq. 10. Errors (std::invalid_argument naming the field) unless u_star >= 0,
+  /// z0 > 0 and kappa > 0.
+  static WindProfile log_law(double u_star_m_s, double z0_m, double kappa = 0.4);
+  /// Tabulated profile. Errors unless >= 2 points, z strictly increasing and >= 0,
+  /// u finite and >= 0, sizes equal.
+  static WindProfile table(std::vector<double> z_m, std::vector<double> u_m_s);
+
+  /// Wind speed at height z_above_bed_m above H_bed.
+  double u_x(double z_above_bed_m) const;
+
+  bool is_log_law() const { return table_z_.empty(); }
+  double u_star_m_s() const { return u_star_; }
+  double z0_m() const { return z0_; }
+  double kappa() const { return kappa_; }
+  const std::vector<double>& table_z_m() const { return table_z_; }
+  const std::vector<double>& table_u_m_s() const { return table_u_; }
+
+  /// The same profile at another friction velocity: the log law replaces u*, a table is
+  /// scaled by u*_new/u*_ref (a table has no u* of its own; ref is the scene's u*).
+  WindProfile at_u_star(double u_star_m_s, double reference_u_star_m_s) const;
+
+ private:
+  WindProfile() = default;
+  double u_star_ = 0.0;
+  double z0_ = 1.0;
+  double kappa_ = 0.4;
+  std::vector<double> table_z_;
+  std::vector<double> table_u_;
+};
+
+}  // namespace entrain::dem::fluid
