@@ -1,0 +1,196 @@
+#include "calibrate/fit/stats.hpp"
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_fit.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace entrain::cal::fit {
+namespace {
+
+// GSL's default handler calls abort(); library code must report instead.
+void gsl_quiet() {
+  static const bool once = [] {
+    gsl_set_error_handler_off();
+    return true;
+  }();
+  (void)once;
+}
+
+void check_weights(const std::vector<double>& x, const std::vector<double>& y,
+                   const std::vector<double>& w, const char* who) {
+  if (x.size() != y.size())
+    throw std::invalid_argument(std::string(who) + ": x and y differ in length (" +
+                                std::to_string(x.size()) + " vs " + std::to_string(y.size()) + ")");
+  if (!w.empty() && w.size() != x.size())
+    throw std::invalid_argument(std::string(who) + ": weights must be empty or as long as x");
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
+      throw std::invalid_argument(std::string(who) + ": non-finite value at index " + std::to_string(i));
+    if (!w.empty() && (!std::isfinite(w[i]) || w[i] < 0.0))
+      throw std::invalid_argument(std::string(who) + ": weight at index " + std::to_string(i) +
+                                  " must be finite and >= 0");
+  }
+}
+
+}  // namespace
+
+double kolmogorov_q(double lambda) {
+  if (!(lambda > 0.0)) return 1.0;
+  if (lambda < 0.2) return 1.0;  // series converges slowly; Q is 1 to 1e-20 here
+  double sum = 0.0;
+  for (int k = 1; k <= 100; ++k) {
+    const double term = std::exp(-2.0 * k * k * lambda * lambda);
+    sum += (k % 2 == 1 ? term : -term);
+    if (term < 1e-16 * std::abs(sum)) break;
+  }
+  return std::clamp(2.0 * sum, 0.0, 1.0);
+}
+
+KsResult ks_test(std::vector<double> x, const std::function<double(double)>& cdf) {
+  if (x.empty()) throw std::invalid_argument("ks_test: empty sample");
+  std::sort(x.begin(), x.end());
+  const double n = static_cast<double>(x.size());
+  double D = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double F = cdf(x[i]);
+    D = std::max(D, std::max(F - i / n, (i + 1) / n - F));
+  }
+  const double sn = std::sqrt(n);
+  KsResult r;
+  r.D = D;
+  r.p_value = kolmogorov_q((sn + 0.12 + 0.11 / sn) * D);  // Stephens (1970)
+  return r;
+}
+
+double normal_cdf(double x, double mean, double std) {
+  gsl_quiet();
+  return gsl_cdf_gaussian_P(x - mean, std);
+}
+
+double lognormal_cdf(double x, double median, double sigma_ln) {
+  gsl_quiet();
+  if (x <= 0.0) return 0.0;
+  return gsl_cdf_lognormal_P(x, std::log(median), sigma_ln);
+}
+
+LognormalFit fit_lognormal(const std::vector<double>& x, bool with_ks) {
+  gsl_quiet();
+  if (x.size() < 2)
+    throw std::invalid_argument("fit_lognormal: need at least 2 samples, got " + std::to_string(x.size()));
+  std::vector<double> lx(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i]) || !(x[i] > 0.0))
+      throw std::invalid_argument("fit_lognormal: sample " + std::to_string(i) +
+                                  " must be finite and > 0, got " + std::to_string(x[i]));
+    lx[i] = std::log(x[i]);
+  }
+  const double m = gsl_stats_mean(lx.data(), 1, lx.size());
+  const double n = static_cast<double>(lx.size());
+  // MLE divisor n (GSL's variance uses n - 1).
+  const double s = std::sqrt(gsl_stats_variance_m(lx.data(), 1, lx.size(), m) * (n - 1.0) / n);
+  LognormalFit f;
+  f.n = x.size();
+  f.median = std::exp(m);
+  f.sigma_ln = s;
+  f.mean = f.median * std::exp(0.5 * s * s);
+  f.std = f.mean * std::sqrt(std::expm1(s * s));
+  if (!with_ks) {
+    f.ks = {0.0, -1.0};
+  } else if (s > 0.0) {
+    const double med = f.median;
+    f.ks = ks_test(x, [med, s](double v) { return lognormal_cdf(v, med, s); });
+  } else {
+    f.ks = {1.0, 0.0};
+  }
+  return f;
+}
+
+NormalFit fit_normal(const std::vector<double>& x, bool with_ks) {
+  gsl_quiet();
+  if (x.size() < 2)
+    throw std::invalid_argument("fit_normal: need at least 2 samples, got " + std::to_string(x.size()));
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!std::isfinite(x[i]))
+      throw std::invalid_argument("fit_normal: sample " + std::to_string(i) + " is not finite");
+  const double n = static_cast<double>(x.size());
+  NormalFit f;
+  f.n = x.size();
+  f.mean = gsl_stats_mean(x.data(), 1, x.size());
+  f.std = std::sqrt(gsl_stats_variance_m(x.data(), 1, x.size(), f.mean) * (n - 1.0) / n);
+  if (!with_ks) {
+    f.ks = {0.0, -1.0};
+  } else if (f.std > 0.0) {
+    const double m = f.mean, s = f.std;
+    f.ks = ks_test(x, [m, s](double v) { return normal_cdf(v, m, s); });
+  } else {
+    f.ks = {1.0, 0.0};
+  }
+  return f;
+}
+
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y,
+                 const std::vector<double>& w) {
+  gsl_quiet();
+  check_weights(x, y, w, "fit_line");
+  if (x.size() < 2) throw std::invalid_argument("fit_line: need at least 2 points");
+  const auto [mn, mx] = std::minmax_element(x.begin(), x.end());
+  if (!(*mx > *mn)) throw std::invalid_argument("fit_line: all x are equal; the slope is undetermined");
+  LineFit f;
+  f.n = x.size();
+  int rc = 0;
+  if (w.empty())
+    rc = gsl_fit_linear(x.data(), 1, y.data(), 1, x.size(), &f.a, &f.b, &f.cov_aa, &f.cov_ab,
+                        &f.cov_bb, &f.chisq);
+  else
+    rc = gsl_fit_wlinear(x.data(), 1, w.data(), 1, y.data(), 1, x.size(), &f.a, &f.b, &f.cov_aa,
+                         &f.cov_ab, &f.cov_bb, &f.chisq);
+  if (rc != GSL_SUCCESS) throw std::runtime_error(std::string("fit_line: ") + gsl_strerror(rc));
+  return f;
+}
+
+double fit_through_origin(const std::vector<double>& x, const std::vector<double>& y,
+                          const std::vector<double>& w) {
+  gsl_quiet();
+  check_weights(x, y, w, "fit_through_origin");
+  if (x.empty()) throw std::invalid_argument("fit_through_origin: need at least 1 point");
+  double c = 0.0, cov = 0.0, sumsq = 0.0;
+  int rc = 0;
+  if (w.empty())
+    rc = gsl_fit_mul(x.data(), 1, y.data(), 1, x.size(), &c, &cov, &sumsq);
+  else
+    rc = gsl_fit_wmul(x.data(), 1, w.data(), 1, y.data(), 1, x.size(), &c, &cov, &sumsq);
+  if (rc != GSL_SUCCESS || !std::isfinite(c))
+    throw std::invalid_argument("fit_through_origin: degenerate data (all x zero?)");
+  return c;
+}
+
+Interval percentile_interval(std::vector<double> v, double level) {
+  gsl_quiet();
+  if (v.empty()) throw std::invalid_argument("percentile_interval: empty bootstrap distribution");
+  if (!(level > 0.0 && level < 1.0))
+    throw std::invalid_argument("percentile_interval: level must be in (0, 1), got " + std::to_string(level));
+  gsl_sort(v.data(), 1, v.size());
+  const double tail = 0.5 * (1.0 - level);
+  return {gsl_stats_quantile_from_sorted_data(v.data(), 1, v.size(), tail),
+          gsl_stats_quantile_from_sorted_data(v.data(), 1, v.size(), 1.0 - tail)};
+}
+
+double expanded_level(double level, std::size_t n) {
+  gsl_quiet();
+  if (!(level > 0.0 && level < 1.0))
+    throw std::invalid_argument("expanded_level: level must be in (0, 1), got " + std::to_string(level));
+  if (n < 2) return level;
+  const double nu = static_cast<double>(n - 1);
+  const double t = gsl_cdf_tdist_Qinv(0.5 * (1.0 - level), nu);
+  const double tail = gsl_cdf_ugaussian_P(-std::sqrt(static_cast<double>(n) / nu) * t);
+  return 1.0 - 2.0 * tail;
+}
+
+}  // namespace entrain::cal::fit

@@ -1,0 +1,80 @@
+// Elementary estimators the calibration fits are built from: lognormal and normal maximum
+// likelihood, straight-line regression, the one-sample Kolmogorov-Smirnov test and percentile
+// intervals. All computations go through GSL; errors are reported as exceptions, never by
+// GSL's default abort handler (switched off on first use).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace entrain::cal::fit {
+
+// Goodness of fit of a sample against a fully specified CDF.
+struct KsResult {
+  double D = 0.0;       // sup |F_n - F|
+  double p_value = 1.0; // asymptotic Kolmogorov p-value (Stephens' small-n correction)
+};
+
+// Eq. 14 read as printed: mu is the median exp(E[ln x]) and sigma the standard deviation of
+// ln x. Mean and std of x itself are given beside them so a caller never has to guess.
+struct LognormalFit {
+  double median = 0.0;    // exp(mean of ln x)
+  double sigma_ln = 0.0;  // MLE standard deviation of ln x (divisor n)
+  double mean = 0.0;      // median * exp(sigma_ln^2 / 2)
+  double std = 0.0;       // mean * sqrt(exp(sigma_ln^2) - 1)
+  std::size_t n = 0;
+  KsResult ks;            // against the fitted lognormal (parameters estimated: conservative)
+};
+
+struct NormalFit {
+  double mean = 0.0;
+  double std = 0.0;  // MLE, divisor n
+  std::size_t n = 0;
+  KsResult ks;
+};
+
+struct LineFit {
+  double a = 0.0;  // intercept
+  double b = 0.0;  // slope
+  double cov_aa = 0.0, cov_ab = 0.0, cov_bb = 0.0;
+  double chisq = 0.0;
+  std::size_t n = 0;
+};
+
+struct Interval {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+// Throws std::invalid_argument if fewer than 2 values, or any value is not finite and > 0.
+// with_ks = false skips the goodness-of-fit sort (bootstrap replicates need the estimates only).
+LognormalFit fit_lognormal(const std::vector<double>& x, bool with_ks = true);
+// Throws std::invalid_argument if fewer than 2 values or any value is not finite.
+NormalFit fit_normal(const std::vector<double>& x, bool with_ks = true);
+
+// Least squares y = a + b x, weights w (empty: all 1). Needs >= 2 distinct x.
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y,
+                 const std::vector<double>& w = {});
+// Least squares y = c x through the origin, weights w (empty: all 1). Returns c.
+double fit_through_origin(const std::vector<double>& x, const std::vector<double>& y,
+                          const std::vector<double>& w = {});
+
+// Kolmogorov survival function Q(lambda) = 2 sum_{k>=1} (-1)^{k-1} exp(-2 k^2 lambda^2).
+double kolmogorov_q(double lambda);
+KsResult ks_test(std::vector<double> x, const std::function<double(double)>& cdf);
+
+double normal_cdf(double x, double mean, double std);
+double lognormal_cdf(double x, double median, double sigma_ln);
+
+// Percentile interval of a bootstrap distribution at the given two-sided level (e.g. 0.95).
+// Throws std::invalid_argument if v is empty or level is outside (0, 1).
+Interval percentile_interval(std::vector<double> v, double level);
+
+// Hesterberg's expanded percentile level for a bootstrap over n independent units (here beds):
+// the plain percentile interval is too narrow for small n (it lacks the n/(n-1) variance factor
+// and the Student-t tail), so the tail probability is taken as Phi(-sqrt(n/(n-1)) t_{n-1}).
+// Returns the two-sided level to pass to percentile_interval; n < 2 returns `level`.
+double expanded_level(double level, std::size_t n);
+
+}  // namespace entrain::cal::fit

@@ -1,0 +1,236 @@
+// The fitting code against known distributions (issue 5, "Fits").
+#include "calibrate/fit/scheme_fit.hpp"
+#include "calibrate/fit/stats.hpp"
+#include "tests/calibrate/synthetic_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+namespace fit = entrain::cal::fit;
+using entrain::cal::testing::SyntheticTruth;
+using entrain::cal::testing::synthetic_bed;
+
+namespace {
+
+using RngPtr = std::unique_ptr<gsl_rng, void (*)(gsl_rng*)>;
+RngPtr make_rng(unsigned long seed) {
+  RngPtr r(gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free);
+  gsl_rng_set(r.get(), seed);
+  return r;
+}
+
+}  // namespace
+
+TEST(KsTest, KolmogorovSurvivalMatchesTabulatedValues) {
+  // Critical values of the Kolmogorov distribution: Q(1.3581) = 0.05, Q(1.2238) = 0.10,
+  // Q(1.6276) = 0.01 (standard tables).
+  EXPECT_NEAR(fit::kolmogorov_q(1.3581), 0.05, 2e-4);
+  EXPECT_NEAR(fit::kolmogorov_q(1.2238), 0.10, 2e-4);
+  EXPECT_NEAR(fit::kolmogorov_q(1.6276), 0.01, 1e-4);
+  EXPECT_DOUBLE_EQ(fit::kolmogorov_q(0.0), 1.0);
+}
+
+TEST(KsTest, ExactStatisticForASmallSample) {
+  // Uniform CDF on [0,1]; for x = {0.1, 0.5, 0.9}: D = max(1/3 - 0.1, 2/3 - 0.5, 1 - 0.9, 0.1,
+  // 0.5 - 1/3, 0.9 - 2/3) = 0.2333...
+  const auto r = fit::ks_test({0.9, 0.1, 0.5}, [](double x) { return x; });
+  EXPECT_NEAR(r.D, 0.9 - 2.0 / 3.0, 1e-12);
+}
+
+TEST(KsTest, RejectsAWrongDistribution) {
+  auto rng = make_rng(7);
+  std::vector<double> x(2000);
+  for (double& v : x) v = gsl_ran_gaussian(rng.get(), 1.0) + 0.3;
+  EXPECT_LT(fit::ks_test(x, [](double v) { return fit::normal_cdf(v, 0.0, 1.0); }).p_value, 1e-6);
+  EXPECT_GT(fit::ks_test(x, [](double v) { return fit::normal_cdf(v, 0.3, 1.0); }).p_value, 1e-3);
+}
+
+TEST(LognormalFit, MatchesClosedFormOnAFixedSample) {
+  // ln x = {0, 1, 2}: mean 1, MLE variance 2/3.
+  const auto f = fit::fit_lognormal({1.0, std::exp(1.0), std::exp(2.0)});
+  EXPECT_NEAR(f.median, std::exp(1.0), 1e-12);
+  EXPECT_NEAR(f.sigma_ln, std::sqrt(2.0 / 3.0), 1e-12);
+  EXPECT_NEAR(f.mean, std::exp(1.0 + 1.0 / 3.0), 1e-12);
+  EXPECT_NEAR(f.std, f.mean * std::sqrt(std::exp(2.0 / 3.0) - 1.0), 1e-12);
+  EXPECT_EQ(f.n, 3u);
+}
+
+TEST(LognormalFit, RecoversParametersOfALargeSample) {
+  auto rng = make_rng(11);
+  std::vector<double> x(20000);
+  for (double& v : x) v = gsl_ran_lognormal(rng.get(), std::log(0.4), 0.25);
+  const auto f = fit::fit_lognormal(x);
+  EXPECT_NEAR(f.median, 0.4, 0.4 * 4 * 0.25 / std::sqrt(20000.0));
+  EXPECT_NEAR(f.sigma_ln, 0.25, 4 * 0.25 / std::sqrt(40000.0));
+  EXPECT_GT(f.ks.p_value, 1e-3);
+}
+
+TEST(LognormalFit, BadInputNamesTheProblem) {
+  EXPECT_THROW(fit::fit_lognormal({1.0}), std::invalid_argument);
+  try {
+    fit::fit_lognormal({1.0, -2.0, 3.0});
+    FAIL() << "negative sample accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sample 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("> 0"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(fit::fit_normal({1.0, NAN}), std::invalid_argument);
+}
+
+TEST(NormalFit, MatchesClosedForm) {
+  const auto f = fit::fit_normal({1.0, 2.0, 3.0, 4.0});
+  EXPECT_DOUBLE_EQ(f.mean, 2.5);
+  EXPECT_NEAR(f.std, std::sqrt(1.25), 1e-12);
+}
+
+TEST(LineFit, ExactLineAndWeights) {
+  const auto f = fit::fit_line({0.2, 0.4, 0.6}, {0.1 + 0.62 * 0.2, 0.1 + 0.62 * 0.4, 0.1 + 0.62 * 0.6});
+  EXPECT_NEAR(f.a, 0.1, 1e-12);
+  EXPECT_NEAR(f.b, 0.62, 1e-12);
+  EXPECT_THROW(fit::fit_line({1.0, 1.0}, {1.0, 2.0}), std::invalid_argument);
+  // Weighted through the origin: c = sum w x y / sum w x^2 = (1*1*2 + 3*2*3) / (1 + 3*4) = 20/13.
+  EXPECT_NEAR(fit::fit_through_origin({1.0, 2.0}, {2.0, 3.0}, {1.0, 3.0}), 20.0 / 13.0, 1e-12);
+}
+
+TEST(PercentileInterval, QuantilesOfKnownData) {
+  std::vector<double> v;
+  for (int i = 0; i <= 100; ++i) v.push_back(i);
+  const auto ci = fit::percentile_interval(v, 0.9);
+  EXPECT_NEAR(ci.lo, 5.0, 1e-12);
+  EXPECT_NEAR(ci.hi, 95.0, 1e-12);
+  EXPECT_THROW(fit::percentile_interval({}, 0.95), std::invalid_argument);
+  EXPECT_THROW(fit::percentile_interval({1.0}, 1.0), std::invalid_argument);
+}
+
+TEST(PercentileInterval, ExpandedLevelForFewBeds) {
+  // n = 20: t_{19, 0.975} = 2.0930, sqrt(20/19) t = 2.1474, 2 Phi(-2.1474) = 0.03176.
+  EXPECT_NEAR(fit::expanded_level(0.95, 20), 1.0 - 0.03176, 2e-4);
+  // Large n tends to the nominal level.
+  EXPECT_NEAR(fit::expanded_level(0.95, 100000), 0.95, 1e-4);
+  EXPECT_DOUBLE_EQ(fit::expanded_level(0.95, 1), 0.95);
+}
+
+TEST(ShaoLu, RegressorMatchesHandValue) {
+  // Sand 200 um, no cohesion: sqrt((2650 - 1.225)/1.225 * 9.8 * 2e-4) = 2.0596...; with A_N =
+  // 0.111 the seed's threshold u*t = 0.2286 m/s.
+  const double x = fit::shao_lu_regressor(200e-6, 2650.0, 0.0, 1.225, 9.8);
+  EXPECT_NEAR(x, std::sqrt((2650.0 - 1.225) / 1.225 * 9.8 * 200e-6), 1e-12);
+  EXPECT_NEAR(0.111 * x, 0.2286, 1e-3);
+  // gamma/(rho_f d) with gamma = c m g / d reduces to c (pi/6) rho_p g d / rho_f.
+  const double x50 = fit::shao_lu_regressor(200e-6, 2650.0, 50.0, 1.225, 9.8);
+  EXPECT_NEAR(x50 * x50 - x * x, 50.0 * M_PI / 6.0 * 2650.0 * 9.8 * 200e-6 / 1.225, 1e-9);
+}
+
+namespace {
+
+std::vector<fit::BedRecord> synthetic_campaign(const SyntheticTruth& t, gsl_rng* rng, int repeats,
+                                               bool relative) {
+  std::vector<fit::BedRecord> beds;
+  const std::vector<double> us = relative ? std::vector<double>{1.3, 1.7, 2.2}
+                                          : std::vector<double>{0.45, 0.6, 0.8};
+  for (double d : {200e-6, 300e-6})
+    for (double c : {0.0, 2.0})
+      for (int r = 0; r < repeats; ++r) beds.push_back(synthetic_bed(t, d, c, r, us, relative, rng));
+  return beds;
+}
+
+}  // namespace
+
+TEST(SchemeFit, RecoversKnownParametersOfALargeCampaign) {
+  SyntheticTruth t;
+  t.takeoffs_per_rate = 200;
+  auto rng = make_rng(3);
+  fit::FitOptions o;
+  o.bootstrap_replicates = 100;
+  const auto beds = synthetic_campaign(t, rng.get(), 10, true);
+  const auto s = fit::fit_scheme(beds, o);
+  ASSERT_EQ(s.materials.size(), 1u);
+  const auto& m = s.materials[0];
+  EXPECT_EQ(m.beds, 40u);
+  EXPECT_NEAR(m.A_N.value, t.A_N, 0.02 * t.A_N);
+  EXPECT_NEAR(m.xi.value, t.xi, 0.05 * t.xi);
+  EXPECT_NEAR(m.speed_median_b.value, t.speed_b, 0.06);
+  EXPECT_NEAR(m.speed_median_a.value, t.speed_a_m_s, 0.03);
+  EXPECT_NEAR(m.speed_sigma_ln.value, t.speed_sigma_ln, 0.01);
+  // The lognormal ratio std/mean for sigma_ln = 0.21.
+  EXPECT_NEAR(m.speed_cv.value, std::sqrt(std::expm1(t.speed_sigma_ln * t.speed_sigma_ln)), 0.01);
+  EXPECT_NEAR(m.alpha_median_rad.value, t.alpha_median_rad, 0.03 * t.alpha_median_rad);
+  EXPECT_NEAR(m.alpha_sigma_ln.value, t.alpha_sigma_ln, 0.02);
+  EXPECT_NEAR(m.beta_std_rad.value, t.beta_std_rad, 0.02 * t.beta_std_rad);
+  EXPECT_GT(m.speed_sigma_ln.ks_p, 1e-3);
+  EXPECT_GT(m.alpha_median_rad.ks_p, 1e-3);
+  EXPECT_GT(m.beta_std_rad.ks_p, 1e-3);
+  EXPECT_EQ(m.alpha_median_rad.samples, 40u * 3u * 200u);
+  EXPECT_LE(m.A_N.ci.lo, m.A_N.value);
+  EXPECT_GE(m.A_N.ci.hi, m.A_N.value);
+}
+
+TEST(SchemeFit, OrderOfRecordsDoesNotChangeTheFit) {
+  SyntheticTruth t;
+  auto rng = make_rng(5);
+  fit::FitOptions o;
+  o.bootstrap_replicates = 50;
+  auto beds = synthetic_campaign(t, rng.get(), 3, true);
+  const auto a = fit::fit_scheme(beds, o);
+  std::reverse(beds.begin(), beds.end());
+  const auto b = fit::fit_scheme(beds, o);
+  EXPECT_EQ(a.materials[0].xi.value, b.materials[0].xi.value);
+  EXPECT_EQ(a.materials[0].xi.ci.lo, b.materials[0].xi.ci.lo);
+  EXPECT_EQ(a.materials[0].speed_median_b.ci.hi, b.materials[0].speed_median_b.ci.hi);
+}
+
+TEST(SchemeFit, BadRecordsAreRefusedWithTheField) {
+  SyntheticTruth t;
+  auto rng = make_rng(9);
+  auto beds = synthetic_campaign(t, rng.get(), 1, true);
+  beds[2].diameter_m = -1.0;
+  try {
+    fit::fit_scheme(beds, fit::FitOptions{});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("diameter_m"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(fit::fit_scheme({}, fit::FitOptions{}), std::invalid_argument);
+}
+
+// Coverage: over independent synthetic campaigns, the 95% bootstrap interval of each fitted
+// parameter must contain the truth in about 95% of them. 200 replications: the binomial
+// standard error at 95% is 1.5%, so [90%, 99%] is a 3-sigma band; fixed seed, so the test is
+// deterministic.
+TEST(SchemeFit, NinetyFivePercentIntervalsCoverTheTruth) {
+  SyntheticTruth t;
+  t.takeoffs_per_rate = 15;
+  auto rng = make_rng(20240613);
+  fit::FitOptions o;
+  o.bootstrap_replicates = 200;
+  const int R = 200;
+  std::map<std::string, int> hits;
+  auto check = [&](const char* name, const fit::Estimate& e, double truth) {
+    ASSERT_TRUE(std::isfinite(e.ci.lo) && std::isfinite(e.ci.hi)) << name;
+    hits[name] += (e.ci.lo <= truth && truth <= e.ci.hi) ? 1 : 0;
+  };
+  for (int r = 0; r < R; ++r) {
+    o.bootstrap_seed = 1000 + r;
+    const auto beds = synthetic_campaign(t, rng.get(), 5, false);
+    const auto s = fit::fit_scheme(beds, o);
+    const auto& m = s.materials[0];
+    check("A_N", m.A_N, t.A_N);
+    check("xi", m.xi, t.xi);
+    check("speed_a", m.speed_median_a, t.speed_a_m_s);
+    check("speed_b", m.speed_median_b, t.speed_b);
+    check("speed_sigma_ln", m.speed_sigma_ln, t.speed_sigma_ln);
+    check("alpha_median", m.alpha_median_rad, t.alpha_median_rad);
+    check("alpha_sigma_ln", m.alpha_sigma_ln, t.alpha_sigma_ln);
+    check("beta_mean", m.beta_mean_rad, 0.0);
+    check("beta_std", m.beta_std_rad, t.beta_std_rad);
+  }
+  for (const auto& [name, h] : hits) {
+    const double cov = static_cast<double>(h) / R;
+    EXPECT_GE(cov, 0.90) << name << " coverage " << cov;
+    EXPECT_LE(cov, 0.99) << name << " coverage " << cov;
+    std::printf("coverage %-16s %.3f\n", name.c_str(), cov);
+  }
+}
