@@ -8,3 +8,6 @@ target_link_libraries(entrain_experiment_tests PRIVATE entrain_dem GTest::gtest 
                       entrain_warnings)
 gtest_discover_tests(entrain_experiment_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS "experiment")
+# One bed cache for the test processes of this build tree (see test_bed.cpp).
+target_compile_definitions(entrain_experiment_tests PRIVATE
+  ENTRAIN_EXP_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/bed-cache")
