@@ -21,7 +21,7 @@ add_library(entrain_calibrate STATIC ${ENTRAIN_CALIBRATE_SOURCES})
 target_include_directories(entrain_calibrate PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(entrain_calibrate
   PUBLIC entrain_calfit nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads
-  PRIVATE entrain_warnings)
+  PRIVATE entrain::entrain entrain_warnings)
 target_compile_definitions(entrain_calibrate PRIVATE
   ENTRAIN_CALIBRATE_VERSION="${PROJECT_VERSION}")
 if(ENTRAIN_MPI)
@@ -31,7 +31,8 @@ if(ENTRAIN_MPI)
 endif()
 
 # The executable needs the experiment layer of the DEM library.
-if(TARGET entrain_dem AND EXISTS ${PROJECT_SOURCE_DIR}/dem/experiment/entrainment_case.hpp)
+if(TARGET entrain_dem AND EXISTS ${PROJECT_SOURCE_DIR}/dem/experiment/entrainment_case.hpp
+   AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
   add_executable(entrain-calibrate
     ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/app/dem_runner.cpp)

@@ -213,8 +213,8 @@ void validate(const BedRecord& b, std::size_t i) {
   }
 }
 
-Estimate make(double value, const std::vector<double>& boot, double level, std::size_t samples,
-              std::size_t beds, double ks_p = -1.0) {
+Estimate make(double value, const std::vector<double>& boot, double level, std::size_t clusters,
+              std::size_t samples, std::size_t beds, double ks_p = -1.0) {
   Estimate e;
   e.value = value;
   e.samples = samples;
@@ -225,7 +225,7 @@ Estimate make(double value, const std::vector<double>& boot, double level, std::
     if (std::isfinite(v)) finite.push_back(v);
   // Fewer than half the replicates usable: the interval would describe a selected subset.
   if (std::isfinite(value) && finite.size() * 2 >= boot.size() && !finite.empty())
-    e.ci = percentile_interval(finite, expanded_level(level, beds));
+    e.ci = percentile_interval(finite, expanded_level(level, clusters));
   else
     e.ci = {kNaN, kNaN};
   return e;
@@ -266,10 +266,20 @@ SchemeFit fit_scheme(const std::vector<BedRecord>& beds_in, const FitOptions& o)
     Detail d;
     const Point p = fit_point(beds, o, &d);
     gsl_rng_set(rng.get(), static_cast<unsigned long>((o.bootstrap_seed ^ fnv1a(name)) & 0xffffffffull));
+    // Resampling units: physical beds (records sharing a bed_key), in sorted order.
+    std::map<std::string, std::vector<const BedRecord*>> by_bed;
+    for (std::size_t i = 0; i < beds.size(); ++i)
+      by_bed[beds[i]->bed_key.empty() ? "#" + std::to_string(i) : beds[i]->bed_key].push_back(beds[i]);
+    std::vector<const std::vector<const BedRecord*>*> units;
+    for (const auto& [key, recs] : by_bed) units.push_back(&recs);
     std::vector<Point> boot;
-    std::vector<const BedRecord*> pick(beds.size());
+    std::vector<const BedRecord*> pick;
     for (int r = 0; r < o.bootstrap_replicates; ++r) {
-      for (auto& b : pick) b = beds[gsl_rng_uniform_int(rng.get(), beds.size())];
+      pick.clear();
+      for (std::size_t k = 0; k < units.size(); ++k) {
+        const auto* u = units[gsl_rng_uniform_int(rng.get(), units.size())];
+        pick.insert(pick.end(), u->begin(), u->end());
+      }
       try {
         boot.push_back(fit_point(pick, o, nullptr));
       } catch (const std::invalid_argument&) {
@@ -292,18 +302,20 @@ SchemeFit fit_scheme(const std::vector<BedRecord>& beds_in, const FitOptions& o)
     m.speed_groups = d.groups;
     const double L = o.level;
     const std::size_t ng = d.groups.size();
-    m.A_N = make(p.A_N, col(&Point::A_N), L, d.an_beds, d.an_beds);
-    m.xi = make(p.xi, col(&Point::xi), L, d.xi_points, d.xi_beds);
-    m.speed_median_a = make(p.med_a, col(&Point::med_a), L, d.speed_samples, d.beds_with_takeoffs);
-    m.speed_median_b = make(p.med_b, col(&Point::med_b), L, d.speed_samples, d.beds_with_takeoffs);
-    m.speed_mean_a = make(p.mean_a, col(&Point::mean_a), L, d.speed_samples, d.beds_with_takeoffs);
-    m.speed_mean_b = make(p.mean_b, col(&Point::mean_b), L, d.speed_samples, d.beds_with_takeoffs);
-    m.speed_sigma_ln = make(p.sigma_ln, col(&Point::sigma_ln), L, d.speed_samples, d.beds_with_takeoffs, d.speed_ks_p);
-    m.speed_cv = make(p.cv, col(&Point::cv), L, ng, d.beds_with_takeoffs);
-    m.alpha_median_rad = make(p.alpha_med, col(&Point::alpha_med), L, d.alpha_samples, d.beds_with_takeoffs, d.alpha_ks_p);
-    m.alpha_sigma_ln = make(p.alpha_sig, col(&Point::alpha_sig), L, d.alpha_samples, d.beds_with_takeoffs, d.alpha_ks_p);
-    m.beta_mean_rad = make(p.beta_mean, col(&Point::beta_mean), L, d.beta_samples, d.beds_with_takeoffs, d.beta_ks_p);
-    m.beta_std_rad = make(p.beta_std, col(&Point::beta_std), L, d.beta_samples, d.beds_with_takeoffs, d.beta_ks_p);
+    const std::size_t nu = units.size();
+    m.physical_beds = nu;
+    m.A_N = make(p.A_N, col(&Point::A_N), L, nu, d.an_beds, d.an_beds);
+    m.xi = make(p.xi, col(&Point::xi), L, nu, d.xi_points, d.xi_beds);
+    m.speed_median_a = make(p.med_a, col(&Point::med_a), L, nu, d.speed_samples, d.beds_with_takeoffs);
+    m.speed_median_b = make(p.med_b, col(&Point::med_b), L, nu, d.speed_samples, d.beds_with_takeoffs);
+    m.speed_mean_a = make(p.mean_a, col(&Point::mean_a), L, nu, d.speed_samples, d.beds_with_takeoffs);
+    m.speed_mean_b = make(p.mean_b, col(&Point::mean_b), L, nu, d.speed_samples, d.beds_with_takeoffs);
+    m.speed_sigma_ln = make(p.sigma_ln, col(&Point::sigma_ln), L, nu, d.speed_samples, d.beds_with_takeoffs, d.speed_ks_p);
+    m.speed_cv = make(p.cv, col(&Point::cv), L, nu, ng, d.beds_with_takeoffs);
+    m.alpha_median_rad = make(p.alpha_med, col(&Point::alpha_med), L, nu, d.alpha_samples, d.beds_with_takeoffs, d.alpha_ks_p);
+    m.alpha_sigma_ln = make(p.alpha_sig, col(&Point::alpha_sig), L, nu, d.alpha_samples, d.beds_with_takeoffs, d.alpha_ks_p);
+    m.beta_mean_rad = make(p.beta_mean, col(&Point::beta_mean), L, nu, d.beta_samples, d.beds_with_takeoffs, d.beta_ks_p);
+    m.beta_std_rad = make(p.beta_std, col(&Point::beta_std), L, nu, d.beta_samples, d.beds_with_takeoffs, d.beta_ks_p);
     out.materials.push_back(std::move(m));
   }
   return out;

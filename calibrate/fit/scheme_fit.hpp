@@ -33,6 +33,9 @@ struct BedRecord {
   double density_kg_m3 = 0.0;
   double cohesion_G = 0.0;  // F_Phi in units of the grain weight G = m g
   int repeat = 0;
+  // Records with the same non-empty bed_key were measured on one physical bed (the cohesion
+  // levels of one material, d and repeat share it); the bootstrap resamples whole beds.
+  std::string bed_key;
   bool threshold_found = false;
   double u_star_t_m_s = 0.0;
   double t_crit_s = 0.0;
@@ -70,7 +73,8 @@ struct SpeedGroup {
 struct MaterialFit {
   std::string material;
   double density_kg_m3 = 0.0;
-  std::size_t beds = 0;
+  std::size_t beds = 0;           // records
+  std::size_t physical_beds = 0;  // distinct bed_key: the bootstrap's resampling units
   std::size_t beds_without_threshold = 0;
   Estimate A_N;             // Eq. 12, square-root form
   Estimate xi;              // Eq. 13

@@ -1,0 +1,118 @@
+#include "calibrate/app/dem_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "dem/core/error.hpp"
+#include "dem/experiment/entrainment_case.hpp"
+
+namespace entrain::cal {
+namespace {
+
+namespace ex = entrain::dem::experiment;
+
+ex::CaseSpec experiment_spec(const CaseSpec& c, const AccuracyPreset& p) {
+  ex::CaseSpec s;
+  s.density_kg_m3 = c.material.density_kg_m3;
+  s.diameter_m = c.diameter_m;
+  s.bond_strength_G = c.cohesion_G;
+  s.box_x_d = p.box_x_d;
+  s.box_y_d = p.box_y_d;
+  s.box_z_d = p.box_z_d;
+  s.grain_count = std::max<std::int64_t>(1, std::llround(p.grains_per_d2 * p.box_x_d * p.box_y_d));
+  s.bed_seed = c.bed_seed;
+  s.h0_d = p.h0_d;
+  s.insert_height_d = p.insert_height_d;
+  s.dt_fraction = p.dt_fraction;
+  s.threshold_window_s = p.threshold_window_s;
+  s.rate_duration_s = p.rate_duration_s;
+  s.rate_transient_s = p.rate_transient_s;
+  s.frozen_depth_d = p.frozen_depth_d;
+  s.threads = 1;  // parallelism is over cases (one worker thread each)
+  return s;
+}
+
+class DemRunner final : public CaseRunner {
+ public:
+  explicit DemRunner(std::string cache_dir) : cache_dir_(std::move(cache_dir)) {}
+  std::string name() const override { return "dem"; }
+
+  CaseResult run(const CaseSpec& c, const Campaign& campaign, const CaseProgressFn& progress) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    const AccuracyPreset& p = campaign.accuracy;
+    const ex::CaseSpec s = experiment_spec(c, p);
+    ex::validate_case_spec(s);
+    CaseResult r = result_skeleton(c);
+    r.runner = name();
+    const std::size_t nu = campaign.u_star.values.size();
+    // Shares of the case's work for the progress fraction: bed, threshold, each rate.
+    const double f_bed = 0.3, f_thr = 0.3, f_rate = 0.4 / static_cast<double>(nu);
+    auto sub = [&](double base, double share, const std::string& stage) {
+      return [&progress, base, share, stage](const ex::Progress& q) {
+        if (progress && q.total > 0) progress(stage, base + share * std::min(1.0, q.done / q.total));
+      };
+    };
+
+    const ex::PreparedBed bed = ex::prepare_bed(s, cache_dir_, sub(0.0, f_bed, "bed"));
+    r.porosity = bed.stats.porosity;
+    r.h_bed_m = bed.stats.h_bed_m;
+    r.grains = bed.stats.grains;
+    r.bed_from_cache = bed.from_cache;
+    if (!bed.from_cache) r.particle_steps += bed.stats.particle_steps;
+
+    ex::ThresholdSearch ts;
+    ts.relative_tolerance = p.threshold_rel_tol;
+    try {
+      const ex::ThresholdResult t = ex::find_threshold(s, bed, ts, sub(f_bed, f_thr, "threshold"));
+      r.threshold_found = true;
+      r.u_star_t_m_s = t.u_star_t_m_s;
+      r.bracket_lo_m_s = t.lower_m_s;
+      r.bracket_hi_m_s = t.upper_m_s;
+      r.t_crit_s = t.t_crit_s;
+      r.particle_steps += t.cost.particle_steps;
+      if (!t.converged) r.threshold_note = "bracket did not reach the tolerance within the probe limit";
+    } catch (const dem::RuntimeError& e) {
+      r.threshold_found = false;
+      r.threshold_note = e.what();
+    }
+
+    std::vector<double> us;
+    if (campaign.u_star.mode == UStarRule::Mode::absolute) {
+      us = campaign.u_star.values;
+    } else if (r.threshold_found) {
+      for (double f : campaign.u_star.values) us.push_back(f * r.u_star_t_m_s);
+    }
+    for (std::size_t k = 0; k < us.size(); ++k) {
+      char stage[64];
+      std::snprintf(stage, sizeof stage, "rate u*=%.3f", us[k]);
+      const ex::RateResult q = ex::measure_rate(s, bed, us[k], sub(f_bed + f_thr + f_rate * k, f_rate, stage));
+      RateRecord rr;
+      rr.u_star_m_s = q.u_star_m_s;
+      rr.rate_per_m2_s = q.rate_per_m2_s;
+      rr.rate_sigma_per_m2_s = q.rate_uncertainty_per_m2_s;
+      rr.count_in_window = q.count_in_window;
+      rr.window_start_s = q.window_start_s;
+      rr.window_end_s = q.window_end_s;
+      rr.steady = q.steady;
+      rr.t_first_s = q.t_crit_s;
+      for (const auto& e : q.run.events) rr.takeoffs.push_back({e.speed_m_s, e.alpha_deg, e.beta_deg, e.time_s});
+      r.particle_steps += q.run.cost.particle_steps;
+      r.rates.push_back(std::move(rr));
+    }
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (progress) progress("done", 1.0);
+    return r;
+  }
+
+ private:
+  std::string cache_dir_;
+};
+
+}  // namespace
+
+std::unique_ptr<CaseRunner> make_dem_runner(const Campaign&, const std::string& store_dir) {
+  return std::make_unique<DemRunner>((std::filesystem::path(store_dir) / "bed-cache").string());
+}
+
+}  // namespace entrain::cal

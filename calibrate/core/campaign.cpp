@@ -1,0 +1,392 @@
+#include "calibrate/core/campaign.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace entrain::cal {
+namespace {
+
+using nlohmann::json;
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string short_num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+[[noreturn]] void fail(const std::string& pointer, const std::string& msg) {
+  throw CampaignError("campaign " + (pointer.empty() ? std::string("/") : pointer) + ": " + msg);
+}
+
+void check_keys(const json& obj, const std::string& ptr, const std::vector<std::string>& allowed) {
+  if (!obj.is_object()) fail(ptr, "must be an object");
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == it.key();
+    if (!ok) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(ptr + "/" + it.key(), "unknown field (allowed: " + list + ")");
+    }
+  }
+}
+
+double get_num(const json& v, const std::string& ptr, double lo, double hi, bool lo_open,
+               const std::string& unit = "") {
+  if (!v.is_number()) fail(ptr, "must be a number");
+  const double x = v.get<double>();
+  const bool below = lo_open ? !(x > lo) : !(x >= lo);
+  if (!std::isfinite(x) || below || !(x <= hi))
+    fail(ptr, "must be in " + std::string(lo_open ? "(" : "[") + short_num(lo) + ", " + short_num(hi) +
+                  "]" + (unit.empty() ? "" : " " + unit) + ", got " + short_num(x));
+  return x;
+}
+
+std::int64_t get_int(const json& v, const std::string& ptr, std::int64_t lo, std::int64_t hi) {
+  if (!v.is_number_integer()) fail(ptr, "must be an integer");
+  const std::int64_t x = v.get<std::int64_t>();
+  if (x < lo || x > hi)
+    fail(ptr, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
+  return x;
+}
+
+std::vector<double> get_list(const json& v, const std::string& ptr, double lo, double hi,
+                             bool lo_open, const std::string& unit) {
+  if (!v.is_array() || v.empty()) fail(ptr, "must be a non-empty array of numbers");
+  if (v.size() > 1000) fail(ptr, "must hold at most 1000 values");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double x = get_num(v[i], ptr + "/" + std::to_string(i), lo, hi, lo_open, unit);
+    for (double y : out)
+      if (y == x) fail(ptr + "/" + std::to_string(i), "duplicate value " + short_num(x));
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::vector<AccuracyPreset> make_presets() {
+  // docs/calibration.md explains each choice; issue 6 measures what they cost and give.
+  AccuracyPreset quick;
+  quick.name = "quick";
+  quick.dt_fraction = 0.1;
+  quick.box_x_d = 20.0;
+  quick.box_y_d = 10.0;
+  quick.box_z_d = 30.0;
+  quick.grains_per_d2 = 8.0;
+  quick.threshold_window_s = 0.03;
+  quick.rate_duration_s = 0.05;
+  quick.rate_transient_s = 0.005;
+  quick.repeats = 2;
+  quick.frozen_depth_d = 3.0;
+  quick.insert_height_d = 15.0;
+  quick.threshold_rel_tol = 0.1;
+
+  AccuracyPreset standard;
+  standard.name = "standard";
+  standard.dt_fraction = 0.05;
+  standard.box_x_d = 40.0;
+  standard.box_y_d = 20.0;
+  standard.box_z_d = 30.0;
+  standard.grains_per_d2 = 10.0;
+  standard.threshold_window_s = 0.05;
+  standard.rate_duration_s = 0.1;
+  standard.rate_transient_s = 0.01;
+  standard.repeats = 5;
+  standard.frozen_depth_d = 4.0;
+  standard.insert_height_d = 20.0;
+  standard.threshold_rel_tol = 0.05;
+
+  AccuracyPreset reference;
+  reference.name = "reference";
+  reference.dt_fraction = 0.02;
+  reference.box_x_d = 40.0;
+  reference.box_y_d = 20.0;
+  reference.box_z_d = 60.0;
+  reference.grains_per_d2 = 10.0;
+  reference.threshold_window_s = 0.1;
+  reference.rate_duration_s = 0.2;
+  reference.rate_transient_s = 0.01;
+  reference.repeats = 5;
+  reference.frozen_depth_d = 0.0;
+  reference.insert_height_d = 0.0;
+  reference.threshold_rel_tol = 0.02;
+  return {quick, standard, reference};
+}
+
+const std::vector<AccuracyPreset>& presets() {
+  static const std::vector<AccuracyPreset> p = make_presets();
+  return p;
+}
+
+void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
+  check_keys(o, ptr, {"dt_fraction", "box_x_d", "box_y_d", "box_z_d", "grains_per_d2",
+                      "threshold_window_s", "rate_duration_s", "rate_transient_s", "repeats",
+                      "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol"});
+  if (o.contains("dt_fraction")) p.dt_fraction = get_num(o["dt_fraction"], ptr + "/dt_fraction", 0.0, 0.2, true);
+  if (o.contains("box_x_d")) p.box_x_d = get_num(o["box_x_d"], ptr + "/box_x_d", 3.0, 1000.0, false, "d");
+  if (o.contains("box_y_d")) p.box_y_d = get_num(o["box_y_d"], ptr + "/box_y_d", 3.0, 1000.0, false, "d");
+  if (o.contains("box_z_d")) p.box_z_d = get_num(o["box_z_d"], ptr + "/box_z_d", 3.0, 1000.0, false, "d");
+  if (o.contains("grains_per_d2")) p.grains_per_d2 = get_num(o["grains_per_d2"], ptr + "/grains_per_d2", 0.0, 100.0, true);
+  if (o.contains("threshold_window_s")) p.threshold_window_s = get_num(o["threshold_window_s"], ptr + "/threshold_window_s", 0.0, 100.0, true, "s");
+  if (o.contains("rate_duration_s")) p.rate_duration_s = get_num(o["rate_duration_s"], ptr + "/rate_duration_s", 0.0, 100.0, true, "s");
+  if (o.contains("rate_transient_s")) p.rate_transient_s = get_num(o["rate_transient_s"], ptr + "/rate_transient_s", 0.0, 100.0, false, "s");
+  if (o.contains("h0_d")) p.h0_d = get_num(o["h0_d"], ptr + "/h0_d", 1.0, 1000.0, true, "d");
+  if (o.contains("repeats")) p.repeats = static_cast<int>(get_int(o["repeats"], ptr + "/repeats", 1, 1000));
+  if (o.contains("frozen_depth_d")) p.frozen_depth_d = get_num(o["frozen_depth_d"], ptr + "/frozen_depth_d", 0.0, 100.0, false, "d");
+  if (o.contains("insert_height_d")) p.insert_height_d = get_num(o["insert_height_d"], ptr + "/insert_height_d", 0.0, 1000.0, false, "d");
+  if (o.contains("threshold_rel_tol")) p.threshold_rel_tol = get_num(o["threshold_rel_tol"], ptr + "/threshold_rel_tol", 0.0, 1.0, true);
+  if (p.rate_transient_s >= p.rate_duration_s)
+    fail(ptr + "/rate_transient_s", "must be below rate_duration_s = " + short_num(p.rate_duration_s) + " s, got " + short_num(p.rate_transient_s));
+  if (p.h0_d >= p.box_z_d)
+    fail(ptr + "/h0_d", "must be below box_z_d = " + short_num(p.box_z_d) + ", got " + short_num(p.h0_d));
+  if (p.insert_height_d > p.box_z_d)
+    fail(ptr + "/insert_height_d", "must be 0 (whole box) or at most box_z_d = " + short_num(p.box_z_d) + ", got " + short_num(p.insert_height_d));
+}
+
+MaterialSpec parse_material(const json& v, const std::string& ptr) {
+  static const std::map<std::string, double> table1 = {{"sand", 2650.0}, {"snow", 910.0}};
+  MaterialSpec m;
+  if (v.is_string()) {
+    m.name = v.get<std::string>();
+    const auto it = table1.find(m.name);
+    if (it == table1.end())
+      fail(ptr, "unknown material \"" + m.name + "\" (allowed: sand, snow, or an object {name, density_kg_m3})");
+    m.density_kg_m3 = it->second;
+    return m;
+  }
+  check_keys(v, ptr, {"name", "density_kg_m3"});
+  if (!v.contains("name") || !v["name"].is_string()) fail(ptr + "/name", "required string");
+  m.name = v["name"].get<std::string>();
+  if (m.name.empty() || m.name.size() > 63) fail(ptr + "/name", "must be 1 to 63 characters");
+  for (char ch : m.name)
+    if (!((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-'))
+      fail(ptr + "/name", "must use only [a-z0-9_-], got \"" + m.name + "\"");
+  if (!v.contains("density_kg_m3")) fail(ptr + "/density_kg_m3", "required number in (1.225, 1e5] kg/m^3");
+  m.density_kg_m3 = get_num(v["density_kg_m3"], ptr + "/density_kg_m3", 1.225, 1e5, true, "kg/m^3");
+  return m;
+}
+
+std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser: well-spread seeds from hashes
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+const AccuracyPreset& preset_by_name(const std::string& name) {
+  for (const auto& p : presets())
+    if (p.name == name) return p;
+  fail("/accuracy", "unknown preset \"" + name + "\" (allowed: quick, standard, reference)");
+}
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> n;
+  for (const auto& p : presets()) n.push_back(p.name);
+  return n;
+}
+
+nlohmann::json preset_to_json(const AccuracyPreset& p) {
+  return json{{"preset", p.name},
+              {"dt_fraction", p.dt_fraction},
+              {"box_x_d", p.box_x_d},
+              {"box_y_d", p.box_y_d},
+              {"box_z_d", p.box_z_d},
+              {"grains_per_d2", p.grains_per_d2},
+              {"threshold_window_s", p.threshold_window_s},
+              {"rate_duration_s", p.rate_duration_s},
+              {"rate_transient_s", p.rate_transient_s},
+              {"repeats", p.repeats},
+              {"frozen_depth_d", p.frozen_depth_d},
+              {"insert_height_d", p.insert_height_d},
+              {"h0_d", p.h0_d},
+              {"threshold_rel_tol", p.threshold_rel_tol}};
+}
+
+Campaign parse_campaign(const json& j) {
+  check_keys(j, "", {"format", "version", "name", "description", "materials", "diameters_um",
+                     "cohesions_G", "u_star", "repeats", "seed", "accuracy", "fit"});
+  if (!j.contains("format") || j["format"] != "entrain-campaign")
+    fail("/format", "must be \"entrain-campaign\"");
+  if (!j.contains("version")) fail("/version", "required integer 1");
+  if (get_int(j["version"], "/version", 1, 1) != 1) fail("/version", "must be 1");
+  Campaign c;
+  if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty())
+    fail("/name", "required non-empty string");
+  c.name = j["name"].get<std::string>();
+  for (char ch : c.name)
+    if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' || ch == '.'))
+      fail("/name", "must use only letters, digits, '.', '_' and '-' (it names the output directory), got \"" + c.name + "\"");
+  if (j.contains("description")) {
+    if (!j["description"].is_string()) fail("/description", "must be a string");
+    c.description = j["description"].get<std::string>();
+  }
+  if (!j.contains("materials") || !j["materials"].is_array() || j["materials"].empty())
+    fail("/materials", "required non-empty array (sand, snow, or {name, density_kg_m3})");
+  for (std::size_t i = 0; i < j["materials"].size(); ++i) {
+    MaterialSpec m = parse_material(j["materials"][i], "/materials/" + std::to_string(i));
+    for (const auto& o : c.materials)
+      if (o.name == m.name) fail("/materials/" + std::to_string(i), "duplicate material \"" + m.name + "\"");
+    c.materials.push_back(m);
+  }
+  if (!j.contains("diameters_um")) fail("/diameters_um", "required array of diameters in [10, 10000] um");
+  for (double d : get_list(j["diameters_um"], "/diameters_um", 10.0, 10000.0, false, "um"))
+    c.diameters_m.push_back(d * 1e-6);
+  if (!j.contains("cohesions_G")) fail("/cohesions_G", "required array of F_Phi in units of G, each in [0, 10000]");
+  c.cohesions_G = get_list(j["cohesions_G"], "/cohesions_G", 0.0, 1e4, false, "G");
+  if (!j.contains("u_star")) fail("/u_star", "required object {relative_to_threshold: [...]} or {absolute_m_s: [...]}");
+  {
+    const json& u = j["u_star"];
+    check_keys(u, "/u_star", {"relative_to_threshold", "absolute_m_s"});
+    if (u.size() != 1) fail("/u_star", "must hold exactly one of relative_to_threshold, absolute_m_s");
+    if (u.contains("relative_to_threshold")) {
+      c.u_star.mode = UStarRule::Mode::relative;
+      c.u_star.values = get_list(u["relative_to_threshold"], "/u_star/relative_to_threshold", 1.0, 100.0, true, "x u*t");
+    } else {
+      c.u_star.mode = UStarRule::Mode::absolute;
+      c.u_star.values = get_list(u["absolute_m_s"], "/u_star/absolute_m_s", 0.0, 100.0, true, "m/s");
+    }
+  }
+  if (!j.contains("accuracy")) fail("/accuracy", "required: a preset name (quick, standard, reference) or {preset, overrides}");
+  if (j["accuracy"].is_string()) {
+    c.accuracy = preset_by_name(j["accuracy"].get<std::string>());
+  } else {
+    const json& a = j["accuracy"];
+    check_keys(a, "/accuracy", {"preset", "overrides"});
+    if (!a.contains("preset") || !a["preset"].is_string())
+      fail("/accuracy/preset", "required: one of quick, standard, reference");
+    c.accuracy = preset_by_name(a["preset"].get<std::string>());
+    if (a.contains("overrides")) apply_overrides(c.accuracy, a["overrides"], "/accuracy/overrides");
+  }
+  c.repeats = c.accuracy.repeats;
+  if (j.contains("repeats")) c.repeats = static_cast<int>(get_int(j["repeats"], "/repeats", 1, 1000));
+  c.accuracy.repeats = c.repeats;
+  if (j.contains("seed")) {
+    if (!j["seed"].is_number_unsigned()) fail("/seed", "must be an integer in [0, 2^64 - 1]");
+    c.seed = j["seed"].get<std::uint64_t>();
+  }
+  if (j.contains("fit")) {
+    const json& f = j["fit"];
+    check_keys(f, "/fit", {"bootstrap_replicates", "bootstrap_seed"});
+    if (f.contains("bootstrap_replicates"))
+      c.fit.bootstrap_replicates = static_cast<int>(get_int(f["bootstrap_replicates"], "/fit/bootstrap_replicates", 0, 100000));
+    if (f.contains("bootstrap_seed")) {
+      if (!f["bootstrap_seed"].is_number_unsigned()) fail("/fit/bootstrap_seed", "must be an integer in [0, 2^64 - 1]");
+      c.fit.bootstrap_seed = f["bootstrap_seed"].get<std::uint64_t>();
+    }
+  }
+  const std::size_t n = c.materials.size() * c.diameters_m.size() * c.cohesions_G.size() * static_cast<std::size_t>(c.repeats);
+  if (n > 1000000) fail("", "the campaign has " + std::to_string(n) + " cases; at most 1000000 are allowed");
+  return c;
+}
+
+Campaign load_campaign(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw CampaignError("campaign file \"" + path + "\": cannot be opened");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw CampaignError("campaign file \"" + path + "\": not valid JSON: " + e.what());
+  }
+  try {
+    return parse_campaign(j);
+  } catch (const CampaignError& e) {
+    throw CampaignError("\"" + path + "\": " + e.what());
+  }
+}
+
+nlohmann::json campaign_to_json(const Campaign& c) {
+  json mats = json::array();
+  for (const auto& m : c.materials) mats.push_back({{"name", m.name}, {"density_kg_m3", m.density_kg_m3}});
+  json d = json::array();
+  for (double x : c.diameters_m) d.push_back(x * 1e6);
+  json u = json::object();
+  u[c.u_star.mode == UStarRule::Mode::relative ? "relative_to_threshold" : "absolute_m_s"] = c.u_star.values;
+  json acc = preset_to_json(c.accuracy);
+  json over = acc;
+  over.erase("preset");
+  return json{{"format", "entrain-campaign"},
+              {"version", 1},
+              {"name", c.name},
+              {"description", c.description},
+              {"materials", mats},
+              {"diameters_um", d},
+              {"cohesions_G", c.cohesions_G},
+              {"u_star", u},
+              {"repeats", c.repeats},
+              {"seed", c.seed},
+              {"accuracy", {{"preset", c.accuracy.name}, {"overrides", over}}},
+              {"fit", {{"bootstrap_replicates", c.fit.bootstrap_replicates},
+                       {"bootstrap_seed", c.fit.bootstrap_seed}}}};
+}
+
+std::string campaign_hash(const Campaign& c) {
+  // The result format version is part of the hash: results written by an incompatible
+  // version are never mixed in either.
+  const std::string s = "entrain-calibration-results-v1\n" + campaign_to_json(c).dump();
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(s)));
+  return buf;
+}
+
+std::vector<CaseSpec> enumerate_cases(const Campaign& c) {
+  std::vector<CaseSpec> out;
+  for (const auto& m : c.materials)
+    for (double d : c.diameters_m)
+      for (int r = 0; r < c.repeats; ++r)
+        for (double coh : c.cohesions_G) {
+          CaseSpec s;
+          s.index = out.size();
+          s.material = m;
+          s.diameter_m = d;
+          s.cohesion_G = coh;
+          s.repeat = r;
+          const std::string dstr = short_num(d * 1e6);
+          s.bed_key = m.name + "-d" + dstr + "um-r" + std::to_string(r);
+          s.id = m.name + "-d" + dstr + "um-c" + short_num(coh) + "G-r" + std::to_string(r);
+          s.bed_seed = mix(fnv1a64(std::to_string(c.seed) + "|bed|" + m.name + "|" + num(d) + "|" + std::to_string(r)));
+          s.run_seed = mix(fnv1a64(std::to_string(c.seed) + "|run|" + s.id));
+          out.push_back(s);
+        }
+  return out;
+}
+
+nlohmann::json quick_campaign_json() {
+  // README's main command: a few minutes on 2 cores (docs/calibration.md, docs/perf/calibrate.md).
+  return json::parse(R"({
+    "format": "entrain-campaign",
+    "version": 1,
+    "name": "quick-sand-200um",
+    "description": "Embedded quick campaign: sand 200 um, cohesionless and 5 G, three u* relative to each bed's threshold, quick preset.",
+    "materials": ["sand"],
+    "diameters_um": [200],
+    "cohesions_G": [0, 5],
+    "u_star": {"relative_to_threshold": [1.25, 1.6, 2.0]},
+    "repeats": 2,
+    "seed": 2026,
+    "accuracy": "quick",
+    "fit": {"bootstrap_replicates": 1000, "bootstrap_seed": 1}
+  })");
+}
+
+}  // namespace entrain::cal

@@ -1,0 +1,99 @@
+// Campaign files (docs/calibration.md): which cases to run (materials x diameters x cohesions
+// x repeats), at which u*, with which accuracy preset. Parsing validates everything and throws
+// CampaignError naming the JSON pointer of the field and the allowed range.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace entrain::cal {
+
+class CampaignError : public std::invalid_argument {
+ public:
+  explicit CampaignError(const std::string& what) : std::invalid_argument(what) {}
+};
+
+// One documented accuracy preset (issue 6): each field is one knob of what accuracy costs.
+struct AccuracyPreset {
+  std::string name;                 // quick | standard | reference
+  double dt_fraction = 0.05;        // dt / contact time t_c, (0, 0.2]
+  double box_x_d = 40.0;            // box in diameters (seed Sec. 2.4: 40 x 20 x 60)
+  double box_y_d = 20.0;
+  double box_z_d = 60.0;
+  double grains_per_d2 = 10.0;      // grains inserted per d^2 of footprint (seed: 8000 / 800)
+  double threshold_window_s = 0.05; // a probe u* entrains if a first take-off comes within this
+  double rate_duration_s = 0.1;     // simulated wind time of each rate run
+  double rate_transient_s = 0.01;   // the steady window starts this long after the first take-off
+  int repeats = 5;                  // new beds per (material, d, cohesion)
+  double frozen_depth_d = 0.0;      // grains deeper than this below the surface are frozen; 0 = none
+  double insert_height_d = 0.0;     // bed procedure: grains inserted below this height; 0 = whole box
+  double h0_d = 12.0;               // bed procedure: seed's trim height H0 (capped by the deposit)
+  double threshold_rel_tol = 0.05;  // threshold search stops at this relative bracket width
+};
+
+// The presets by name; throws CampaignError for an unknown name (lists the allowed ones).
+const AccuracyPreset& preset_by_name(const std::string& name);
+std::vector<std::string> preset_names();
+nlohmann::json preset_to_json(const AccuracyPreset& p);
+
+struct MaterialSpec {
+  std::string name;          // [a-z0-9_-], as in the scheme file
+  double density_kg_m3 = 0;  // rho_p
+};
+
+struct UStarRule {
+  enum class Mode { absolute, relative } mode = Mode::relative;
+  std::vector<double> values;  // m/s (absolute) or factors of the case's measured u*t (relative)
+};
+
+struct FitSettings {
+  int bootstrap_replicates = 1000;
+  std::uint64_t bootstrap_seed = 1;
+};
+
+struct Campaign {
+  std::string name;
+  std::string description;
+  std::vector<MaterialSpec> materials;
+  std::vector<double> diameters_m;
+  std::vector<double> cohesions_G;
+  UStarRule u_star;
+  int repeats = 5;
+  std::uint64_t seed = 1;
+  AccuracyPreset accuracy;
+  FitSettings fit;
+};
+
+// One unit of work: one bed (repeat) of one (material, d, cohesion).
+struct CaseSpec {
+  std::size_t index = 0;  // position in the campaign's enumeration
+  std::string id;         // e.g. "sand-d200um-c10G-r2"; the file name of its result
+  std::string bed_key;    // cases sharing a bed (all cohesions of one material, d, repeat)
+  MaterialSpec material;
+  double diameter_m = 0.0;
+  double cohesion_G = 0.0;
+  int repeat = 0;
+  std::uint64_t bed_seed = 0;  // depends on (campaign seed, material, d, repeat) only
+  std::uint64_t run_seed = 0;  // depends on the case id too
+};
+
+Campaign parse_campaign(const nlohmann::json& j);
+Campaign load_campaign(const std::string& path);  // CampaignError for unreadable file or bad JSON
+// The normalised campaign (defaults filled, preset resolved): equal for equal meaning.
+nlohmann::json campaign_to_json(const Campaign& c);
+// Hash of the normalised campaign and of the result format: any change of meaning changes it.
+std::string campaign_hash(const Campaign& c);
+
+// Cases ordered by (material, d, repeat, cohesion), so that cases sharing a bed are adjacent.
+std::vector<CaseSpec> enumerate_cases(const Campaign& c);
+
+// The embedded quick campaign of README's main command (docs/calibration.md).
+nlohmann::json quick_campaign_json();
+
+std::uint64_t fnv1a64(const std::string& s);
+
+}  // namespace entrain::cal

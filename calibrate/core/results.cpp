@@ -1,0 +1,160 @@
+#include "calibrate/core/results.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace entrain::cal {
+namespace {
+
+using nlohmann::json;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+template <class T>
+T field(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key))
+    throw std::invalid_argument(where + ": missing field \"" + key + "\"");
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(where + ": field \"" + key + "\" has the wrong type (" + e.what() + ")");
+  }
+}
+
+}  // namespace
+
+json to_json(const CaseResult& r) {
+  json rates = json::array();
+  for (const RateRecord& q : r.rates) {
+    // Take-offs as columns: compact and quick to parse for thousands of events.
+    json sp = json::array(), al = json::array(), be = json::array(), ti = json::array();
+    for (const TakeoffRecord& t : q.takeoffs) {
+      sp.push_back(t.speed_m_s);
+      al.push_back(t.alpha_deg);
+      be.push_back(t.beta_deg);
+      ti.push_back(t.time_s);
+    }
+    rates.push_back({{"u_star_m_s", q.u_star_m_s},
+                     {"rate_per_m2_s", q.rate_per_m2_s},
+                     {"rate_sigma_per_m2_s", q.rate_sigma_per_m2_s},
+                     {"count_in_window", q.count_in_window},
+                     {"window_start_s", q.window_start_s},
+                     {"window_end_s", q.window_end_s},
+                     {"steady", q.steady},
+                     {"t_first_s", q.t_first_s},
+                     {"takeoffs", {{"speed_m_s", sp}, {"alpha_deg", al}, {"beta_deg", be}, {"time_s", ti}}}});
+  }
+  return json{{"id", r.id},
+              {"bed_key", r.bed_key},
+              {"material", r.material},
+              {"density_kg_m3", r.density_kg_m3},
+              {"diameter_m", r.diameter_m},
+              {"cohesion_G", r.cohesion_G},
+              {"repeat", r.repeat},
+              {"bed_seed", r.bed_seed},
+              {"run_seed", r.run_seed},
+              {"threshold", {{"found", r.threshold_found},
+                             {"u_star_t_m_s", r.u_star_t_m_s},
+                             {"bracket_lo_m_s", r.bracket_lo_m_s},
+                             {"bracket_hi_m_s", r.bracket_hi_m_s},
+                             {"t_crit_s", r.t_crit_s},
+                             {"note", r.threshold_note}}},
+              {"bed", {{"porosity", r.porosity}, {"h_bed_m", r.h_bed_m}, {"grains", r.grains},
+                       {"from_cache", r.bed_from_cache}}},
+              {"rates", rates},
+              {"cost", {{"wall_s", r.wall_s}, {"particle_steps", r.particle_steps}, {"runner", r.runner}}}};
+}
+
+CaseResult case_result_from_json(const json& j) {
+  CaseResult r;
+  const std::string w = "case result";
+  r.id = field<std::string>(j, "id", w);
+  const std::string wi = "case result " + r.id;
+  r.bed_key = field<std::string>(j, "bed_key", wi);
+  r.material = field<std::string>(j, "material", wi);
+  r.density_kg_m3 = field<double>(j, "density_kg_m3", wi);
+  r.diameter_m = field<double>(j, "diameter_m", wi);
+  r.cohesion_G = field<double>(j, "cohesion_G", wi);
+  r.repeat = field<int>(j, "repeat", wi);
+  r.bed_seed = field<std::uint64_t>(j, "bed_seed", wi);
+  r.run_seed = field<std::uint64_t>(j, "run_seed", wi);
+  const json th = field<json>(j, "threshold", wi);
+  r.threshold_found = field<bool>(th, "found", wi + " threshold");
+  r.u_star_t_m_s = field<double>(th, "u_star_t_m_s", wi + " threshold");
+  r.bracket_lo_m_s = field<double>(th, "bracket_lo_m_s", wi + " threshold");
+  r.bracket_hi_m_s = field<double>(th, "bracket_hi_m_s", wi + " threshold");
+  r.t_crit_s = field<double>(th, "t_crit_s", wi + " threshold");
+  r.threshold_note = field<std::string>(th, "note", wi + " threshold");
+  const json bed = field<json>(j, "bed", wi);
+  r.porosity = field<double>(bed, "porosity", wi + " bed");
+  r.h_bed_m = field<double>(bed, "h_bed_m", wi + " bed");
+  r.grains = field<std::int64_t>(bed, "grains", wi + " bed");
+  r.bed_from_cache = field<bool>(bed, "from_cache", wi + " bed");
+  const json rates = field<json>(j, "rates", wi);
+  if (!rates.is_array()) throw std::invalid_argument(wi + ": \"rates\" must be an array");
+  for (const json& q : rates) {
+    RateRecord x;
+    const std::string wr = wi + " rates[]";
+    x.u_star_m_s = field<double>(q, "u_star_m_s", wr);
+    x.rate_per_m2_s = field<double>(q, "rate_per_m2_s", wr);
+    x.rate_sigma_per_m2_s = field<double>(q, "rate_sigma_per_m2_s", wr);
+    x.count_in_window = field<std::int64_t>(q, "count_in_window", wr);
+    x.window_start_s = field<double>(q, "window_start_s", wr);
+    x.window_end_s = field<double>(q, "window_end_s", wr);
+    x.steady = field<bool>(q, "steady", wr);
+    x.t_first_s = field<double>(q, "t_first_s", wr);
+    const json t = field<json>(q, "takeoffs", wr);
+    const auto sp = field<std::vector<double>>(t, "speed_m_s", wr + " takeoffs");
+    const auto al = field<std::vector<double>>(t, "alpha_deg", wr + " takeoffs");
+    const auto be = field<std::vector<double>>(t, "beta_deg", wr + " takeoffs");
+    const auto ti = field<std::vector<double>>(t, "time_s", wr + " takeoffs");
+    if (al.size() != sp.size() || be.size() != sp.size() || ti.size() != sp.size())
+      throw std::invalid_argument(wr + " takeoffs: columns differ in length");
+    for (std::size_t i = 0; i < sp.size(); ++i) x.takeoffs.push_back({sp[i], al[i], be[i], ti[i]});
+    r.rates.push_back(std::move(x));
+  }
+  const json cost = field<json>(j, "cost", wi);
+  r.wall_s = field<double>(cost, "wall_s", wi + " cost");
+  r.particle_steps = field<double>(cost, "particle_steps", wi + " cost");
+  r.runner = field<std::string>(cost, "runner", wi + " cost");
+  return r;
+}
+
+fit::BedRecord to_bed_record(const CaseResult& r) {
+  fit::BedRecord b;
+  b.material = r.material;
+  b.diameter_m = r.diameter_m;
+  b.density_kg_m3 = r.density_kg_m3;
+  b.cohesion_G = r.cohesion_G;
+  b.repeat = r.repeat;
+  b.bed_key = r.bed_key;
+  b.threshold_found = r.threshold_found;
+  b.u_star_t_m_s = r.u_star_t_m_s;
+  b.t_crit_s = r.t_crit_s;
+  for (const RateRecord& q : r.rates) {
+    fit::RatePoint p;
+    p.u_star_m_s = q.u_star_m_s;
+    p.rate_per_m2_s = q.rate_per_m2_s;
+    p.rate_sigma_per_m2_s = q.rate_sigma_per_m2_s;
+    p.events = q.takeoffs.size();
+    for (const TakeoffRecord& t : q.takeoffs)
+      p.takeoffs.push_back({t.speed_m_s, t.alpha_deg * kDeg, t.beta_deg * kDeg});
+    b.rates.push_back(std::move(p));
+  }
+  return b;
+}
+
+CaseResult result_skeleton(const CaseSpec& s) {
+  CaseResult r;
+  r.id = s.id;
+  r.bed_key = s.bed_key;
+  r.material = s.material.name;
+  r.density_kg_m3 = s.material.density_kg_m3;
+  r.diameter_m = s.diameter_m;
+  r.cohesion_G = s.cohesion_G;
+  r.repeat = s.repeat;
+  r.bed_seed = s.bed_seed;
+  r.run_seed = s.run_seed;
+  return r;
+}
+
+}  // namespace entrain::cal
