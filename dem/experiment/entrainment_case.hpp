@@ -16,6 +16,7 @@
 #include "dem/bed/bed_builder.hpp"
 #include "dem/bed/bed_cache.hpp"
 #include "dem/experiment/takeoff.hpp"
+#include "dem/experiment/trajectories.hpp"
 #include "dem/fluid/aero.hpp"
 #include "dem/fluid/air.hpp"
 
@@ -71,7 +72,9 @@ struct CaseSpec {
   // ---- cost ----
   /// Grains whose centre lies deeper than frozen_depth_d * d below H_bed are frozen (not
   /// integrated, still contact partners), re-evaluated every refreeze_every_steps as H_bed
-  /// lowers. 0 = no freezing. [0, 1000].
+  /// lowers. Grains more than 2 d below the frozen layer's top touch only frozen grains: they
+  /// are parked out of the engine (exact) and brought back, frozen, as the bed lowers.
+  /// 0 = no freezing. [0, 1000].
   double frozen_depth_d = 0.0;
   std::int64_t refreeze_every_steps = 200;
   int threads = 1;
@@ -116,8 +119,10 @@ struct WindRun {
   double first_takeoff_s = -1.0;      ///< -1: none
   double h_bed_start_m = 0.0, h_bed_end_m = 0.0;
   std::int64_t grains_start = 0, grains_end = 0;  ///< grains_end + events.size() == grains_start
-  std::int64_t frozen_end = 0;
+  std::int64_t frozen_end = 0;         ///< frozen support grains at the end
+  std::int64_t parked_end = 0;         ///< grains below the support, out of the engine (exact)
   RunCost cost;
+  std::vector<Trajectory> trajectories;  ///< up to spec.trajectory_sample, rest to take-off
 };
 
 struct WindRunOptions {

@@ -1,0 +1,501 @@
+#include "dem/experiment/entrainment_case.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <unordered_map>
+
+#include "dem/core/error.hpp"
+#include "dem/experiment/aero_drag.hpp"
+#include "dem/experiment/bed_height.hpp"
+
+namespace entrain::dem::experiment {
+
+namespace {
+
+void check_range(double v, double lo, double hi, const std::string& field, bool lo_open = false) {
+  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+  if (!ok)
+    throw ConfigError("case." + field + " must be in " + (lo_open ? "(" : "[") +
+                      std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                      std::to_string(v));
+}
+
+double grain_mass(const CaseSpec& s) {
+  return M_PI / 6.0 * s.diameter_m * s.diameter_m * s.diameter_m * s.density_kg_m3;
+}
+
+constexpr double kGravity = 9.8;
+
+fluid::WindProfile wind_at(const CaseSpec& s, double u_star) {
+  if (s.wind_table_z_m.empty())
+    return fluid::WindProfile::log_law(u_star, s.z0_d * s.diameter_m, s.kappa);
+  return fluid::WindProfile::table(s.wind_table_z_m, s.wind_table_u_m_s)
+      .at_u_star(u_star, s.table_u_star_m_s);
+}
+
+// Regularized upper incomplete gamma Q(a, x): series below a + 1, continued fraction above.
+double gamma_q(double a, double x) {
+  if (x <= 0.0) return 1.0;
+  const double lg = std::lgamma(a);
+  if (x < a + 1.0) {
+    double sum = 1.0 / a, term = sum;
+    for (int n = 1; n < 1000; ++n) {
+      term *= x / (a + n);
+      sum += term;
+      if (std::fabs(term) < 1e-15 * std::fabs(sum)) break;
+    }
+    return std::max(0.0, 1.0 - sum * std::exp(-x + a * std::log(x) - lg));
+  }
+  // Lentz's continued fraction for Q.
+  const double tiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / tiny, dd = 1.0 / b, h = dd;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    dd = an * dd + b;
+    if (std::fabs(dd) < tiny) dd = tiny;
+    c = b + an / c;
+    if (std::fabs(c) < tiny) c = tiny;
+    dd = 1.0 / dd;
+    const double del = dd * c;
+    h *= del;
+    if (std::fabs(del - 1.0) < 1e-15) break;
+  }
+  return std::exp(-x + a * std::log(x) - lg) * h;
+}
+
+// Deep grains: frozen layer and parked grains (entrainment_case.hpp, frozen_depth_d).
+class DeepGrains {
+ public:
+  DeepGrains(double depth_m, double support_m) : depth_(depth_m), support_(support_m) {}
+
+  void update(Engine& e, double h_bed) {
+    const double freeze_below = h_bed - depth_;
+    const double park_below = freeze_below - support_;
+    // Bring back parked grains that are now inside the support layer, frozen.
+    for (std::size_t k = 0; k < parked_.size();) {
+      if (parked_[k].position_m.z >= park_below) {
+        GrainInit g = parked_[k];
+        g.frozen = true;
+        g.id = 0;
+        e.add_grain(g);
+        parked_[k] = parked_.back();
+        parked_.pop_back();
+      } else {
+        ++k;
+      }
+    }
+    const ParticleStore& p = e.particles();
+    std::vector<std::uint64_t> park, freeze, thaw;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.z[i] < park_below && p.frozen[i]) {
+        park.push_back(p.id[i]);
+        GrainInit g;
+        g.radius_m = p.radius[i];
+        g.position_m = {p.x[i], p.y[i], p.z[i]};
+        parked_.push_back(g);
+      } else if (p.z[i] < freeze_below && !p.frozen[i]) {
+        freeze.push_back(p.id[i]);
+      } else if (p.z[i] >= freeze_below && p.frozen[i]) {
+        thaw.push_back(p.id[i]);
+      }
+    }
+    for (auto id : freeze) e.set_frozen(id, true);
+    for (auto id : thaw) e.set_frozen(id, false);
+    if (!park.empty()) e.remove_grains(park);
+    // Only frozen grains are parked, so a grain frozen in this call is parked at the next one:
+    // nothing moving ever loses a partner.
+    frozen_ = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) frozen_ += p.frozen[i] ? 1 : 0;
+  }
+  std::int64_t frozen() const { return frozen_; }
+  std::int64_t parked() const { return static_cast<std::int64_t>(parked_.size()); }
+
+ private:
+  double depth_, support_;
+  std::vector<GrainInit> parked_;
+  std::int64_t frozen_ = 0;
+};
+
+}  // namespace
+
+void validate_case_spec(const CaseSpec& s) {
+  check_range(s.density_kg_m3, 0.0, 1e5, "density_kg_m3", true);
+  check_range(s.diameter_m, 0.0, 0.1, "diameter_m", true);
+  check_range(s.youngs_modulus_Pa, 0.0, 1e12, "youngs_modulus_Pa", true);
+  check_range(s.stiffness_ratio, 1.0, 100.0, "stiffness_ratio");
+  check_range(s.friction, 0.0, 10.0, "friction");
+  check_range(s.damping_normal, 0.0, 0.999999, "damping_normal");
+  check_range(s.damping_tangential, 0.0, 0.999999, "damping_tangential");
+  check_range(s.bond_strength_G, 0.0, 1000.0, "bond_strength_G");
+  check_range(s.air.density_kg_m3, 0.0, 1e4, "air.density_kg_m3", true);
+  check_range(s.air.kinematic_viscosity_m2_s, 0.0, 1.0, "air.kinematic_viscosity_m2_s", true);
+  check_range(s.kappa, 0.0, 2.0, "kappa", true);
+  check_range(s.z0_d, 0.0, 10.0, "z0_d", true);
+  if (!s.wind_table_z_m.empty() || !s.wind_table_u_m_s.empty()) {
+    fluid::WindProfile::table(s.wind_table_z_m, s.wind_table_u_m_s);  // validates the table
+    check_range(s.table_u_star_m_s, 0.0, 100.0, "table_u_star_m_s", true);
+  }
+  if (s.aero.lift) check_range(s.aero.lift_coefficient, 0.0, 10.0, "aero.lift_coefficient");
+  if (s.aero.shading) check_range(s.aero.shading_slope, 0.0, 100.0, "aero.shading_slope", true);
+  check_range(s.threshold_window_s, 0.0, 100.0, "threshold_window_s", true);
+  check_range(s.rate_duration_s, 0.0, 100.0, "rate_duration_s", true);
+  check_range(s.rate_transient_s, 0.0, s.rate_duration_s, "rate_transient_s");
+  if (s.rate_transient_s >= s.rate_duration_s)
+    throw ConfigError("case.rate_transient_s must be < rate_duration_s");
+  check_range(s.rate_blocks, 2, 100, "rate_blocks");
+  check_range(s.frozen_depth_d, 0.0, 1000.0, "frozen_depth_d");
+  if (s.frozen_depth_d > 0.0 && s.frozen_depth_d < 1.5)
+    throw ConfigError("case.frozen_depth_d must be 0 (off) or >= 1.5 (a surface grain's "
+                      "neighbours below must move), got " + std::to_string(s.frozen_depth_d));
+  check_range(static_cast<double>(s.refreeze_every_steps), 1.0, 1e9, "refreeze_every_steps");
+  check_range(s.trajectory_sample, 0, 100000, "trajectory_sample");
+  check_range(static_cast<double>(s.trajectory_every_steps), 1.0, 1e9, "trajectory_every_steps");
+  if (s.trajectory_sample > 0 && s.trajectory_dir.empty())
+    throw ConfigError("case.trajectory_dir must be set when trajectory_sample > 0");
+  bed::validate_bed_spec(bed_spec_of(s));
+}
+
+bed::BedSpec bed_spec_of(const CaseSpec& s) {
+  bed::BedSpec b;
+  b.material.density_kg_m3 = s.density_kg_m3;
+  b.material.youngs_modulus_Pa = s.youngs_modulus_Pa;
+  b.material.stiffness_ratio = s.stiffness_ratio;
+  b.material.friction = s.friction;
+  b.material.damping_normal = s.damping_normal;
+  b.material.damping_tangential = s.damping_tangential;
+  b.diameter_m = s.diameter_m;
+  b.box_x_d = s.box_x_d;
+  b.box_y_d = s.box_y_d;
+  b.box_z_d = s.box_z_d;
+  b.grain_count = s.grain_count;
+  b.seed = s.bed_seed;
+  b.h0_rule = s.h0_rule;
+  b.h0_d = s.h0_d;
+  b.insert_height_d = s.insert_height_d;
+  b.dt_fraction = s.dt_fraction;
+  b.threads = s.threads;
+  return b;
+}
+
+PreparedBed prepare_bed(const CaseSpec& s, const std::string& cache_dir,
+                        const ProgressFn& progress) {
+  validate_case_spec(s);
+  const bed::BedSpec b = bed_spec_of(s);
+  const bed::CachedBed c = bed::get_or_build_bed(b, cache_dir, progress);
+  PreparedBed out;
+  out.state_path = c.state_path;
+  out.stats = c.stats;
+  out.from_cache = c.from_cache;
+  out.key_hash = bed::bed_key_hash(b);
+  return out;
+}
+
+double shao_lu_threshold_m_s(const CaseSpec& s) {
+  const double rf = s.air.density_kg_m3, d = s.diameter_m;
+  const double gamma = s.bond_strength_G * grain_mass(s) * kGravity / d;  // gamma = F_Phi / d
+  return 0.111 * std::sqrt((s.density_kg_m3 - rf) / rf * kGravity * d + gamma / (rf * d));
+}
+
+WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
+                 const WindRunOptions& opt, const ProgressFn& progress) {
+  validate_case_spec(s);
+  if (!(u_star >= 0.0) || !std::isfinite(u_star))
+    throw ConfigError("u_star_m_s must be finite and >= 0, got " + std::to_string(u_star));
+  if (!(opt.duration_s > 0.0) || !std::isfinite(opt.duration_s))
+    throw ConfigError("duration_s must be finite and > 0, got " + std::to_string(opt.duration_s));
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double d = s.diameter_m;
+
+  Engine e = Engine::load_state(bed.state_path);
+  Effects eff = e.config().effects;
+  eff.external_forces = true;
+  eff.bonds = s.bond_strength_G > 0.0;
+  e.set_effects(eff);
+  TimeStepRule rule;
+  rule.fraction = s.dt_fraction;
+  e.set_time_step(rule);
+  if (eff.bonds) {
+    // Bonds on every contact of the calm bed when the wind starts (docs/physics-entrainment.md).
+    e.set_bond_strength(s.bond_strength_G * grain_mass(s) * kGravity);
+    e.form_bonds();
+  }
+  e.clear_broken_bonds();
+
+  const Box& box = e.config().box;
+  const double lx = box.hi.x - box.lo.x, ly = box.hi.y - box.lo.y;
+  BedHeight hb(bed.stats.h_bed_m + box.lo.z, bed.stats.porosity, lx * ly);
+  auto drag = std::make_shared<AeroDrag>(wind_at(s, u_star), s.air, s.aero, s.density_kg_m3, lx, ly);
+  drag->set_h_bed(hb.value_m());
+  e.add_external_force(drag);
+
+  WindRun run;
+  run.u_star_m_s = u_star;
+  run.h_bed_start_m = hb.value_m();
+  run.grains_start = static_cast<std::int64_t>(e.size());
+  std::unique_ptr<DeepGrains> deep;
+  if (s.frozen_depth_d > 0.0) {
+    deep = std::make_unique<DeepGrains>(s.frozen_depth_d * d, 2.0 * d);
+    deep->update(e, hb.value_m());
+    deep->update(e, hb.value_m());  // the second call parks what the first froze
+  }
+
+  const double t0 = e.time_s();
+  const double dt = e.dt_s();
+  const std::int64_t nsteps = static_cast<std::int64_t>(std::ceil(opt.duration_s / dt - 1e-9));
+  std::unordered_map<std::uint64_t, double> path;
+  std::unordered_map<std::uint64_t, int> broken;
+  std::unordered_map<std::uint64_t, Trajectory> moving;  // trajectory buffers, from rest
+  const double v_ref = std::sqrt(kGravity * d);
+  const double v_start = 0.02 * v_ref, v_rest = 2.0e-3 * v_ref;
+  const bool record = s.trajectory_sample > 0;
+  const double grain_volume = M_PI / 6.0 * d * d * d;
+  std::vector<std::uint64_t> leaving;
+  const std::int64_t report_every = std::max<std::int64_t>(1, nsteps / 200);
+
+  for (std::int64_t k = 0; k < nsteps; ++k) {
+    e.step();
+    const ParticleStore& p = e.particles();
+    const double t = e.time_s() - t0;
+    std::int64_t active = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.frozen[i]) continue;
+      ++active;
+      const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+      if (v2 > 0.0) path[p.id[i]] += std::sqrt(v2) * dt;
+    }
+    run.cost.particle_steps += static_cast<double>(active);
+    for (const BrokenBond& b : e.broken_bonds()) {
+      ++broken[b.id_a];
+      ++broken[b.id_b];
+    }
+    e.clear_broken_bonds();
+
+    if (record && (k % s.trajectory_every_steps == 0) &&
+        static_cast<int>(run.trajectories.size()) < s.trajectory_sample) {
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.frozen[i] || p.z[i] + p.radius[i] < hb.value_m()) continue;
+        const double sp = std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+        auto it = moving.find(p.id[i]);
+        if (it == moving.end()) {
+          if (sp < v_start) continue;
+          it = moving.emplace(p.id[i], Trajectory{p.id[i], {}}).first;
+        } else if (sp < v_rest) {
+          moving.erase(it);  // back at rest: the trajectory starts again when it moves
+          continue;
+        }
+        it->second.points.push_back({t, p.x[i], p.y[i], p.z[i], sp});
+      }
+    }
+
+    // Take-off (Sec. 2.4 step 4): centre one mean diameter above H_bed.
+    leaving.clear();
+    const double z_takeoff = hb.value_m() + d;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.z[i] <= z_takeoff) continue;
+      TakeoffEvent ev;
+      ev.grain_id = p.id[i];
+      ev.time_s = t;
+      ev.position_m = {p.x[i], p.y[i], p.z[i]};
+      ev.velocity_m_s = {p.vx[i], p.vy[i], p.vz[i]};
+      ev.angular_velocity_rad_s = {p.wx[i], p.wy[i], p.wz[i]};
+      ev.speed_m_s = norm(ev.velocity_m_s);
+      ev.alpha_deg = takeoff_alpha_deg(ev.velocity_m_s);
+      ev.beta_deg = takeoff_beta_deg(ev.velocity_m_s);
+      const auto bi = broken.find(ev.grain_id);
+      ev.bonds_broken = bi == broken.end() ? 0 : bi->second;
+      const auto pi = path.find(ev.grain_id);
+      ev.path_length_m = pi == path.end() ? 0.0 : pi->second;
+      ev.h_bed_m = hb.value_m();
+      if (record) {
+        auto it = moving.find(ev.grain_id);
+        if (it != moving.end() && static_cast<int>(run.trajectories.size()) < s.trajectory_sample) {
+          it->second.points.push_back({t, p.x[i], p.y[i], p.z[i], ev.speed_m_s});
+          run.trajectories.push_back(std::move(it->second));
+        }
+        if (it != moving.end()) moving.erase(it);
+      }
+      run.events.push_back(ev);
+      leaving.push_back(ev.grain_id);
+    }
+    if (!leaving.empty()) {
+      if (run.first_takeoff_s < 0.0) run.first_takeoff_s = run.events[run.events.size() - leaving.size()].time_s;
+      e.remove_grains(leaving);
+      e.clear_broken_bonds();  // bonds cut by the removal are not broken "on the way"
+      for (auto id : leaving) {
+        hb.remove_volume(grain_volume);  // Eq. 11
+        path.erase(id);
+        broken.erase(id);
+      }
+      drag->set_h_bed(hb.value_m());
+    }
+    run.cost.steps = k + 1;
+    if (deep && (k + 1) % s.refreeze_every_steps == 0) deep->update(e, hb.value_m());
+    if (progress && ((k + 1) % report_every == 0 || k + 1 == nsteps))
+      progress({"wind u*=" + std::to_string(u_star), static_cast<double>(k + 1),
+                static_cast<double>(nsteps)});
+    if (opt.stop_at_first_takeoff && !run.events.empty()) break;
+  }
+  run.duration_s = e.time_s() - t0;
+  run.h_bed_end_m = hb.value_m();
+  run.parked_end = deep ? deep->parked() : 0;
+  // Parked grains are part of the bed: the count balance includes them.
+  run.grains_end = static_cast<std::int64_t>(e.size()) + run.parked_end;
+  run.frozen_end = 0;
+  for (std::size_t i = 0; i < e.particles().size(); ++i) run.frozen_end += e.particles().frozen[i];
+  run.cost.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return run;
+}
+
+ThresholdResult find_threshold(const CaseSpec& s, const PreparedBed& bed,
+                               const ThresholdSearch& q, const ProgressFn& progress) {
+  validate_case_spec(s);
+  if (!(q.growth > 1.0 && q.growth <= 10.0))
+    throw ConfigError("threshold.growth must be in (1, 10], got " + std::to_string(q.growth));
+  if (!(q.relative_tolerance > 0.0 && q.relative_tolerance < 1.0))
+    throw ConfigError("threshold.relative_tolerance must be in (0, 1), got " +
+                      std::to_string(q.relative_tolerance));
+  if (q.max_probes < 2 || q.max_probes > 1000)
+    throw ConfigError("threshold.max_probes must be in [2, 1000], got " +
+                      std::to_string(q.max_probes));
+  if (!(q.u_star_guess_m_s >= 0.0))
+    throw ConfigError("threshold.u_star_guess_m_s must be >= 0");
+  ThresholdResult r;
+  r.window_s = s.threshold_window_s;
+  WindRunOptions o;
+  o.duration_s = s.threshold_window_s;
+  o.stop_at_first_takeoff = true;
+  auto probe = [&](double u) {
+    ProgressFn inner;
+    if (progress) {
+      const int k = static_cast<int>(r.probes.size());
+      inner = [&, k](const Progress& pr) {
+        progress({"threshold probe " + std::to_string(k + 1) + " " + pr.stage, pr.done, pr.total});
+      };
+    }
+    CaseSpec c = s;
+    c.trajectory_sample = 0;
+    const WindRun w = run_wind(c, bed, u, o, inner);
+    r.cost.steps += w.cost.steps;
+    r.cost.particle_steps += w.cost.particle_steps;
+    r.cost.wall_s += w.cost.wall_s;
+    ThresholdProbe pr{u, w.first_takeoff_s >= 0.0, w.first_takeoff_s};
+    r.probes.push_back(pr);
+    return pr;
+  };
+  double u = q.u_star_guess_m_s > 0.0 ? q.u_star_guess_m_s : shao_lu_threshold_m_s(s);
+  double lo = -1.0, hi = -1.0, t_hi = -1.0;
+  ThresholdProbe p0 = probe(u);
+  if (p0.entrained) {
+    hi = u;
+    t_hi = p0.first_takeoff_s;
+    while (lo < 0.0) {
+      if (static_cast<int>(r.probes.size()) >= q.max_probes)
+        throw RuntimeError("threshold: no u* without take-off found down to " + std::to_string(hi));
+      const ThresholdProbe p = probe(hi / q.growth);
+      if (p.entrained) {
+        hi = p.u_star_m_s;
+        t_hi = p.first_takeoff_s;
+      } else {
+        lo = p.u_star_m_s;
+      }
+    }
+  } else {
+    lo = u;
+    while (hi < 0.0) {
+      if (static_cast<int>(r.probes.size()) >= q.max_probes)
+        throw RuntimeError("threshold: no take-off within " + std::to_string(s.threshold_window_s) +
+                           " s up to u* = " + std::to_string(lo) + " m/s");
+      const ThresholdProbe p = probe(lo * q.growth);
+      if (p.entrained) {
+        hi = p.u_star_m_s;
+        t_hi = p.first_takeoff_s;
+      } else {
+        lo = p.u_star_m_s;
+      }
+    }
+  }
+  while (hi - lo > q.relative_tolerance * hi && static_cast<int>(r.probes.size()) < q.max_probes) {
+    const ThresholdProbe p = probe(0.5 * (lo + hi));
+    if (p.entrained) {
+      hi = p.u_star_m_s;
+      t_hi = p.first_takeoff_s;
+    } else {
+      lo = p.u_star_m_s;
+    }
+  }
+  r.lower_m_s = lo;
+  r.upper_m_s = hi;
+  r.bracket_width_m_s = hi - lo;
+  r.u_star_t_m_s = 0.5 * (lo + hi);
+  r.t_crit_s = t_hi;
+  r.converged = hi - lo <= q.relative_tolerance * hi;
+  return r;
+}
+
+RateResult measure_rate(const CaseSpec& s, const PreparedBed& bed, double u_star,
+                        const ProgressFn& progress) {
+  validate_case_spec(s);
+  WindRunOptions o;
+  o.duration_s = s.rate_duration_s;
+  RateResult r;
+  r.u_star_m_s = u_star;
+  r.run = run_wind(s, bed, u_star, o, progress);
+  r.t_crit_s = r.run.first_takeoff_s;
+  const double area = s.box_x_d * s.box_y_d * s.diameter_m * s.diameter_m;
+  r.block_counts.assign(static_cast<std::size_t>(s.rate_blocks), 0);
+  if (r.run.first_takeoff_s < 0.0) {
+    // No take-off at all: rate 0 over the whole run, one-count scale as its uncertainty.
+    r.window_start_s = 0.0;
+    r.window_end_s = r.run.duration_s;
+    r.rate_uncertainty_per_m2_s = 1.0 / (area * r.run.duration_s);
+    r.steady = true;
+    r.steadiness_p_value = 1.0;
+  } else {
+    r.window_start_s = r.run.first_takeoff_s + s.rate_transient_s;
+    r.window_end_s = r.run.duration_s;
+    const double T = r.window_end_s - r.window_start_s;
+    if (T > 0.0) {
+      for (const TakeoffEvent& ev : r.run.events) {
+        if (ev.time_s < r.window_start_s || ev.time_s > r.window_end_s) continue;
+        ++r.count_in_window;
+        const int b = std::min(s.rate_blocks - 1,
+                               static_cast<int>((ev.time_s - r.window_start_s) / T * s.rate_blocks));
+        ++r.block_counts[static_cast<std::size_t>(b)];
+      }
+      const double n = static_cast<double>(r.count_in_window);
+      r.rate_per_m2_s = n / (area * T);
+      r.rate_uncertainty_per_m2_s = std::sqrt(std::max(n, 1.0)) / (area * T);
+      // Steadiness: chi-square of block counts against their mean, and halves compared.
+      const double mean = n / s.rate_blocks;
+      double chi2 = 0.0;
+      for (auto c : r.block_counts) chi2 += mean > 0.0 ? (c - mean) * (c - mean) / mean : 0.0;
+      r.steadiness_p_value = mean > 0.0 ? gamma_q(0.5 * (s.rate_blocks - 1), 0.5 * chi2) : 0.0;
+      double first = 0.0, second = 0.0;
+      for (const TakeoffEvent& ev : r.run.events) {
+        if (ev.time_s < r.window_start_s || ev.time_s > r.window_end_s) continue;
+        (ev.time_s < r.window_start_s + 0.5 * T ? first : second) += 1.0;
+      }
+      const bool halves_agree = std::fabs(first - second) <= 3.0 * std::sqrt(std::max(first + second, 1.0));
+      r.steady = n >= s.rate_blocks && r.steadiness_p_value >= 0.01 && halves_agree;
+    }
+  }
+  if (s.trajectory_sample > 0 && !r.run.trajectories.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(s.trajectory_dir, ec);
+    if (ec) throw RuntimeError("cannot create trajectory_dir " + s.trajectory_dir + ": " + ec.message());
+    char tag[64];
+    std::snprintf(tag, sizeof tag, "trajectories-u%.4f", u_star);
+    const std::string base = (std::filesystem::path(s.trajectory_dir) / tag).string();
+    write_trajectories_csv(base + ".csv", r.run.trajectories);
+    write_trajectories_vtk(base + ".vtk", r.run.trajectories);
+  }
+  return r;
+}
+
+}  // namespace entrain::dem::experiment

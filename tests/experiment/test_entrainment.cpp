@@ -1,0 +1,203 @@
+// Entrainment runs on a small bed (491 grains over 8d x 8d, shared cache with test_bed.cpp):
+// calm below threshold, steady loss far above, one take-off record per removed grain, Eq. 11,
+// frozen deep grains, threshold bracketing, trajectories.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "dem/core/error.hpp"
+#include "dem/experiment/bed_height.hpp"
+#include "dem/experiment/entrainment_case.hpp"
+
+using namespace entrain::dem;
+using namespace entrain::dem::experiment;
+
+namespace {
+
+CaseSpec small_case() {
+  CaseSpec s;  // sand 200 um, Table 1
+  s.box_x_d = 8.0;
+  s.box_y_d = 8.0;
+  s.box_z_d = 20.0;
+  s.grain_count = 600;
+  s.insert_height_d = 18.0;
+  s.bed_seed = 7;  // the bed of test_bed.cpp's small_spec()
+  return s;
+}
+
+const PreparedBed& small_bed() {
+  static const PreparedBed b = prepare_bed(small_case(), ENTRAIN_EXP_TEST_CACHE);
+  return b;
+}
+
+// Far above the threshold of this bed (about 0.6 m/s, see docs/physics-entrainment.md).
+constexpr double kStrongWind = 1.6;
+
+}  // namespace
+
+TEST(Entrainment, BedHeightFollowsEq11) {
+  BedHeight h(2e-3, 0.4, 1e-5);
+  const double v = 4.0e-12;
+  h.remove_volume(v);
+  EXPECT_NEAR(h.value_m(), 2e-3 - v / (0.6 * 1e-5), 1e-18);
+  EXPECT_NEAR(h.eq11_absolute_m(6e-9), 1e-3, 1e-15);
+  EXPECT_THROW(BedHeight(1e-3, 1.0, 1e-5), ConfigError);
+}
+
+TEST(Entrainment, CalmBedBelowThresholdLosesNoGrain) {
+  const CaseSpec s = small_case();
+  WindRunOptions o;
+  o.duration_s = 0.04;  // 4x the response time seen far above threshold
+  const WindRun w = run_wind(s, small_bed(), 0.2, o);
+  EXPECT_TRUE(w.events.empty());
+  EXPECT_EQ(w.grains_end, w.grains_start);
+  EXPECT_DOUBLE_EQ(w.h_bed_end_m, w.h_bed_start_m);
+  EXPECT_NEAR(w.duration_s, 0.04, 2e-6);
+}
+
+TEST(Entrainment, FarAboveThresholdGrainsLeaveAndEveryOneIsRecordedOnce) {
+  CaseSpec s = small_case();
+  s.rate_duration_s = 0.04;
+  s.rate_transient_s = 0.005;
+  s.trajectory_sample = 3;
+  s.trajectory_every_steps = 50;
+  s.trajectory_dir = (std::filesystem::temp_directory_path() /
+                      ("entrain-exp-traj-" + std::to_string(::getpid()))).string();
+  const RateResult r = measure_rate(s, small_bed(), kStrongWind);
+  const WindRun& w = r.run;
+  ASSERT_GE(w.events.size(), 20u);
+  // Counts add up: every removed grain has exactly one record.
+  EXPECT_EQ(w.grains_start - w.grains_end, static_cast<std::int64_t>(w.events.size()));
+  std::set<std::uint64_t> ids;
+  for (const TakeoffEvent& e : w.events) ids.insert(e.grain_id);
+  EXPECT_EQ(ids.size(), w.events.size());
+  // Each record is a take-off: centre one d above the bed, moving up, consistent angles.
+  const double d = s.diameter_m;
+  double last_t = 0.0;
+  for (const TakeoffEvent& e : w.events) {
+    EXPECT_GT(e.position_m.z, e.h_bed_m + d);
+    EXPECT_LT(e.position_m.z, e.h_bed_m + d + 0.1 * d);  // caught within the step it crossed
+    EXPECT_GT(e.velocity_m_s.z, 0.0);
+    EXPECT_NEAR(e.speed_m_s, norm(e.velocity_m_s), 1e-12);
+    EXPECT_NEAR(std::tan(e.alpha_deg * M_PI / 180.0) * e.velocity_m_s.x, e.velocity_m_s.z,
+                1e-9 * e.speed_m_s + 1e-12);
+    EXPECT_GT(e.alpha_deg, 0.0);
+    EXPECT_LT(e.alpha_deg, 180.0);
+    EXPECT_GT(e.path_length_m, 0.0);
+    EXPECT_GE(e.time_s, last_t);
+    last_t = e.time_s;
+  }
+  // Eq. 11: each take-off lowers H_bed by V / ((1 - p) A).
+  const double lower = static_cast<double>(w.events.size()) * M_PI / 6.0 * d * d * d /
+                       ((1.0 - small_bed().stats.porosity) * 64.0 * d * d);
+  EXPECT_NEAR(w.h_bed_start_m - w.h_bed_end_m, lower, 1e-12);
+  // The rate over the steady window, its Poisson uncertainty and the block counts.
+  EXPECT_GT(r.count_in_window, 10);
+  const double area = 64.0 * d * d, T = r.window_end_s - r.window_start_s;
+  EXPECT_NEAR(r.rate_per_m2_s, r.count_in_window / (area * T), 1e-9 * r.rate_per_m2_s);
+  EXPECT_NEAR(r.rate_uncertainty_per_m2_s, std::sqrt(double(r.count_in_window)) / (area * T),
+              1e-9 * r.rate_per_m2_s);
+  std::int64_t sum = 0;
+  for (auto c : r.block_counts) sum += c;
+  EXPECT_EQ(sum, r.count_in_window);
+  EXPECT_TRUE(r.steady) << "p = " << r.steadiness_p_value;
+  EXPECT_NEAR(r.window_start_s, r.t_crit_s + 0.005, 1e-12);
+  // Trajectories from rest to take-off, CSV and VTK.
+  ASSERT_FALSE(w.trajectories.empty());
+  for (const Trajectory& t : w.trajectories) {
+    ASSERT_GE(t.points.size(), 2u);
+    EXPECT_LT(t.points.front().speed_m_s, 0.05 * std::sqrt(9.8 * d));
+    EXPECT_GT(t.points.back().z_m, t.points.front().z_m);
+  }
+  char tag[64];
+  std::snprintf(tag, sizeof tag, "/trajectories-u%.4f", kStrongWind);
+  std::ifstream csv(s.trajectory_dir + tag + ".csv"), vtk(s.trajectory_dir + tag + ".vtk");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line, "grain_id,t_s,x_m,y_m,z_m,speed_m_s");
+  std::size_t rows = 0, pts = 0;
+  while (std::getline(csv, line)) ++rows;
+  for (const Trajectory& t : w.trajectories) pts += t.points.size();
+  EXPECT_EQ(rows, pts);
+  ASSERT_TRUE(std::getline(vtk, line));
+  EXPECT_EQ(line, "# vtk DataFile Version 3.0");
+  std::filesystem::remove_all(s.trajectory_dir);
+}
+
+TEST(Entrainment, FrozenDeepGrainsKeepCountsAndCutCost) {
+  CaseSpec s = small_case();
+  s.frozen_depth_d = 2.0;
+  WindRunOptions o;
+  o.duration_s = 0.015;
+  const WindRun w = run_wind(s, small_bed(), kStrongWind, o);
+  CaseSpec plain = small_case();
+  const WindRun w0 = run_wind(plain, small_bed(), kStrongWind, o);
+  EXPECT_GT(w.frozen_end, 0);
+  EXPECT_GT(w.parked_end, 0);
+  EXPECT_EQ(w.grains_start - w.grains_end, static_cast<std::int64_t>(w.events.size()));
+  EXPECT_LT(w.cost.particle_steps, 0.7 * w0.cost.particle_steps);
+  EXPECT_GT(w.events.size(), 0u);
+}
+
+TEST(Entrainment, ThresholdIsBracketedAndBisected) {
+  CaseSpec s = small_case();
+  s.threshold_window_s = 0.01;
+  s.frozen_depth_d = 3.0;
+  ThresholdSearch q;
+  q.relative_tolerance = 0.1;
+  const ThresholdResult t = find_threshold(s, small_bed(), q);
+  EXPECT_TRUE(t.converged);
+  EXPECT_LE(t.upper_m_s - t.lower_m_s, 0.1 * t.upper_m_s);
+  EXPECT_DOUBLE_EQ(t.bracket_width_m_s, t.upper_m_s - t.lower_m_s);
+  EXPECT_GT(t.t_crit_s, 0.0);
+  EXPECT_LE(t.t_crit_s, s.threshold_window_s);
+  // The probes agree with the bracket: nothing at or below lower, a take-off at upper.
+  bool saw_upper = false;
+  for (const ThresholdProbe& p : t.probes) {
+    if (p.u_star_m_s <= t.lower_m_s) {
+      EXPECT_FALSE(p.entrained) << p.u_star_m_s;
+    }
+    if (p.u_star_m_s == t.upper_m_s) {
+      EXPECT_TRUE(p.entrained);
+      EXPECT_DOUBLE_EQ(p.first_takeoff_s, t.t_crit_s);
+      saw_upper = true;
+    }
+  }
+  EXPECT_TRUE(saw_upper);
+}
+
+TEST(Entrainment, SpecValidationNamesTheField) {
+  CaseSpec s = small_case();
+  s.bond_strength_G = -1.0;
+  try {
+    validate_case_spec(s);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("case.bond_strength_G"), std::string::npos);
+  }
+  s = small_case();
+  s.frozen_depth_d = 1.0;
+  EXPECT_THROW(validate_case_spec(s), ConfigError);
+  s = small_case();
+  s.rate_transient_s = s.rate_duration_s;
+  EXPECT_THROW(validate_case_spec(s), ConfigError);
+  s = small_case();
+  s.trajectory_sample = 2;
+  EXPECT_THROW(validate_case_spec(s), ConfigError);  // no trajectory_dir
+  EXPECT_THROW(run_wind(small_case(), small_bed(), -0.1, WindRunOptions{}), ConfigError);
+}
+
+TEST(Entrainment, ShaoLuEstimateEq12) {
+  CaseSpec s;
+  // 0.111 sqrt((2650 - 1.225) / 1.225 * 9.8 * 2e-4) = 0.2307 m/s
+  EXPECT_NEAR(shao_lu_threshold_m_s(s), 0.111 * std::sqrt(2648.775 / 1.225 * 9.8 * 2e-4), 1e-12);
+  s.bond_strength_G = 10.0;
+  const double m = M_PI / 6.0 * 8e-12 * 2650.0;
+  const double gamma = 10.0 * m * 9.8 / 2e-4;
+  EXPECT_NEAR(shao_lu_threshold_m_s(s),
+              0.111 * std::sqrt(2648.775 / 1.225 * 9.8 * 2e-4 + gamma / (1.225 * 2e-4)), 1e-12);
+}
