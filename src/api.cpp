@@ -1,0 +1,382 @@
+// The C API (include/entrain/entrain.h): argument checks, error reporting, dispatch. No call
+// lets an exception, an abort or a print escape to the caller.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <new>
+#include <sstream>
+#include <string>
+
+#include "entrain/entrain.h"
+#include "src/physics.hpp"
+#include "src/sampler.hpp"
+#include "src/scheme_internal.hpp"
+
+using entrain::detail::Failure;
+
+namespace {
+
+entrain_status report(entrain_error* err, entrain_status code, const std::string& msg,
+                      const std::string& pointer = "") {
+  entrain::detail::fill_error(err, Failure{code, pointer, msg});
+  return code;
+}
+
+entrain_status ok(entrain_error* err) {
+  if (err) {
+    err->code = ENTRAIN_OK;
+    err->line = err->column = 0;
+    err->json_pointer[0] = '\0';
+    err->message[0] = '\0';
+  }
+  return ENTRAIN_OK;
+}
+
+// Runs f, turning library exceptions into status codes.
+template <class F>
+entrain_status guarded(entrain_error* err, F&& f) {
+  try {
+    return f();
+  } catch (const Failure& fl) {
+    entrain::detail::fill_error(err, fl);
+    return fl.code;
+  } catch (const std::bad_alloc&) {
+    return report(err, ENTRAIN_ERR_OUT_OF_MEMORY, "memory allocation failed");
+  } catch (const std::exception& e) {
+    return report(err, ENTRAIN_ERR_INTERNAL, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return report(err, ENTRAIN_ERR_INTERNAL, "internal error");
+  }
+}
+
+entrain_status check_material(const entrain_scheme* s, int material, entrain_error* err) {
+  if (!s) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "scheme is NULL");
+  const int n = int(s->s.materials.size());
+  if (material < 0 || material >= n)
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "material index " + std::to_string(material) + " is outside [0, " +
+                      std::to_string(n - 1) + "]");
+  return ENTRAIN_OK;
+}
+
+bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
+
+entrain_status check_constants(const entrain_constants* c, entrain_error* err) {
+  if (!c) return ENTRAIN_OK;
+  if (!(finite_positive(c->gravity_m_s2) && c->gravity_m_s2 <= 100.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "constants.gravity_m_s2 must be in (0, 100] m/s^2");
+  if (!(finite_positive(c->air_density_kg_m3) && c->air_density_kg_m3 <= 100.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "constants.air_density_kg_m3 must be in (0, 100] kg/m^3");
+  if (!(finite_positive(c->air_kinematic_viscosity_m2_s) && c->air_kinematic_viscosity_m2_s <= 1.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "constants.air_kinematic_viscosity_m2_s must be in (0, 1] m^2/s");
+  return ENTRAIN_OK;
+}
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+entrain_status load(const char* data, size_t size, entrain_scheme** out, entrain_error* err) {
+  return guarded(err, [&]() -> entrain_status {
+    auto* h = new entrain_scheme{entrain::detail::parse_scheme(data, size)};
+    *out = h;
+    return ok(err);
+  });
+}
+
+entrain_status resolve_options(const entrain_options* o, entrain_options& r, entrain_error* err) {
+  entrain_options_init(&r);
+  if (o) r = *o;
+  if (r.launch_model < ENTRAIN_LAUNCH_SCHEME || r.launch_model > ENTRAIN_LAUNCH_SPEED_3P3_USTAR)
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "options.launch_model " + std::to_string(r.launch_model) +
+                      " is not one of ENTRAIN_LAUNCH_SCHEME (0), ENTRAIN_LAUNCH_ANDERSON_HAFF (1), "
+                      "ENTRAIN_LAUNCH_SPEED_3P3_USTAR (2)");
+  if (r.transform != ENTRAIN_TRANSFORM_EXACT && r.transform != ENTRAIN_TRANSFORM_FAST)
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "options.transform " + std::to_string(r.transform) +
+                      " is not ENTRAIN_TRANSFORM_EXACT (0) or ENTRAIN_TRANSFORM_FAST (1)");
+  if (r.check_inputs != 0 && r.check_inputs != 1)
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "options.check_inputs must be 0 or 1");
+  if (!(std::isfinite(r.super_particle_weight) && r.super_particle_weight >= 1.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "options.super_particle_weight must be finite and >= 1, found " +
+                      fmt(r.super_particle_weight));
+  return check_constants(r.constants, err);
+}
+
+entrain_status check_batch(const entrain_batch* b, entrain_error* err) {
+  if (!b) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "batch is NULL");
+  if (b->n1 != 0 && b->n0 > SIZE_MAX / b->n1)
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "batch n0 * n1 overflows size_t");
+  return ENTRAIN_OK;
+}
+
+entrain_status need_view(const void* data, const char* name, entrain_error* err) {
+  if (!data) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, std::string(name) + ".data is NULL");
+  return ENTRAIN_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* entrain_version_string(void) { return ENTRAIN_VERSION_STRING; }
+int entrain_version_number(void) { return ENTRAIN_VERSION_NUMBER; }
+
+entrain_status entrain_scheme_load_buffer(const char* data, size_t size, entrain_scheme** out,
+                                          entrain_error* err) {
+  if (!out) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "out is NULL");
+  *out = nullptr;
+  if (!data && size) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "data is NULL");
+  return load(data ? data : "", size, out, err);
+}
+
+entrain_status entrain_scheme_load_file(const char* path, entrain_scheme** out, entrain_error* err) {
+  if (!out) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "out is NULL");
+  *out = nullptr;
+  if (!path) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "path is NULL");
+  return guarded(err, [&]() -> entrain_status {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) return report(err, ENTRAIN_ERR_IO, std::string("cannot open scheme file '") + path + "'");
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    if (f.bad()) return report(err, ENTRAIN_ERR_IO, std::string("cannot read scheme file '") + path + "'");
+    const std::string text = ss.str();
+    return load(text.data(), text.size(), out, err);
+  });
+}
+
+entrain_status entrain_scheme_load_default(entrain_scheme** out, entrain_error* err) {
+  size_t n = 0;
+  const char* text = entrain_default_scheme_text(&n);
+  return entrain_scheme_load_buffer(text, n, out, err);
+}
+
+void entrain_scheme_free(entrain_scheme* scheme) { delete scheme; }
+
+const char* entrain_scheme_name(const entrain_scheme* s) { return s ? s->s.name.c_str() : nullptr; }
+const char* entrain_scheme_producer(const entrain_scheme* s) {
+  return s ? s->s.producer.c_str() : nullptr;
+}
+int entrain_scheme_material_count(const entrain_scheme* s) {
+  return s ? int(s->s.materials.size()) : 0;
+}
+const char* entrain_scheme_material_name(const entrain_scheme* s, int material) {
+  if (!s || material < 0 || material >= int(s->s.materials.size())) return nullptr;
+  return s->s.materials[size_t(material)].name.c_str();
+}
+
+entrain_status entrain_scheme_material_index(const entrain_scheme* s, const char* name,
+                                             int* material, entrain_error* err) {
+  if (!s || !name || !material)
+    return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "scheme, name and material must not be NULL");
+  std::string list;
+  for (size_t i = 0; i < s->s.materials.size(); ++i) {
+    if (s->s.materials[i].name == name) {
+      *material = int(i);
+      return ok(err);
+    }
+    list += (i ? ", " : "") + s->s.materials[i].name;
+  }
+  *material = -1;
+  return report(err, ENTRAIN_ERR_UNKNOWN_MATERIAL,
+                std::string("the scheme has no material '") + name + "'; it has: " + list,
+                std::string("/materials/") + name);
+}
+
+entrain_status entrain_scheme_material_params(const entrain_scheme* s, int material,
+                                              entrain_material_params* out, entrain_error* err) {
+  if (entrain_status st = check_material(s, material, err)) return st;
+  if (!out) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "out is NULL");
+  *out = s->s.materials[size_t(material)].p;
+  return ok(err);
+}
+
+entrain_status entrain_scheme_fit_info(const entrain_scheme* s, int material, const char* field,
+                                       entrain_fit_info* out, entrain_error* err) {
+  if (entrain_status st = check_material(s, material, err)) return st;
+  if (!field || !out) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "field and out must not be NULL");
+  const auto& m = s->s.materials[size_t(material)];
+  auto it = m.fits.find(field);
+  if (it == m.fits.end()) {
+    std::string list;
+    for (const auto& kv : m.fits) list += (list.empty() ? "" : ", ") + kv.first;
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  std::string("'") + field + "' is not a fitted value of this material; fitted values: " + list,
+                  "/materials/" + m.name + field);
+  }
+  *out = it->second;
+  return ok(err);
+}
+
+entrain_status entrain_threshold(const entrain_scheme* s, int material, double diameter_m,
+                                 int cohesion_kind, double cohesion_value,
+                                 const entrain_constants* constants, double* u_star_t_m_s,
+                                 entrain_error* err) {
+  if (entrain_status st = check_material(s, material, err)) return st;
+  if (!u_star_t_m_s) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "u_star_t_m_s is NULL");
+  *u_star_t_m_s = NAN;
+  if (entrain_status st = check_constants(constants, err)) return st;
+  if (!finite_positive(diameter_m))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "diameter_m must be finite and > 0, found " + fmt(diameter_m));
+  if (cohesion_kind < ENTRAIN_COHESION_SCHEME_DEFAULT || cohesion_kind > ENTRAIN_COHESION_GAMMA_N_M)
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "cohesion_kind " + std::to_string(cohesion_kind) +
+                      " is not one of ENTRAIN_COHESION_SCHEME_DEFAULT (0), _F_PHI_OVER_WEIGHT (1), "
+                      "_F_PHI_N (2), _GAMMA_N_M (3)");
+  if (cohesion_kind != ENTRAIN_COHESION_SCHEME_DEFAULT &&
+      !(std::isfinite(cohesion_value) && cohesion_value >= 0.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "cohesion_value must be finite and >= 0, found " + fmt(cohesion_value));
+  const entrain_material_params& p = s->s.materials[size_t(material)].p;
+  const entrain_constants& c = constants ? *constants : p.constants;
+  if (!(p.particle_density_kg_m3 > c.air_density_kg_m3))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "constants.air_density_kg_m3 must be below the particle density " +
+                      fmt(p.particle_density_kg_m3) + " kg/m^3");
+  const double gamma = entrain::detail::cohesion_gamma_N_m(p, diameter_m, c.gravity_m_s2,
+                                                           cohesion_kind, cohesion_value);
+  const double ut = entrain::detail::threshold_u_star(p, c, diameter_m, gamma);
+  if (!std::isfinite(ut))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "the threshold is not finite for diameter " + fmt(diameter_m) + " m and cohesion " +
+                      fmt(cohesion_value));
+  *u_star_t_m_s = ut;
+  return ok(err);
+}
+
+entrain_status entrain_rate(const entrain_scheme* s, int material, double diameter_m,
+                            double u_star_m_s, double u_star_t_m_s, double* rate,
+                            entrain_error* err) {
+  if (entrain_status st = check_material(s, material, err)) return st;
+  if (!rate) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "rate_per_m2_s is NULL");
+  *rate = NAN;
+  if (!finite_positive(diameter_m))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "diameter_m must be finite and > 0, found " + fmt(diameter_m));
+  if (!(std::isfinite(u_star_m_s) && u_star_m_s >= 0.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "u_star_m_s must be finite and >= 0, found " + fmt(u_star_m_s));
+  if (!(std::isfinite(u_star_t_m_s) && u_star_t_m_s >= 0.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "u_star_t_m_s must be finite and >= 0, found " + fmt(u_star_t_m_s));
+  const double r = entrain::detail::rate_per_m2_s(s->s.materials[size_t(material)].p.xi, u_star_m_s,
+                                                  u_star_t_m_s, diameter_m);
+  if (!std::isfinite(r))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "the rate overflows for u* = " + fmt(u_star_m_s) +
+                                                         " m/s and d = " + fmt(diameter_m) + " m");
+  *rate = r;
+  return ok(err);
+}
+
+entrain_status entrain_expected_count(const entrain_scheme* s, int material, double diameter_m,
+                                      double u_star_m_s, double u_star_t_m_s, double area_m2,
+                                      double dt_s, double* expected, entrain_error* err) {
+  if (!expected) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "expected is NULL");
+  *expected = NAN;
+  if (!(std::isfinite(area_m2) && area_m2 >= 0.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "area_m2 must be finite and >= 0, found " + fmt(area_m2));
+  if (!(std::isfinite(dt_s) && dt_s >= 0.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "dt_s must be finite and >= 0, found " + fmt(dt_s));
+  double r = 0.0;
+  if (entrain_status st = entrain_rate(s, material, diameter_m, u_star_m_s, u_star_t_m_s, &r, err)) return st;
+  const double e = r * area_m2 * dt_s;
+  if (!std::isfinite(e)) return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "the expected count overflows");
+  *expected = e;
+  return ok(err);
+}
+
+void entrain_options_init(entrain_options* o) {
+  if (!o) return;
+  o->launch_model = ENTRAIN_LAUNCH_SCHEME;
+  o->transform = ENTRAIN_TRANSFORM_EXACT;
+  o->check_inputs = 1;
+  o->purpose = 0;
+  o->super_particle_weight = 1.0;
+  o->constants = nullptr;
+}
+
+entrain_status entrain_sample_counts(const entrain_scheme* s, int material,
+                                     const entrain_options* options, uint32_t seed, uint32_t step,
+                                     const entrain_batch* batch, entrain_view u_star_m_s,
+                                     entrain_view diameter_m, entrain_view u_star_t_m_s,
+                                     entrain_view area_m2, double dt_s, entrain_out counts,
+                                     entrain_out expected, size_t* n_bad, entrain_error* err) {
+  if (n_bad) *n_bad = 0;
+  if (entrain_status st = check_material(s, material, err)) return st;
+  entrain_options o;
+  if (entrain_status st = resolve_options(options, o, err)) return st;
+  if (entrain_status st = check_batch(batch, err)) return st;
+  if (entrain_status st = need_view(u_star_m_s.data, "u_star_m_s", err)) return st;
+  if (entrain_status st = need_view(diameter_m.data, "diameter_m", err)) return st;
+  if (entrain_status st = need_view(area_m2.data, "area_m2", err)) return st;
+  if (entrain_status st = need_view(counts.data, "counts", err)) return st;
+  if (!(std::isfinite(dt_s) && dt_s >= 0.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "dt_s must be finite and >= 0, found " + fmt(dt_s));
+  return guarded(err, [&]() -> entrain_status {
+    entrain::detail::CountSetup cs{};
+    cs.check = o.check_inputs != 0;
+    cs.seed = seed;
+    cs.purpose = o.purpose ? o.purpose : ENTRAIN_PURPOSE_COUNTS;
+    cs.step = step;
+    cs.dt_s = dt_s;
+    cs.inv_weight = 1.0 / o.super_particle_weight;
+    cs.own_threshold = u_star_t_m_s.data == nullptr;
+    cs.p = s->s.materials[size_t(material)].p;
+    cs.c = o.constants ? *o.constants : cs.p.constants;
+    const entrain::detail::Walk w{batch->n0, batch->n1, batch->id_base, batch->id_stride0,
+                                  batch->id_stride1};
+    const size_t bad = entrain::detail::sample_counts(cs, w, u_star_m_s, diameter_m, u_star_t_m_s,
+                                                      area_m2, counts, expected);
+    if (n_bad) *n_bad = bad;
+    if (bad)
+      return report(err, ENTRAIN_BAD_ELEMENTS,
+                    std::to_string(bad) + " of " + std::to_string(batch->n0 * batch->n1) +
+                        " cells had invalid input (u* or u*t not finite or < 0, d not finite or <= 0, "
+                        "area not finite or < 0, or an overflowing mean); their counts are NaN");
+    return ok(err);
+  });
+}
+
+entrain_status entrain_sample_launch(const entrain_scheme* s, int material,
+                                     const entrain_options* options, uint32_t seed, uint32_t step,
+                                     const entrain_batch* batch, entrain_view u_star_m_s,
+                                     entrain_view diameter_m, entrain_out u_m_s, entrain_out v_m_s,
+                                     entrain_out w_m_s, size_t* n_bad, entrain_error* err) {
+  if (n_bad) *n_bad = 0;
+  if (entrain_status st = check_material(s, material, err)) return st;
+  entrain_options o;
+  if (entrain_status st = resolve_options(options, o, err)) return st;
+  if (entrain_status st = check_batch(batch, err)) return st;
+  if (entrain_status st = need_view(u_star_m_s.data, "u_star_m_s", err)) return st;
+  if (entrain_status st = need_view(diameter_m.data, "diameter_m", err)) return st;
+  if (entrain_status st = need_view(u_m_s.data, "u_m_s", err)) return st;
+  if (entrain_status st = need_view(v_m_s.data, "v_m_s", err)) return st;
+  if (entrain_status st = need_view(w_m_s.data, "w_m_s", err)) return st;
+  return guarded(err, [&]() -> entrain_status {
+    entrain::detail::LaunchSetup ls{};
+    ls.model = o.launch_model;
+    ls.transform = o.transform;
+    ls.check = o.check_inputs != 0;
+    ls.seed = seed;
+    ls.purpose = o.purpose ? o.purpose : ENTRAIN_PURPOSE_LAUNCH;
+    ls.step = step;
+    ls.p = s->s.materials[size_t(material)].p;
+    ls.gravity_m_s2 = o.constants ? o.constants->gravity_m_s2 : ls.p.constants.gravity_m_s2;
+    const entrain::detail::Walk w{batch->n0, batch->n1, batch->id_base, batch->id_stride0,
+                                  batch->id_stride1};
+    const size_t bad = entrain::detail::sample_launch(ls, w, u_star_m_s, diameter_m, u_m_s, v_m_s, w_m_s);
+    if (n_bad) *n_bad = bad;
+    if (bad)
+      return report(err, ENTRAIN_BAD_ELEMENTS,
+                    std::to_string(bad) + " of " + std::to_string(batch->n0 * batch->n1) +
+                        " events had invalid input (u* not finite or < 0, d not finite or <= 0, or "
+                        "a speed law a + b u* <= 0) or a non-finite result; their vectors are NaN");
+    return ok(err);
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,51 @@
+// Deterministic laws of the scheme (seed Eq. 12, 13) on the internal parameters. Not installed.
+#pragma once
+
+#include <cmath>
+
+#include "entrain/entrain.h"
+
+namespace entrain::detail {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Grain weight G = m g with m = rho_p pi d^3 / 6 (the unit of F_phi, seed Table 2).
+inline double grain_weight_N(double rho_p, double d, double g) {
+  return rho_p * (kPi / 6.0) * d * d * d * g;
+}
+
+// gamma of Eq. 12 for the requested cohesion; NaN when the kind is unknown or the value invalid.
+inline double cohesion_gamma_N_m(const entrain_material_params& p, double d, double g, int kind,
+                                 double value) {
+  switch (kind) {
+    case ENTRAIN_COHESION_SCHEME_DEFAULT:
+      return p.cohesion_rule == 0
+                 ? p.default_F_phi_over_weight * grain_weight_N(p.particle_density_kg_m3, d, g) / d
+                 : p.gamma_N_m;
+    case ENTRAIN_COHESION_F_PHI_OVER_WEIGHT:
+      return value * grain_weight_N(p.particle_density_kg_m3, d, g) / d;
+    case ENTRAIN_COHESION_F_PHI_N:
+      return value / d;
+    case ENTRAIN_COHESION_GAMMA_N_M:
+      return value;
+    default:
+      return NAN;
+  }
+}
+
+// Eq. 12, square-root form (the loader converts the squared form).
+inline double threshold_u_star(const entrain_material_params& p, const entrain_constants& c,
+                               double d, double gamma) {
+  const double rho_f = c.air_density_kg_m3;
+  const double buoyant = (p.particle_density_kg_m3 - rho_f) / rho_f * c.gravity_m_s2 * d;
+  return p.A_N_sqrt * std::sqrt(buoyant + gamma / (rho_f * d));
+}
+
+// Eq. 13, zero at and below the threshold. Written as xi (u*^2 - u*t^2) / u* / d^3, which is the
+// same law; it goes to zero continuously at u* = u*t.
+inline double rate_per_m2_s(double xi, double u_star, double u_star_t, double d) {
+  if (!(u_star > u_star_t)) return 0.0;
+  return xi * ((u_star - u_star_t) * (u_star + u_star_t) / u_star) / (d * d * d);
+}
+
+}  // namespace entrain::detail

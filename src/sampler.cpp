@@ -1,0 +1,274 @@
+// Counter-based sampling (Random123 Philox4x32-10). Each element's draws depend only on
+// (seed, purpose) as the key and (id, step, draw) as the counter, with a fixed number of Philox
+// blocks per sample and no rejection, so results do not depend on batch split or threads.
+#include "src/sampler.hpp"
+
+#include <Random123/philox.h>
+
+#include <cmath>
+#include <limits>
+
+#include "src/fastmath.hpp"
+#include "src/philox.hpp"
+#include "src/physics.hpp"
+
+namespace entrain::detail {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr size_t kBlock = 256;  // elements gathered per kernel call
+
+inline philox4x32_ctr_t philox(uint32_t seed, uint32_t purpose, uint64_t id, uint32_t step,
+                               uint32_t draw) {
+  philox4x32_ctr_t c = {{uint32_t(id), uint32_t(id >> 32), step, draw}};
+  philox4x32_key_t k = {{seed, purpose}};
+  return philox4x32_R(10, c, k);
+}
+
+// 53-bit uniform in (0, 1) from two words: never 0 (log) and never 1.
+inline double u53(uint32_t lo, uint32_t hi) {
+  const uint64_t x = (uint64_t(hi) << 21) ^ (uint64_t(lo) >> 11);
+  return (double(x) + 0.5) * 0x1p-53;
+}
+// 32-bit uniform in (0, 1).
+inline double u32(uint32_t x) { return (double(x) + 0.5) * 0x1p-32; }
+
+constexpr double kHalfPi = 0.5 * kPi;
+
+// Launch vector from speed V, alpha, beta with tan(alpha) = w/u, tan(beta) = v/u, |(u,v,w)| = V.
+// Written with sines and cosines so that alpha = 90 deg (clamped) gives a vertical launch.
+inline void compose(double V, double ca, double sa, double cb, double sb, double& u, double& v,
+                    double& w) {
+  const double inv = V / std::sqrt(cb * cb + ca * ca * (sb * sb));
+  u = ca * cb * inv;
+  v = ca * sb * inv;
+  w = sa * cb * inv;
+}
+
+inline double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+// Per-element lognormal speed parameters (docs/scheme-format.md, "Conversions").
+inline void speed_params(const LaunchSetup& s, double u_star, double& median, double& sigma) {
+  const entrain_material_params& p = s.p;
+  if (s.model == ENTRAIN_LAUNCH_SPEED_3P3_USTAR) {
+    median = 3.3 * u_star;
+    sigma = 0.0;
+    return;
+  }
+  switch (p.speed_rule) {
+    case 0:
+      median = p.speed_median_a_m_s + p.speed_median_b * u_star;
+      sigma = p.speed_sigma_ln;
+      return;
+    case 1: {  // mean = a + b u*, constant std
+      const double mean = p.speed_a_m_s + p.speed_b * u_star;
+      const double c = p.speed_std_m_s / mean;
+      sigma = std::sqrt(std::log1p(c * c));
+      median = mean / std::sqrt(1.0 + c * c);
+      return;
+    }
+    default: {  // median = a + b u*, constant std: q (q - 1) = (S/m)^2
+      median = p.speed_a_m_s + p.speed_b * u_star;
+      const double r = p.speed_std_m_s / median;
+      const double q = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * r * r));
+      sigma = std::sqrt(std::log(q));
+      return;
+    }
+  }
+}
+
+void launch_exact(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
+                  const double* sigma, double* u, double* v, double* w) {
+  const entrain_material_params& p = s.p;
+  for (size_t i = 0; i < n; ++i) {
+    const philox4x32_ctr_t a = philox(s.seed, s.purpose, id[i], s.step, 0);
+    const philox4x32_ctr_t b = philox(s.seed, s.purpose, id[i], s.step, 1);
+    const double u1 = u53(a.v[0], a.v[1]), u2 = u53(a.v[2], a.v[3]);
+    const double u3 = u53(b.v[0], b.v[1]), u4 = u53(b.v[2], b.v[3]);
+    // Box-Muller, both normals of the first pair used, one of the second: 3 normals, 2 blocks.
+    const double r1 = std::sqrt(-2.0 * std::log(u1));
+    const double r2 = std::sqrt(-2.0 * std::log(u3));
+    const double z0 = r1 * std::cos(2.0 * kPi * u2);
+    const double z1 = r1 * std::sin(2.0 * kPi * u2);
+    const double z2 = r2 * std::cos(2.0 * kPi * u4);
+    const double V = median[i] * std::exp(sigma[i] * z0);
+    const double al = clamp(p.alpha_median_rad * std::exp(p.alpha_sigma_ln * z1), 0.0, kHalfPi);
+    const double be = clamp(p.beta_mean_rad + p.beta_std_rad * z2, -kHalfPi, kHalfPi);
+    compose(V, std::cos(al), std::sin(al), std::cos(be), std::sin(be), u[i], v[i], w[i]);
+  }
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(ENTRAIN_NO_CLONES)
+// Same IEEE operations in every clone (-ffp-contract=off): identical bits, only wider vectors.
+#define ENTRAIN_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define ENTRAIN_CLONES
+#endif
+
+ENTRAIN_CLONES
+void launch_fast(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
+                 const double* sigma, double* u, double* v, double* w) {
+  const double am = s.p.alpha_median_rad, as = s.p.alpha_sigma_ln;
+  const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
+  const uint32_t seed = s.seed, purpose = s.purpose, step = s.step;
+#pragma omp simd
+  for (size_t i = 0; i < n; ++i) {
+    const Words a = philox_words(seed, purpose, uint32_t(id[i]), uint32_t(id[i] >> 32), step, 0);
+    const double r1 = std::sqrt(-2.0 * fast::log(u32(a.v0)));
+    const double r2 = std::sqrt(-2.0 * fast::log(u32(a.v2)));
+    double s1, c1, s2, c2;
+    fast::sincos_2pi(u32(a.v1), s1, c1);
+    fast::sincos_2pi(u32(a.v3), s2, c2);
+    const double z0 = r1 * c1, z1 = r1 * s1, z2 = r2 * c2;
+    const double V = median[i] * fast::exp(sigma[i] * z0);
+    const double al = clamp(am * fast::exp(as * z1), 0.0, kHalfPi);
+    const double be = clamp(bm + bs * z2, -kHalfPi, kHalfPi);
+    const double ca = fast::cos_half_pi(al), sa = fast::sin_half_pi(al);
+    const double cb = fast::cos_half_pi(be), sb = fast::sin_half_pi(be);
+    const double inv = V / std::sqrt(cb * cb + ca * ca * (sb * sb));
+    u[i] = ca * cb * inv;
+    v[i] = ca * sb * inv;
+    w[i] = sa * cb * inv;
+  }
+}
+
+// Walks a batch in storage-independent order i = i0 + n0 * i1.
+struct Cursor {
+  size_t n0, i0 = 0, i1 = 0;
+  explicit Cursor(size_t n0_) : n0(n0_) {}
+  void next() {
+    if (++i0 == n0) {
+      i0 = 0;
+      ++i1;
+    }
+  }
+};
+
+inline double at(const entrain_view& v, const Cursor& c) {
+  return v.data[ptrdiff_t(c.i0) * v.stride0 + ptrdiff_t(c.i1) * v.stride1];
+}
+inline double& at(const entrain_out& v, const Cursor& c) {
+  return v.data[ptrdiff_t(c.i0) * v.stride0 + ptrdiff_t(c.i1) * v.stride1];
+}
+inline uint64_t id_of(const Walk& w, const Cursor& c) {
+  return w.id_base + uint64_t(c.i0) * uint64_t(w.id_s0) + uint64_t(c.i1) * uint64_t(w.id_s1);
+}
+
+inline bool good_u_star(double x) { return std::isfinite(x) && x >= 0.0; }
+inline bool good_diameter(double x) { return std::isfinite(x) && x > 0.0; }
+
+}  // namespace
+
+size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, entrain_view d,
+                     entrain_out u, entrain_out v, entrain_out w) {
+  const size_t total = wk.n0 * wk.n1;
+  size_t bad = 0;
+  uint64_t ids[kBlock];
+  double med[kBlock], sig[kBlock], ou[kBlock], ov[kBlock], ow[kBlock];
+  bool ok[kBlock];
+  Cursor in(wk.n0), out(wk.n0);
+  for (size_t start = 0; start < total; start += kBlock) {
+    const size_t n = total - start < kBlock ? total - start : kBlock;
+    for (size_t j = 0; j < n; ++j, in.next()) {
+      ids[j] = id_of(wk, in);
+      const double us = at(u_star, in);
+      const double dd = at(d, in);
+      ok[j] = !s.check || (good_u_star(us) && good_diameter(dd));
+      if (s.model == ENTRAIN_LAUNCH_ANDERSON_HAFF) {
+        // Classic vertical launch at sqrt(2 g d): deterministic, no draws.
+        ou[j] = 0.0;
+        ov[j] = 0.0;
+        ow[j] = std::sqrt(2.0 * s.gravity_m_s2 * dd);
+        continue;
+      }
+      speed_params(s, ok[j] ? us : 0.0, med[j], sig[j]);
+      if (s.check) {
+        ok[j] = ok[j] && med[j] > 0.0 && std::isfinite(med[j]) && std::isfinite(sig[j]);
+        if (!ok[j]) {  // keep the kernel on harmless numbers; the element is NaN below
+          med[j] = 1.0;
+          sig[j] = 0.0;
+        }
+      }
+    }
+    if (s.model != ENTRAIN_LAUNCH_ANDERSON_HAFF) {
+      if (s.transform == ENTRAIN_TRANSFORM_FAST)
+        launch_fast(s, n, ids, med, sig, ou, ov, ow);
+      else
+        launch_exact(s, n, ids, med, sig, ou, ov, ow);
+    }
+    for (size_t j = 0; j < n; ++j, out.next()) {
+      if (s.check && !(ok[j] && std::isfinite(ou[j]) && std::isfinite(ov[j]) && std::isfinite(ow[j]))) {
+        ou[j] = ov[j] = ow[j] = kNaN;
+        ++bad;
+      }
+      at(u, out) = ou[j];
+      at(v, out) = ov[j];
+      at(w, out) = ow[j];
+    }
+  }
+  return bad;
+}
+
+double poisson_from_uniforms(double lambda, double u1, double u2) {
+  if (lambda <= 0.0) return 0.0;
+  if (lambda < 64.0) {
+    // Inversion by sequential search: one uniform, exact to rounding; at most ~lambda + 12
+    // sqrt(lambda) + 30 terms before the pmf underflows relative to the sum.
+    double p = std::exp(-lambda);
+    double F = p;
+    double k = 0.0;
+    while (u1 > F) {
+      k += 1.0;
+      p *= lambda / k;
+      const double next = F + p;
+      if (next == F) break;  // the remaining tail is below rounding
+      F = next;
+    }
+    return k;
+  }
+  // Large mean: Cornish-Fisher quantile of the Poisson from one Box-Muller normal (error of the
+  // distribution O(lambda^-1), below 1e-3 in the CDF at lambda = 64).
+  const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  const double sl = std::sqrt(lambda);
+  const double q = lambda + sl * z + (z * z - 1.0) / 6.0 + (z * z * z - 7.0 * z) / (72.0 * sl);
+  const double k = std::floor(q + 0.5);
+  return k < 0.0 ? 0.0 : k;
+}
+
+size_t sample_counts(const CountSetup& s, const Walk& wk, entrain_view u_star, entrain_view d,
+                     entrain_view u_star_t, entrain_view area, entrain_out counts,
+                     entrain_out expected) {
+  const size_t total = wk.n0 * wk.n1;
+  size_t bad = 0;
+  Cursor c(wk.n0);
+  for (size_t i = 0; i < total; ++i, c.next()) {
+    const double us = at(u_star, c);
+    const double dd = at(d, c);
+    const double A = at(area, c);
+    double ut;
+    if (s.own_threshold) {
+      const double g = cohesion_gamma_N_m(s.p, dd, s.c.gravity_m_s2, ENTRAIN_COHESION_SCHEME_DEFAULT, 0.0);
+      ut = threshold_u_star(s.p, s.c, dd, g);
+    } else {
+      ut = at(u_star_t, c);
+    }
+    const double lambda = rate_per_m2_s(s.p.xi, us, ut, dd) * A * s.dt_s * s.inv_weight;
+    bool ok = true;
+    if (s.check)
+      ok = good_u_star(us) && good_diameter(dd) && std::isfinite(A) && A >= 0.0 &&
+           std::isfinite(ut) && ut >= 0.0 && std::isfinite(lambda);
+    double k = kNaN, m = kNaN;
+    if (ok) {
+      m = lambda;
+      const philox4x32_ctr_t r = philox(s.seed, s.purpose, id_of(wk, c), s.step, 0);
+      k = poisson_from_uniforms(lambda, u53(r.v[0], r.v[1]), u53(r.v[2], r.v[3]));
+    } else {
+      ++bad;
+    }
+    at(counts, c) = k;
+    if (expected.data) at(expected, c) = m;
+  }
+  return bad;
+}
+
+}  // namespace entrain::detail

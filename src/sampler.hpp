@@ -1,0 +1,47 @@
+// Batched counter-based sampling kernels. Not installed.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "entrain/entrain.h"
+
+namespace entrain::detail {
+
+// Everything a launch kernel needs, resolved from scheme, material and options.
+struct LaunchSetup {
+  int model;       // entrain_launch_model
+  int transform;   // entrain_transform
+  bool check;
+  uint32_t seed, purpose, step;
+  double gravity_m_s2;
+  entrain_material_params p;
+};
+
+struct CountSetup {
+  bool check;
+  uint32_t seed, purpose, step;
+  double dt_s;
+  double inv_weight;
+  bool own_threshold;      // threshold from Eq. 12 (default cohesion) instead of the u*t view
+  entrain_constants c;
+  entrain_material_params p;
+};
+
+// Element views and ids of one call.
+struct Walk {
+  size_t n0, n1;
+  uint64_t id_base;
+  int64_t id_s0, id_s1;
+};
+
+size_t sample_launch(const LaunchSetup& s, const Walk& w, entrain_view u_star, entrain_view d,
+                     entrain_out u, entrain_out v, entrain_out wv);
+size_t sample_counts(const CountSetup& s, const Walk& w, entrain_view u_star, entrain_view d,
+                     entrain_view u_star_t, entrain_view area, entrain_out counts,
+                     entrain_out expected);
+
+// One Poisson variate from two 53-bit uniforms (exposed for tests).
+double poisson_from_uniforms(double lambda, double u1, double u2);
+
+}  // namespace entrain::detail

@@ -1,0 +1,43 @@
+// Internal form of a loaded scheme (docs/scheme-format.md, "Conversions"). Not installed.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "entrain/entrain.h"
+
+namespace entrain::detail {
+
+struct Material {
+  std::string name;
+  entrain_material_params p{};
+  std::map<std::string, entrain_fit_info> fits;  // key: pointer relative to the material
+};
+
+struct Scheme {
+  std::string name;
+  std::string producer;
+  std::vector<Material> materials;
+};
+
+// Thrown inside the library only; the C API turns it into a status and an entrain_error.
+struct Failure {
+  entrain_status code;
+  std::string pointer;
+  std::string message;
+  int line = 0;
+  int column = 0;
+};
+
+// Parses and validates a scheme document; throws Failure.
+Scheme parse_scheme(const char* data, size_t size);
+
+void fill_error(entrain_error* err, const Failure& f);
+
+}  // namespace entrain::detail
+
+// The handle is the internal scheme itself.
+struct entrain_scheme {
+  entrain::detail::Scheme s;
+};

@@ -1,0 +1,59 @@
+# GoogleTest suite of the runtime library (issue 2). GSL (GPL) serves only these tests.
+find_package(GSL REQUIRED)
+find_package(Threads REQUIRED)
+
+add_executable(entrain_runtime_tests
+  test_loader.cpp
+  test_physics.cpp
+  test_sampler.cpp
+  test_fastmath.cpp
+  test_cpp_api.cpp)
+target_link_libraries(entrain_runtime_tests PRIVATE entrain::entrain GTest::gtest_main GSL::gsl
+                      Threads::Threads entrain_warnings)
+# White-box tests of the fast transforms include the private header.
+target_include_directories(entrain_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(entrain_runtime_tests SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DIR})
+target_compile_options(entrain_runtime_tests PRIVATE -ffp-contract=off)
+target_compile_definitions(entrain_runtime_tests PRIVATE
+  ENTRAIN_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
+  ENTRAIN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ENTRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(entrain_runtime_tests TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS "runtime")
+
+if(ENTRAIN_BUILD_FORTRAN AND TARGET entrain_fortran)
+  add_executable(entrain_fortran_status_test test_fortran_status.f90)
+  target_link_libraries(entrain_fortran_status_test PRIVATE entrain_fortran)
+  add_test(NAME runtime.fortran_status_codes COMMAND entrain_fortran_status_test
+           ${PROJECT_SOURCE_DIR}/include/entrain/status.def)
+  set_tests_properties(runtime.fortran_status_codes PROPERTIES LABELS "runtime")
+endif()
+
+# The installed package: install to a temporary prefix, then configure and build an example
+# against it with find_package(entrain) and with pkg-config.
+if(ENTRAIN_INSTALL)
+  add_test(NAME runtime.install_and_consume
+           COMMAND ${CMAKE_COMMAND}
+             -DBUILD_DIR=${PROJECT_BINARY_DIR}
+             -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
+             -DC_COMPILER=${CMAKE_C_COMPILER}
+             -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+             -DSANITIZE=${ENTRAIN_SANITIZE}
+             -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+  set_tests_properties(runtime.install_and_consume PROPERTIES LABELS "runtime" TIMEOUT 300)
+endif()
+
+# libFuzzer target for the scheme loader (clang, -DENTRAIN_FUZZ=ON; scripts/run-fuzz.sh).
+if(ENTRAIN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ENTRAIN_FUZZ needs clang (libFuzzer); configure with CXX=clang++")
+  endif()
+  add_executable(entrain_fuzz_loader fuzz_loader.cpp ${ENTRAIN_RUNTIME_SOURCES})
+  target_include_directories(entrain_fuzz_loader PRIVATE ${PROJECT_SOURCE_DIR}
+    ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated/include)
+  target_include_directories(entrain_fuzz_loader SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DIR})
+  target_compile_options(entrain_fuzz_loader PRIVATE -fsanitize=fuzzer,address,undefined -ffp-contract=off)
+  target_link_options(entrain_fuzz_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(entrain_fuzz_loader PRIVATE nlohmann_json::nlohmann_json entrain_warnings)
+endif()

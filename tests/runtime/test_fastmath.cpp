@@ -1,0 +1,91 @@
+// White-box checks of the private building blocks: the plain-word Philox equals Random123's,
+// and the fast transforms' accuracy on the ranges the sampler feeds them.
+#include <gtest/gtest.h>
+
+#include <Random123/philox.h>
+
+#include <cmath>
+#include <cstdint>
+
+#include "src/fastmath.hpp"
+#include "src/philox.hpp"
+
+namespace {
+
+namespace fm = entrain::detail::fast;
+
+TEST(Philox, PlainWordsEqualRandom123) {
+  uint64_t x = 0x0123456789abcdefULL;
+  for (int i = 0; i < 10000; ++i) {
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;  // LCG for varied inputs
+    const uint32_t k0 = uint32_t(x >> 32), k1 = uint32_t(x), c0 = uint32_t(x >> 17);
+    const uint32_t c1 = uint32_t(x >> 7), c2 = uint32_t(i), c3 = uint32_t(x >> 40);
+    philox4x32_ctr_t c = {{c0, c1, c2, c3}};
+    philox4x32_key_t k = {{k0, k1}};
+    const philox4x32_ctr_t r = philox4x32_R(10, c, k);
+    const entrain::detail::Words w = entrain::detail::philox_words(k0, k1, c0, c1, c2, c3);
+    ASSERT_EQ(w.v0, r.v[0]);
+    ASSERT_EQ(w.v1, r.v[1]);
+    ASSERT_EQ(w.v2, r.v[2]);
+    ASSERT_EQ(w.v3, r.v[3]);
+  }
+}
+
+TEST(Philox, KnownAnswer) {
+  // Random123's published known-answer vector for philox4x32_R(10): ctr = key = 0.
+  philox4x32_ctr_t c = {{0, 0, 0, 0}};
+  philox4x32_key_t k = {{0, 0}};
+  const philox4x32_ctr_t r = philox4x32_R(10, c, k);
+  EXPECT_EQ(r.v[0], 0x6627e8d5u);
+  EXPECT_EQ(r.v[1], 0xe169c58du);
+  EXPECT_EQ(r.v[2], 0xbc57ac4cu);
+  EXPECT_EQ(r.v[3], 0x9b00dbd8u);
+  const entrain::detail::Words w = entrain::detail::philox_words(0, 0, 0, 0, 0, 0);
+  EXPECT_EQ(w.v0, 0x6627e8d5u);
+}
+
+TEST(FastMath, LogOnUniformRange) {
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double u = (double(uint32_t(i) * 2654435761u) + 0.5) * 0x1p-32;
+    const double ref = std::log(u);
+    worst = std::fmax(worst, std::fabs(fm::log(u) - ref) / std::fmax(std::fabs(ref), 1e-300));
+  }
+  EXPECT_LT(worst, 1e-14);
+  EXPECT_EQ(fm::log(1.0), 0.0);
+}
+
+TEST(FastMath, ExpOnSamplerRange) {
+  double worst = 0;
+  for (int i = -40000; i <= 40000; ++i) {
+    const double x = i * 1e-3;  // sigma * z spans a few tens at most
+    worst = std::fmax(worst, std::fabs(fm::exp(x) / std::exp(x) - 1.0));
+  }
+  EXPECT_LT(worst, 1e-14);
+  EXPECT_TRUE(std::isfinite(fm::exp(1e6)));  // clamped, never inf
+  EXPECT_GT(fm::exp(-1e6), 0.0);
+}
+
+TEST(FastMath, SinCosHalfPi) {
+  double worst = 0;
+  for (int i = -100000; i <= 100000; ++i) {
+    const double x = i * (1.5707963267948966 / 100000);
+    worst = std::fmax(worst, std::fabs(fm::sin_half_pi(x) - std::sin(x)));
+    worst = std::fmax(worst, std::fabs(fm::cos_half_pi(x) - std::cos(x)));
+  }
+  EXPECT_LT(worst, 1e-15);
+}
+
+TEST(FastMath, BoxMullerAngle) {
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double u = (i + 0.5) / 200000.0;
+    double s, c;
+    fm::sincos_2pi(u, s, c);
+    worst = std::fmax(worst, std::fabs(s - std::sin(2 * M_PI * u)));
+    worst = std::fmax(worst, std::fabs(c - std::cos(2 * M_PI * u)));
+  }
+  EXPECT_LT(worst, 1e-14);
+}
+
+}  // namespace
