@@ -47,7 +47,7 @@ struct WallHist {
 
 /// Forces accumulated by one thread over the index range [lo, hi).
 struct ThreadBuf {
-  std::vector<double> f[6];
+  std::vector<double> f;  ///< 8 doubles per grain of [lo, hi): fx fy fz tx ty tz - -
   std::int32_t lo = 0, hi = 0;
   std::size_t pair_begin = 0, pair_end = 0;
   std::vector<BrokenBond> broken;
@@ -498,17 +498,42 @@ struct Engine::Impl {
       if (lo > hi) lo = hi = 0;
       tb.lo = lo;
       tb.hi = hi;
-      if (T > 1)
-        for (auto& f : tb.f) f.assign(static_cast<std::size_t>(hi - lo), 0.0);
+      tb.f.assign(8 * static_cast<std::size_t>(hi - lo), 0.0);
     }
   }
 
   // ---- forces ------------------------------------------------------------------------------
   struct KernelOut {
-    double *fx, *fy, *fz, *tx, *ty, *tz;
-    std::int32_t off;  // index offset of the buffers
+    double* f;         // 8 doubles per grain: fx fy fz tx ty tz - -
+    std::int32_t off;  // index offset of the buffer
     std::vector<BrokenBond>* broken;
   };
+
+  // Grain state packed for the pair kernel: the kernel touches a partner j through 1.5 cache
+  // lines (x y z r | vx vy vz wx wy wz - -) instead of ten separate arrays.
+  std::vector<double> pk_a, pk_b;
+
+  void pack() {
+    const std::size_t n = p.size();
+    pk_a.resize(4 * n);
+    pk_b.resize(8 * n);
+    double* __restrict a = pk_a.data();
+    double* __restrict b = pk_b.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      a[4 * i + 0] = p.x[i];
+      a[4 * i + 1] = p.y[i];
+      a[4 * i + 2] = p.z[i];
+      a[4 * i + 3] = p.radius[i];
+      b[8 * i + 0] = p.vx[i];
+      b[8 * i + 1] = p.vy[i];
+      b[8 * i + 2] = p.vz[i];
+      b[8 * i + 3] = p.wx[i];
+      b[8 * i + 4] = p.wy[i];
+      b[8 * i + 5] = p.wz[i];
+      b[8 * i + 6] = 0.0;
+      b[8 * i + 7] = 0.0;
+    }
+  }
 
   template <bool ROT, bool FRIC, bool BOND>
   void pair_kernel(std::size_t kb, std::size_t ke, const KernelOut& o) {
@@ -524,32 +549,22 @@ struct Engine::Impl {
     const double mu = m.friction;
     const double Fphi = cfg.bond_strength_N;
     const double h = dt;
-    const double* __restrict X = p.x.data();
-    const double* __restrict Y = p.y.data();
-    const double* __restrict Z = p.z.data();
-    const double* __restrict VX = p.vx.data();
-    const double* __restrict VY = p.vy.data();
-    const double* __restrict VZ = p.vz.data();
-    const double* __restrict WX = p.wx.data();
-    const double* __restrict WY = p.wy.data();
-    const double* __restrict WZ = p.wz.data();
-    const double* __restrict R = p.radius.data();
-    double* __restrict fx = o.fx - o.off;
-    double* __restrict fy = o.fy - o.off;
-    double* __restrict fz = o.fz - o.off;
-    double* __restrict tx = o.tx - o.off;
-    double* __restrict ty = o.ty - o.off;
-    double* __restrict tz = o.tz - o.off;
+    const double* __restrict A = pk_a.data();
+    const double* __restrict B = pk_b.data();
+    double* __restrict F = o.f - 8 * static_cast<std::ptrdiff_t>(o.off);
     Pair* __restrict P = pairs.data();
     for (std::size_t k = kb; k < ke; ++k) {
       Pair& q = P[k];
       const std::int32_t i = q.i, j = q.j;
-      double dx = X[j] - X[i], dy = Y[j] - Y[i];
-      const double dz = Z[j] - Z[i];
+      const double* __restrict ai4 = A + 4 * static_cast<std::ptrdiff_t>(i);
+      const double* __restrict aj4 = A + 4 * static_cast<std::ptrdiff_t>(j);
+      double dx = aj4[0] - ai4[0], dy = aj4[1] - ai4[1];
+      const double dz = aj4[2] - ai4[2];
       if (dx > hLx) dx -= Lx; else if (dx < -hLx) dx += Lx;
       if (dy > hLy) dy -= Ly; else if (dy < -hLy) dy += Ly;
       const double r2 = dx * dx + dy * dy + dz * dz;
-      const double rs = R[i] + R[j];
+      const double Ri = ai4[3], Rj = aj4[3];
+      const double rs = Ri + Rj;
       bool bonded = BOND && (q.flags & kBonded);
       if (r2 >= rs * rs && !bonded) {
         q.hx = q.hy = q.hz = q.fn = 0.0;
@@ -560,12 +575,14 @@ struct Engine::Impl {
       const double nx = r > 0.0 ? dx * inv_r : 0.0, ny = r > 0.0 ? dy * inv_r : 0.0,
                    nz = r > 0.0 ? dz * inv_r : 1.0;  // n points from i to j
       const double delta = rs - r;
-      const double ai = R[i] - 0.5 * delta, aj = R[j] - 0.5 * delta;  // arms to contact point
-      double vrx = VX[i] - VX[j], vry = VY[i] - VY[j], vrz = VZ[i] - VZ[j];
+      const double ai = Ri - 0.5 * delta, aj = Rj - 0.5 * delta;  // arms to contact point
+      const double* __restrict bi = B + 8 * static_cast<std::ptrdiff_t>(i);
+      const double* __restrict bj = B + 8 * static_cast<std::ptrdiff_t>(j);
+      double vrx = bi[0] - bj[0], vry = bi[1] - bj[1], vrz = bi[2] - bj[2];
       if (ROT) {
         // (a_i w_i + a_j w_j) x n: surface velocities at the contact point.
-        const double sx = ai * WX[i] + aj * WX[j], sy = ai * WY[i] + aj * WY[j],
-                     sz = ai * WZ[i] + aj * WZ[j];
+        const double sx = ai * bi[3] + aj * bj[3], sy = ai * bi[4] + aj * bj[4],
+                     sz = ai * bi[5] + aj * bj[5];
         vrx += sy * nz - sz * ny;
         vry += sz * nx - sx * nz;
         vrz += sx * ny - sy * nx;
@@ -591,7 +608,7 @@ struct Engine::Impl {
             BrokenBond bb;
             bb.id_a = p.id[i];
             bb.id_b = p.id[j];
-            bb.position_m = {X[i] + ai * nx, Y[i] + ai * ny, Z[i] + ai * nz};
+            bb.position_m = {ai4[0] + ai * nx, ai4[1] + ai * ny, ai4[2] + ai * nz};
             bb.time_s = time;
             bb.step = steps;
             bb.mode = c == contact::BondCheck::tension ? BondBreak::tension : BondBreak::shear;
@@ -622,21 +639,23 @@ struct Engine::Impl {
       q.fn = Fn;
       // Force on i: -Fn n + Ft; on j the opposite.
       const double Fx = -Fn * nx + ftx, Fy = -Fn * ny + fty, Fz = -Fn * nz + ftz;
-      fx[i] += Fx;
-      fy[i] += Fy;
-      fz[i] += Fz;
-      fx[j] -= Fx;
-      fy[j] -= Fy;
-      fz[j] -= Fz;
+      double* __restrict fi = F + 8 * static_cast<std::ptrdiff_t>(i);
+      double* __restrict fj = F + 8 * static_cast<std::ptrdiff_t>(j);
+      fi[0] += Fx;
+      fi[1] += Fy;
+      fi[2] += Fz;
+      fj[0] -= Fx;
+      fj[1] -= Fy;
+      fj[2] -= Fz;
       if (ROT && (FRIC || BOND)) {
         // M = r x F_s with r = a n for i and -a n for j (force -F_s): both a (n x F_s).
         const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-        tx[i] += ai * cx;
-        ty[i] += ai * cy;
-        tz[i] += ai * cz;
-        tx[j] += aj * cx;
-        ty[j] += aj * cy;
-        tz[j] += aj * cz;
+        fi[3] += ai * cx;
+        fi[4] += ai * cy;
+        fi[5] += ai * cz;
+        fj[3] += aj * cx;
+        fj[4] += aj * cy;
+        fj[5] += aj * cz;
       }
     }
   }
@@ -707,19 +726,8 @@ struct Engine::Impl {
   void contact_forces() {
     const std::size_t n = p.size();
     const int T = static_cast<int>(tbuf.size());
-    if (T <= 1) {
-      std::fill(p.fx.begin(), p.fx.end(), 0.0);
-      std::fill(p.fy.begin(), p.fy.end(), 0.0);
-      std::fill(p.fz.begin(), p.fz.end(), 0.0);
-      std::fill(p.tx.begin(), p.tx.end(), 0.0);
-      std::fill(p.ty.begin(), p.ty.end(), 0.0);
-      std::fill(p.tz.begin(), p.tz.end(), 0.0);
-      KernelOut o{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data(), 0,
-                  &broken};
-      pair_kernel<ROT, FRIC, BOND>(0, pairs.size(), o);
-      return;
-    }
-#pragma omp parallel num_threads(T)
+    pack();
+#pragma omp parallel num_threads(T) if (T > 1)
     {
 #ifdef _OPENMP
       const int t = omp_get_thread_num();
@@ -727,10 +735,9 @@ struct Engine::Impl {
       const int t = 0;
 #endif
       ThreadBuf& tb = tbuf[t];
-      for (auto& f : tb.f) std::fill(f.begin(), f.end(), 0.0);
+      std::fill(tb.f.begin(), tb.f.end(), 0.0);
       tb.broken.clear();
-      KernelOut o{tb.f[0].data(), tb.f[1].data(), tb.f[2].data(), tb.f[3].data(),
-                  tb.f[4].data(), tb.f[5].data(), tb.lo, &tb.broken};
+      KernelOut o{tb.f.data(), tb.lo, &tb.broken};
       pair_kernel<ROT, FRIC, BOND>(tb.pair_begin, tb.pair_end, o);
 #pragma omp barrier
       // Reduce: each grain sums the buffers of the threads whose range covers it, in thread
@@ -742,7 +749,8 @@ struct Engine::Impl {
         for (int u = 0; u < T; ++u) {
           const ThreadBuf& b = tbuf[u];
           if (i < b.lo || i >= b.hi) continue;
-          for (int c = 0; c < 6; ++c) s[c] += b.f[c][i - b.lo];
+          const double* f = b.f.data() + 8 * static_cast<std::size_t>(i - b.lo);
+          for (int c = 0; c < 6; ++c) s[c] += f[c];
         }
         p.fx[i] = s[0];
         p.fy[i] = s[1];
