@@ -59,9 +59,10 @@ struct CaseSpec {
 
   // ---- time windows ----
   /// Threshold: a u* entrains when the first take-off happens within this window, (0, 100] s.
-  /// Default 0.05 s: 5x the seed's longest response time (t_crit ~ 1e-2 s, Fig. 4) and 11
-  /// sqrt(d/g) for 200 um; docs/physics-entrainment.md gives the measured sensitivity.
-  double threshold_window_s = 0.05;
+  /// Default 0.1 s, chosen by convergence: on the test bed the threshold found with windows of
+  /// 0.02 / 0.05 / 0.1 / 0.2 s is 0.44 / 0.296 / 0.268 / 0.268 m/s, so 0.1 s is the shortest
+  /// window whose doubling leaves it inside the 3% bracket (docs/physics-entrainment.md).
+  double threshold_window_s = 0.1;
   /// Rate run: total simulated time after wind start, (0, 100] s.
   double rate_duration_s = 0.05;
   /// Rate run: the steady window starts this long after the first take-off, [0, duration).
