@@ -39,3 +39,8 @@ if(TARGET entrain_dem AND EXISTS ${PROJECT_SOURCE_DIR}/dem/experiment/entrainmen
   target_link_libraries(entrain-calibrate PRIVATE entrain_calibrate entrain_dem entrain_warnings)
   set(ENTRAIN_CALIBRATE_HAS_EXE ON PARENT_SCOPE)
 endif()
+
+# The accuracy-cost study (issue 6) lives in its own folder with its own command.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/study/CMakeLists.txt)
+  add_subdirectory(study)
+endif()
