@@ -24,8 +24,8 @@ gtest_discover_tests(entrain_runtime_tests TEST_PREFIX "runtime." DISCOVERY_TIME
 if(ENTRAIN_BUILD_FORTRAN AND TARGET entrain_fortran)
   add_executable(entrain_fortran_status_test test_fortran_status.f90)
   target_link_libraries(entrain_fortran_status_test PRIVATE entrain_fortran)
-  add_test(NAME runtime.fortran_status_codes COMMAND entrain_fortran_status_test
-           ${PROJECT_SOURCE_DIR}/include/entrain/status.def)
+  target_compile_options(entrain_fortran_status_test PRIVATE -std=f2008 -Wall -Wextra)
+  add_test(NAME runtime.fortran_status_codes COMMAND entrain_fortran_status_test)
   set_tests_properties(runtime.fortran_status_codes PROPERTIES LABELS "runtime")
 endif()
 

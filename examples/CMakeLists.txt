@@ -1,0 +1,22 @@
+# Host examples in C, C++ and Fortran; ctest builds and runs each (they check their own results).
+add_executable(saltation_step_c saltation_step.c)
+target_link_libraries(saltation_step_c PRIVATE entrain::entrain m entrain_warnings)
+add_test(NAME example.c COMMAND saltation_step_c --steps 5)
+add_test(NAME example.c_snow_with_file
+         COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/schemes/jia-wang-table3.json
+                 --material snow --steps 3 --u-star 0.3)
+add_test(NAME example.c_bad_scheme COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/tests/runtime/corpus/11-version-2.json)
+set_tests_properties(example.c_bad_scheme PROPERTIES WILL_FAIL TRUE)
+
+find_package(Threads REQUIRED)
+add_executable(saltation_step_cpp saltation_step.cpp)
+target_link_libraries(saltation_step_cpp PRIVATE entrain::entrain Threads::Threads entrain_warnings)
+add_test(NAME example.cpp COMMAND saltation_step_cpp --threads 8)
+
+if(ENTRAIN_BUILD_FORTRAN AND TARGET entrain_fortran)
+  add_executable(saltation_step_f saltation_step.f90)
+  target_link_libraries(saltation_step_f PRIVATE entrain_fortran)
+  target_compile_options(saltation_step_f PRIVATE -std=f2008 -Wall -Wextra)
+  add_test(NAME example.fortran COMMAND saltation_step_f)
+endif()
+set_tests_properties(example.c example.c_snow_with_file example.cpp PROPERTIES LABELS "runtime;example")
