@@ -24,8 +24,6 @@ set(ENTRAIN_RUNTIME_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/sampler.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/status.cpp
   ${ENTRAIN_DEFAULT_SCHEME_CPP})
-# Kept for targets that compile the runtime themselves (the libFuzzer target).
-set(ENTRAIN_RUNTIME_SOURCES ${ENTRAIN_RUNTIME_SOURCES} PARENT_SCOPE)
 set(ENTRAIN_RANDOM123_INCLUDE_DIR ${ENTRAIN_RANDOM123_INCLUDE_DIR} PARENT_SCOPE)
 
 if(ENTRAIN_SHARED)
@@ -59,6 +57,18 @@ if(ENTRAIN_SHARED)
   target_link_options(entrain PRIVATE -Wl,--exclude-libs,ALL
     -Wl,--version-script=${PROJECT_SOURCE_DIR}/cmake/entrain.map)
   set_property(TARGET entrain APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/entrain.map)
+endif()
+
+# The runtime compiled with libFuzzer coverage and sanitizers, for tests/runtime/fuzz_loader.cpp.
+if(ENTRAIN_FUZZ)
+  add_library(entrain_fuzz_runtime STATIC ${ENTRAIN_RUNTIME_SOURCES})
+  target_include_directories(entrain_fuzz_runtime
+    PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated/include
+    PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(entrain_fuzz_runtime SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DIR})
+  target_compile_options(entrain_fuzz_runtime PRIVATE -ffp-contract=off -fno-trapping-math
+    -fopenmp-simd -fno-math-errno -fsanitize=fuzzer-no-link,address,undefined)
+  target_link_libraries(entrain_fuzz_runtime PRIVATE nlohmann_json::nlohmann_json entrain_warnings)
 endif()
 
 if(ENTRAIN_BUILD_FORTRAN)
