@@ -249,8 +249,8 @@ Campaign parse_campaign(const json& j) {
     c.materials.push_back(m);
   }
   if (!j.contains("diameters_um")) fail("/diameters_um", "required array of diameters in [10, 10000] um");
-  for (double d : get_list(j["diameters_um"], "/diameters_um", 10.0, 10000.0, false, "um"))
-    c.diameters_m.push_back(d * 1e-6);
+  c.diameters_um = get_list(j["diameters_um"], "/diameters_um", 10.0, 10000.0, false, "um");
+  for (double d : c.diameters_um) c.diameters_m.push_back(d / 1e6);
   if (!j.contains("cohesions_G")) fail("/cohesions_G", "required array of F_Phi in units of G, each in [0, 10000]");
   c.cohesions_G = get_list(j["cohesions_G"], "/cohesions_G", 0.0, 1e4, false, "G");
   if (!j.contains("u_star")) fail("/u_star", "required object {relative_to_threshold: [...]} or {absolute_m_s: [...]}");
@@ -281,7 +281,8 @@ Campaign parse_campaign(const json& j) {
   if (j.contains("repeats")) c.repeats = static_cast<int>(get_int(j["repeats"], "/repeats", 1, 1000));
   c.accuracy.repeats = c.repeats;
   if (j.contains("seed")) {
-    if (!j["seed"].is_number_unsigned()) fail("/seed", "must be an integer in [0, 2^64 - 1]");
+    if (!j["seed"].is_number_integer() || (!j["seed"].is_number_unsigned() && j["seed"].get<std::int64_t>() < 0))
+      fail("/seed", "must be an integer in [0, 2^64 - 1]");
     c.seed = j["seed"].get<std::uint64_t>();
   }
   if (j.contains("fit")) {
@@ -290,7 +291,9 @@ Campaign parse_campaign(const json& j) {
     if (f.contains("bootstrap_replicates"))
       c.fit.bootstrap_replicates = static_cast<int>(get_int(f["bootstrap_replicates"], "/fit/bootstrap_replicates", 0, 100000));
     if (f.contains("bootstrap_seed")) {
-      if (!f["bootstrap_seed"].is_number_unsigned()) fail("/fit/bootstrap_seed", "must be an integer in [0, 2^64 - 1]");
+      const json& bs = f["bootstrap_seed"];
+      if (!bs.is_number_integer() || (!bs.is_number_unsigned() && bs.get<std::int64_t>() < 0))
+        fail("/fit/bootstrap_seed", "must be an integer in [0, 2^64 - 1]");
       c.fit.bootstrap_seed = f["bootstrap_seed"].get<std::uint64_t>();
     }
   }
@@ -318,8 +321,7 @@ Campaign load_campaign(const std::string& path) {
 nlohmann::json campaign_to_json(const Campaign& c) {
   json mats = json::array();
   for (const auto& m : c.materials) mats.push_back({{"name", m.name}, {"density_kg_m3", m.density_kg_m3}});
-  json d = json::array();
-  for (double x : c.diameters_m) d.push_back(x * 1e6);
+  json d = c.diameters_um;
   json u = json::object();
   u[c.u_star.mode == UStarRule::Mode::relative ? "relative_to_threshold" : "absolute_m_s"] = c.u_star.values;
   json acc = preset_to_json(c.accuracy);
@@ -352,16 +354,17 @@ std::string campaign_hash(const Campaign& c) {
 std::vector<CaseSpec> enumerate_cases(const Campaign& c) {
   std::vector<CaseSpec> out;
   for (const auto& m : c.materials)
-    for (double d : c.diameters_m)
+    for (std::size_t di = 0; di < c.diameters_m.size(); ++di)
       for (int r = 0; r < c.repeats; ++r)
         for (double coh : c.cohesions_G) {
           CaseSpec s;
           s.index = out.size();
           s.material = m;
+          const double d = c.diameters_m[di];
           s.diameter_m = d;
           s.cohesion_G = coh;
           s.repeat = r;
-          const std::string dstr = short_num(d * 1e6);
+          const std::string dstr = short_num(c.diameters_um[di]);
           s.bed_key = m.name + "-d" + dstr + "um-r" + std::to_string(r);
           s.id = m.name + "-d" + dstr + "um-c" + short_num(coh) + "G-r" + std::to_string(r);
           s.bed_seed = mix(fnv1a64(std::to_string(c.seed) + "|bed|" + m.name + "|" + num(d) + "|" + std::to_string(r)));
@@ -377,12 +380,12 @@ nlohmann::json quick_campaign_json() {
     "format": "entrain-campaign",
     "version": 1,
     "name": "quick-sand-200um",
-    "description": "Embedded quick campaign: sand 200 um, cohesionless and 5 G, three u* relative to each bed's threshold, quick preset.",
+    "description": "Embedded quick campaign: sand 200 um, cohesionless and 2 G, three u* relative to each bed's threshold, 4 beds, quick preset.",
     "materials": ["sand"],
     "diameters_um": [200],
-    "cohesions_G": [0, 5],
+    "cohesions_G": [0, 2],
     "u_star": {"relative_to_threshold": [1.25, 1.6, 2.0]},
-    "repeats": 2,
+    "repeats": 4,
     "seed": 2026,
     "accuracy": "quick",
     "fit": {"bootstrap_replicates": 1000, "bootstrap_seed": 1}

@@ -59,7 +59,8 @@ struct Campaign {
   std::string name;
   std::string description;
   std::vector<MaterialSpec> materials;
-  std::vector<double> diameters_m;
+  std::vector<double> diameters_um;  // as given
+  std::vector<double> diameters_m;   // diameters_um / 1e6
   std::vector<double> cohesions_G;
   UStarRule u_star;
   int repeats = 5;

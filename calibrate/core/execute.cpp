@@ -174,7 +174,6 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
   }
   for (auto& t : pool) t.join();
   sum.wall_s = std::chrono::duration<double>(clock::now() - t0).count();
-  if (options.on_progress) options.on_progress(snapshot());
   return sum;
 }
 

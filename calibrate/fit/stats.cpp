@@ -174,8 +174,8 @@ double fit_through_origin(const std::vector<double>& x, const std::vector<double
 Interval percentile_interval(std::vector<double> v, double level) {
   gsl_quiet();
   if (v.empty()) throw std::invalid_argument("percentile_interval: empty bootstrap distribution");
-  if (!(level > 0.0 && level < 1.0))
-    throw std::invalid_argument("percentile_interval: level must be in (0, 1), got " + std::to_string(level));
+  if (!(level > 0.0 && level <= 1.0))
+    throw std::invalid_argument("percentile_interval: level must be in (0, 1], got " + std::to_string(level));
   gsl_sort(v.data(), 1, v.size());
   const double tail = 0.5 * (1.0 - level);
   return {gsl_stats_quantile_from_sorted_data(v.data(), 1, v.size(), tail),
@@ -190,7 +190,8 @@ double expanded_level(double level, std::size_t n) {
   const double nu = static_cast<double>(n - 1);
   const double t = gsl_cdf_tdist_Qinv(0.5 * (1.0 - level), nu);
   const double tail = gsl_cdf_ugaussian_P(-std::sqrt(static_cast<double>(n) / nu) * t);
-  return 1.0 - 2.0 * tail;
+  // Very few beds push the level to 1: the interval is then the whole bootstrap range.
+  return std::min(1.0, 1.0 - 2.0 * tail);
 }
 
 }  // namespace entrain::cal::fit

@@ -67,14 +67,14 @@ KsResult ks_test(std::vector<double> x, const std::function<double(double)>& cdf
 double normal_cdf(double x, double mean, double std);
 double lognormal_cdf(double x, double median, double sigma_ln);
 
-// Percentile interval of a bootstrap distribution at the given two-sided level (e.g. 0.95).
-// Throws std::invalid_argument if v is empty or level is outside (0, 1).
+// Percentile interval of a bootstrap distribution at the given two-sided level (e.g. 0.95;
+// 1 gives [min, max]). Throws std::invalid_argument if v is empty or level is outside (0, 1].
 Interval percentile_interval(std::vector<double> v, double level);
 
 // Hesterberg's expanded percentile level for a bootstrap over n independent units (here beds):
 // the plain percentile interval is too narrow for small n (it lacks the n/(n-1) variance factor
 // and the Student-t tail), so the tail probability is taken as Phi(-sqrt(n/(n-1)) t_{n-1}).
-// Returns the two-sided level to pass to percentile_interval; n < 2 returns `level`.
+// Returns the two-sided level (at most 1) to pass to percentile_interval; n < 2 returns `level`.
 double expanded_level(double level, std::size_t n);
 
 }  // namespace entrain::cal::fit

@@ -1,5 +1,42 @@
 # Tests of calibrate/ (issue 5). Fast: the whole folder runs in well under a minute.
+set(ENTRAIN_CAL_TEST_DEFS ENTRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(test_calibrate_fit test_fit.cpp)
 target_include_directories(test_calibrate_fit PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(test_calibrate_fit PRIVATE entrain_calfit GTest::gtest_main entrain_warnings)
 gtest_discover_tests(test_calibrate_fit PROPERTIES LABELS calibrate)
+
+if(NOT TARGET entrain_calibrate)
+  return()
+endif()
+
+add_executable(test_calibrate_core test_campaign.cpp test_pipeline.cpp)
+target_include_directories(test_calibrate_core PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_calibrate_core PRIVATE ${ENTRAIN_CAL_TEST_DEFS})
+target_link_libraries(test_calibrate_core PRIVATE entrain_calibrate entrain::entrain GTest::gtest_main entrain_warnings)
+gtest_discover_tests(test_calibrate_core PROPERTIES LABELS calibrate)
+
+# TEST-ONLY: the command line with the synthetic runner, for the command-level tests.
+add_executable(entrain-calibrate-synthetic synthetic_calibrate_main.cpp)
+target_include_directories(entrain-calibrate-synthetic PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(entrain-calibrate-synthetic PRIVATE entrain_calibrate entrain_warnings)
+
+find_program(ENTRAIN_MPIRUN NAMES mpirun mpiexec)
+set(ENTRAIN_CAL_MPI_TEST OFF)
+if(ENTRAIN_MPI AND ENTRAIN_MPIRUN)
+  set(ENTRAIN_CAL_MPI_TEST ON)
+endif()
+set(ENTRAIN_CAL_DEM_EXE "")
+if(TARGET entrain-calibrate)
+  set(ENTRAIN_CAL_DEM_EXE $<TARGET_FILE:entrain-calibrate>)
+endif()
+add_test(NAME calibrate.cli
+  COMMAND ${CMAKE_COMMAND}
+    -DSYNTH=$<TARGET_FILE:entrain-calibrate-synthetic>
+    -DDEM=${ENTRAIN_CAL_DEM_EXE}
+    -DMPIRUN=${ENTRAIN_MPIRUN}
+    -DWITH_MPI=${ENTRAIN_CAL_MPI_TEST}
+    -DSRC=${PROJECT_SOURCE_DIR}
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-work
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+set_tests_properties(calibrate.cli PROPERTIES LABELS calibrate TIMEOUT 300)

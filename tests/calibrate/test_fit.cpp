@@ -102,7 +102,10 @@ TEST(PercentileInterval, QuantilesOfKnownData) {
   EXPECT_NEAR(ci.lo, 5.0, 1e-12);
   EXPECT_NEAR(ci.hi, 95.0, 1e-12);
   EXPECT_THROW(fit::percentile_interval({}, 0.95), std::invalid_argument);
-  EXPECT_THROW(fit::percentile_interval({1.0}, 1.0), std::invalid_argument);
+  EXPECT_THROW(fit::percentile_interval({1.0}, 1.5), std::invalid_argument);
+  const auto all = fit::percentile_interval(v, 1.0);
+  EXPECT_EQ(all.lo, 0.0);
+  EXPECT_EQ(all.hi, 100.0);
 }
 
 TEST(PercentileInterval, ExpandedLevelForFewBeds) {
@@ -111,6 +114,9 @@ TEST(PercentileInterval, ExpandedLevelForFewBeds) {
   // Large n tends to the nominal level.
   EXPECT_NEAR(fit::expanded_level(0.95, 100000), 0.95, 1e-4);
   EXPECT_DOUBLE_EQ(fit::expanded_level(0.95, 1), 0.95);
+  // Two beds: t_1 = 12.71, the tail is below 1e-15, so the whole bootstrap range is used.
+  EXPECT_LE(fit::expanded_level(0.95, 2), 1.0);
+  EXPECT_GT(fit::expanded_level(0.95, 2), 0.999);
 }
 
 TEST(ShaoLu, RegressorMatchesHandValue) {

@@ -1,0 +1,229 @@
+// Campaign parsing and validation, case enumeration, the shipped campaign files.
+#include "calibrate/core/campaign.hpp"
+#include "calibrate/core/execute.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace entrain::cal;
+using nlohmann::json;
+
+namespace {
+
+json minimal() {
+  return json::parse(R"({"format": "entrain-campaign", "version": 1, "name": "t",
+    "materials": ["sand"], "diameters_um": [200], "cohesions_G": [0, 10],
+    "u_star": {"relative_to_threshold": [1.2, 1.6]}, "accuracy": "quick"})");
+}
+
+// The message of the CampaignError thrown for j.
+std::string error_of(const json& j) {
+  try {
+    parse_campaign(j);
+  } catch (const CampaignError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Campaign, ParsesAndResolvesThePreset) {
+  const Campaign c = parse_campaign(minimal());
+  EXPECT_EQ(c.materials.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.materials[0].density_kg_m3, 2650.0);  // Table 1
+  EXPECT_DOUBLE_EQ(c.diameters_m[0], 200e-6);
+  EXPECT_EQ(c.accuracy.name, "quick");
+  EXPECT_EQ(c.repeats, preset_by_name("quick").repeats);
+  EXPECT_EQ(c.u_star.mode, UStarRule::Mode::relative);
+}
+
+TEST(Campaign, SnowHasTableOneDensity) {
+  json j = minimal();
+  j["materials"] = {"snow"};
+  EXPECT_DOUBLE_EQ(parse_campaign(j).materials[0].density_kg_m3, 910.0);
+}
+
+TEST(Campaign, ErrorsNameTheFieldAndTheRange) {
+  json j = minimal();
+  j["diameters_um"] = {200, -3};
+  std::string e = error_of(j);
+  EXPECT_NE(e.find("/diameters_um/1"), std::string::npos) << e;
+  EXPECT_NE(e.find("[10, 10000]"), std::string::npos) << e;
+
+  j = minimal();
+  j["cohesions_G"] = {0, 20000};
+  e = error_of(j);
+  EXPECT_NE(e.find("/cohesions_G/1"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 10000]"), std::string::npos) << e;
+
+  j = minimal();
+  j["u_star"] = {{"relative_to_threshold", {0.5}}};
+  e = error_of(j);
+  EXPECT_NE(e.find("/u_star/relative_to_threshold/0"), std::string::npos) << e;
+  EXPECT_NE(e.find("(1, 100]"), std::string::npos) << e;
+
+  j = minimal();
+  j["u_star"] = {{"relative_to_threshold", {1.5}}, {"absolute_m_s", {0.5}}};
+  EXPECT_NE(error_of(j).find("exactly one"), std::string::npos);
+
+  j = minimal();
+  j["accuracy"] = "fastest";
+  e = error_of(j);
+  EXPECT_NE(e.find("/accuracy"), std::string::npos) << e;
+  EXPECT_NE(e.find("quick, standard, reference"), std::string::npos) << e;
+
+  j = minimal();
+  j["accuracy"] = {{"preset", "standard"}, {"overrides", {{"dt_fraction", 0.5}}}};
+  e = error_of(j);
+  EXPECT_NE(e.find("/accuracy/overrides/dt_fraction"), std::string::npos) << e;
+  EXPECT_NE(e.find("(0, 0.2]"), std::string::npos) << e;
+
+  j = minimal();
+  j["repeat"] = 3;  // typo of "repeats"
+  e = error_of(j);
+  EXPECT_NE(e.find("/repeat"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown field"), std::string::npos) << e;
+
+  j = minimal();
+  j["materials"] = {"gravel"};
+  EXPECT_NE(error_of(j).find("/materials/0"), std::string::npos);
+
+  j = minimal();
+  j["repeats"] = 0;
+  e = error_of(j);
+  EXPECT_NE(e.find("/repeats"), std::string::npos) << e;
+  EXPECT_NE(e.find("[1, 1000]"), std::string::npos) << e;
+
+  j = minimal();
+  j["diameters_um"] = {200, 200};
+  EXPECT_NE(error_of(j).find("duplicate"), std::string::npos);
+
+  j = minimal();
+  j.erase("format");
+  EXPECT_NE(error_of(j).find("/format"), std::string::npos);
+}
+
+TEST(Campaign, OverridesChangeOnlyTheirField) {
+  json j = minimal();
+  j["accuracy"] = {{"preset", "standard"}, {"overrides", {{"dt_fraction", 0.02}, {"box_x_d", 30}}}};
+  const Campaign c = parse_campaign(j);
+  const AccuracyPreset& s = preset_by_name("standard");
+  EXPECT_DOUBLE_EQ(c.accuracy.dt_fraction, 0.02);
+  EXPECT_DOUBLE_EQ(c.accuracy.box_x_d, 30.0);
+  EXPECT_DOUBLE_EQ(c.accuracy.box_y_d, s.box_y_d);
+  EXPECT_DOUBLE_EQ(c.accuracy.rate_duration_s, s.rate_duration_s);
+}
+
+TEST(Campaign, HashFollowsMeaningNotSpelling) {
+  const Campaign a = parse_campaign(minimal());
+  // Same meaning, other spelling: key order, preset given as object with no overrides.
+  json j = json::parse(R"({"accuracy": {"preset": "quick"}, "name": "t", "version": 1,
+    "format": "entrain-campaign", "cohesions_G": [0, 10], "diameters_um": [200.0],
+    "materials": [{"name": "sand", "density_kg_m3": 2650}],
+    "u_star": {"relative_to_threshold": [1.2, 1.6]}})");
+  EXPECT_EQ(campaign_hash(a), campaign_hash(parse_campaign(j)));
+  // Any change of meaning changes the hash.
+  for (auto edit : std::vector<std::function<void(json&)>>{
+           [](json& x) { x["cohesions_G"] = {0, 11}; },
+           [](json& x) { x["seed"] = 2; },
+           [](json& x) { x["accuracy"] = "standard"; },
+           [](json& x) { x["repeats"] = 3; },
+           [](json& x) { x["u_star"] = {{"absolute_m_s", {1.2, 1.6}}}; },
+           [](json& x) { x["fit"] = {{"bootstrap_replicates", 10}}; }}) {
+    json k = minimal();
+    edit(k);
+    EXPECT_NE(campaign_hash(a), campaign_hash(parse_campaign(k))) << k.dump();
+  }
+  // Round trip through the normalised form keeps the hash.
+  EXPECT_EQ(campaign_hash(a), campaign_hash(parse_campaign(campaign_to_json(a))));
+}
+
+TEST(Campaign, CasesShareBedsAcrossCohesionsOnly) {
+  json j = minimal();
+  j["repeats"] = 3;
+  j["diameters_um"] = {200, 300};
+  const auto cases = enumerate_cases(parse_campaign(j));
+  ASSERT_EQ(cases.size(), 2u * 2u * 3u);
+  std::set<std::string> ids, beds;
+  std::set<std::uint64_t> bed_seeds, run_seeds;
+  for (const auto& c : cases) {
+    ids.insert(c.id);
+    beds.insert(c.bed_key);
+    bed_seeds.insert(c.bed_seed);
+    run_seeds.insert(c.run_seed);
+  }
+  EXPECT_EQ(ids.size(), cases.size());
+  EXPECT_EQ(beds.size(), 2u * 3u);       // one bed per (d, repeat)
+  EXPECT_EQ(bed_seeds.size(), 2u * 3u);  // a bed's seed ignores the cohesion
+  EXPECT_EQ(run_seeds.size(), cases.size());
+  EXPECT_EQ(cases[0].id, "sand-d200um-c0G-r0");
+  EXPECT_EQ(cases[1].id, "sand-d200um-c10G-r0");  // cases of one bed are adjacent
+  EXPECT_EQ(cases[0].bed_key, cases[1].bed_key);
+  // Adding a cohesion level leaves the other cases' seeds alone (results stay comparable).
+  j["cohesions_G"] = {0, 5, 10};
+  const auto more = enumerate_cases(parse_campaign(j));
+  EXPECT_EQ(more[0].bed_seed, cases[0].bed_seed);
+  EXPECT_EQ(more[0].run_seed, cases[0].run_seed);
+}
+
+TEST(Campaign, ShardsPartitionWholeBeds) {
+  json j = minimal();
+  j["repeats"] = 5;
+  j["diameters_um"] = {200, 300, 400};
+  const auto all = enumerate_cases(parse_campaign(j));
+  std::set<std::string> seen;
+  std::map<std::string, int> bed_part;
+  for (int i = 0; i < 3; ++i)
+    for (int r = 0; r < 2; ++r)
+      for (const auto& c : select_cases(all, {i, 3}, {r, 2})) {
+        EXPECT_TRUE(seen.insert(c.id).second) << c.id << " in two parts";
+        const int part = i * 2 + r;
+        auto [it, fresh] = bed_part.emplace(c.bed_key, part);
+        EXPECT_EQ(it->second, part) << "bed " << c.bed_key << " split over parts";
+      }
+  EXPECT_EQ(seen.size(), all.size());
+  EXPECT_EQ(parse_shard("2/4").index, 2);
+  EXPECT_THROW(parse_shard("4/4"), std::invalid_argument);
+  EXPECT_THROW(parse_shard("1-4"), std::invalid_argument);
+  EXPECT_THROW(parse_shard("/4"), std::invalid_argument);
+}
+
+TEST(Campaign, PresetsAreOrderedByCost) {
+  const auto& q = preset_by_name("quick");
+  const auto& s = preset_by_name("standard");
+  const auto& r = preset_by_name("reference");
+  EXPECT_GE(q.dt_fraction, s.dt_fraction);
+  EXPECT_GE(s.dt_fraction, r.dt_fraction);
+  EXPECT_LE(q.box_x_d * q.box_y_d, s.box_x_d * s.box_y_d);
+  EXPECT_LE(s.rate_duration_s, r.rate_duration_s);
+  EXPECT_EQ(r.box_x_d, 40.0);  // the reference is the seed's box (Sec. 2.4)
+  EXPECT_EQ(r.box_y_d, 20.0);
+  EXPECT_EQ(r.box_z_d, 60.0);
+  EXPECT_EQ(r.frozen_depth_d, 0.0);
+  EXPECT_EQ(r.repeats, 5);
+}
+
+TEST(Campaign, ShippedCampaignFilesParse) {
+  const Campaign t2 = load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/jia-wang-table2.json");
+  ASSERT_EQ(t2.materials.size(), 2u);
+  std::set<std::string> mats{t2.materials[0].name, t2.materials[1].name};
+  EXPECT_EQ(mats, (std::set<std::string>{"sand", "snow"}));
+  EXPECT_EQ(t2.diameters_m, (std::vector<double>{200e-6, 300e-6, 400e-6, 600e-6}));  // Table 2
+  EXPECT_EQ(t2.cohesions_G.front(), 0.0);
+  EXPECT_EQ(t2.cohesions_G.back(), 50.0);
+  EXPECT_EQ(t2.repeats, 5);
+  const Campaign q = load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/quick.json");
+  EXPECT_EQ(campaign_hash(q), campaign_hash(parse_campaign(quick_campaign_json())))
+      << "campaigns/quick.json must be the embedded quick campaign";
+}
+
+TEST(Campaign, UnreadableFileIsAClearError) {
+  try {
+    load_campaign("/nonexistent/campaign.json");
+    FAIL();
+  } catch (const CampaignError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/campaign.json"), std::string::npos);
+  }
+}

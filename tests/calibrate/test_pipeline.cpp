@@ -1,0 +1,258 @@
+// Store, execution, scheme writer and report, driven by the TEST-ONLY synthetic runner.
+#include "calibrate/core/execute.hpp"
+#include "calibrate/core/report.hpp"
+#include "calibrate/core/scheme_writer.hpp"
+#include "calibrate/core/store.hpp"
+#include "calibrate/fit/stats.hpp"
+#include "entrain/entrain.h"
+#include "tests/calibrate/synthetic_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+using namespace entrain::cal;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+Campaign tiny_campaign(int repeats = 3) {
+  return parse_campaign(json{{"format", "entrain-campaign"}, {"version", 1}, {"name", "tiny"},
+                             {"materials", {"sand"}}, {"diameters_um", {200, 300}}, {"cohesions_G", {0, 5}},
+                             {"u_star", {{"relative_to_threshold", {1.3, 1.8, 2.4}}}}, {"repeats", repeats},
+                             {"seed", 7}, {"accuracy", "quick"}, {"fit", {{"bootstrap_replicates", 200}}}});
+}
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("entrain-cal-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p.string();
+}
+
+}  // namespace
+
+TEST(Store, SavesAtomicallyAndRefusesAnotherCampaign) {
+  const std::string dir = fresh_dir("store");
+  const Campaign c = tiny_campaign();
+  const ResultStore s = ResultStore::open_or_create(dir, c);
+  entrain::cal::testing::SyntheticTestRunner runner;
+  const auto cases = enumerate_cases(c);
+  const CaseResult r = runner.run(cases[0], c, {});
+  s.save(r);
+  EXPECT_TRUE(fs::exists(s.case_path(r.id)));
+  const CaseResult back = s.load(r.id);
+  EXPECT_EQ(back.rates.size(), r.rates.size());
+  EXPECT_EQ(back.rates[1].takeoffs[3].speed_m_s, r.rates[1].takeoffs[3].speed_m_s);  // exact round trip
+  EXPECT_EQ(back.u_star_t_m_s, r.u_star_t_m_s);
+  // A leftover temporary file (a write killed before its rename) is not a finished case.
+  std::ofstream(fs::path(dir) / "cases" / ".tmp-x.json-1-1") << "{\"trunc";
+  // A garbage file is reported, not counted.
+  std::ofstream(fs::path(dir) / "cases" / "garbage.json") << "{\"trunc";
+  std::vector<std::string> problems;
+  EXPECT_EQ(s.finished(&problems), (std::set<std::string>{r.id}));
+  EXPECT_EQ(problems.size(), 1u);
+  // Reopening with the same campaign works; a changed one is refused with both hashes.
+  EXPECT_NO_THROW(ResultStore::open_or_create(dir, c));
+  Campaign changed = c;
+  changed.cohesions_G = {0, 6};
+  try {
+    ResultStore::open_or_create(dir, changed);
+    FAIL() << "changed campaign accepted";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find(campaign_hash(c)), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(campaign_hash(changed)), std::string::npos) << e.what();
+  }
+  // A non-empty directory that is no store is refused.
+  const std::string other = fresh_dir("notastore");
+  fs::create_directories(other);
+  std::ofstream(fs::path(other) / "x.txt") << "x";
+  EXPECT_THROW(ResultStore::open_or_create(other, c), StoreError);
+  fs::remove_all(dir);
+  fs::remove_all(other);
+}
+
+TEST(Execute, RunsEveryCaseOnceAndResumes) {
+  const std::string dir = fresh_dir("exec");
+  const Campaign c = tiny_campaign();
+  const ResultStore s = ResultStore::open_or_create(dir, c);
+  const auto cases = enumerate_cases(c);
+  entrain::cal::testing::SyntheticTestRunner runner;
+  runner.fail_id = cases[3].id;
+  ExecOptions o;
+  o.threads = 3;
+  o.progress_interval_s = 0.01;
+  std::size_t progress_calls = 0, last_total = 0;
+  o.on_progress = [&](const ExecProgress& p) {
+    ++progress_calls;
+    last_total = p.total;
+  };
+  const ExecSummary a = execute(c, cases, s, runner, o);
+  EXPECT_EQ(a.total, cases.size());
+  EXPECT_EQ(a.done, cases.size() - 1);
+  EXPECT_EQ(a.failed, 1u);
+  ASSERT_EQ(a.errors.size(), 1u);
+  EXPECT_NE(a.errors[0].find(cases[3].id), std::string::npos);
+  EXPECT_GE(progress_calls, 1u);
+  EXPECT_EQ(last_total, cases.size());
+  EXPECT_EQ(s.finished().size(), cases.size() - 1);
+  // Rerun: only the failed case runs again.
+  runner.fail_id.clear();
+  runner.calls = 0;
+  const ExecSummary b = execute(c, cases, s, runner, o);
+  EXPECT_EQ(b.already_done, cases.size() - 1);
+  EXPECT_EQ(b.done, 1u);
+  EXPECT_EQ(runner.calls.load(), 1);
+  EXPECT_EQ(s.finished().size(), cases.size());
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Runs the tiny campaign, fits it and writes the scheme; returns the scheme text.
+std::string calibrated_scheme(const std::string& dir, fit::SchemeFit* sf_out = nullptr) {
+  const Campaign c = tiny_campaign(4);
+  const ResultStore s = ResultStore::open_or_create(dir, c);
+  entrain::cal::testing::SyntheticTestRunner runner;
+  ExecOptions o;
+  o.threads = 2;
+  execute(c, enumerate_cases(c), s, runner, o);
+  const auto results = s.load_all();
+  std::vector<fit::BedRecord> beds;
+  for (const auto& r : results) beds.push_back(to_bed_record(r));
+  const fit::SchemeFit sf = fit::fit_scheme(beds, fit_options_of(c));
+  if (sf_out) *sf_out = sf;
+  SchemeWriteInfo info{"entrain-calibrate test", "2026-12-12T15:00:00Z", s.hash(), ""};
+  return scheme_json(sf, c, results, info).dump(2);
+}
+
+}  // namespace
+
+TEST(Scheme, LoadsThroughTheCApiWithIntervalsAndCounts) {
+  const std::string dir = fresh_dir("scheme");
+  fit::SchemeFit sf;
+  const std::string text = calibrated_scheme(dir, &sf);
+  ASSERT_EQ(validate_with_runtime(text), "");
+  entrain_scheme* sch = nullptr;
+  entrain_error err{};
+  ASSERT_EQ(entrain_scheme_load_buffer(text.data(), text.size(), &sch, &err), ENTRAIN_OK) << err.message;
+  int mi = -1;
+  ASSERT_EQ(entrain_scheme_material_index(sch, "sand", &mi, &err), ENTRAIN_OK);
+  const auto& m = sf.materials[0];
+  entrain_fit_info fi{};
+  ASSERT_EQ(entrain_scheme_fit_info(sch, mi, "/rate/xi", &fi, &err), ENTRAIN_OK) << err.message;
+  EXPECT_DOUBLE_EQ(fi.value, m.xi.value);
+  EXPECT_DOUBLE_EQ(fi.ci95_lo, m.xi.ci.lo);
+  EXPECT_DOUBLE_EQ(fi.ci95_hi, m.xi.ci.hi);
+  EXPECT_EQ(fi.n, static_cast<std::int64_t>(m.xi.samples));
+  ASSERT_EQ(entrain_scheme_fit_info(sch, mi, "/threshold/A_N", &fi, &err), ENTRAIN_OK) << err.message;
+  EXPECT_DOUBLE_EQ(fi.value, m.A_N.value);
+  // The truth of the synthetic runner lies in the intervals (coverage is tested in test_fit).
+  EXPECT_NEAR(m.A_N.value, 0.111, 0.01);
+  entrain_material_params mp{};
+  ASSERT_EQ(entrain_scheme_material_params(sch, mi, &mp, &err), ENTRAIN_OK);
+  EXPECT_NEAR(mp.speed_median_a_m_s, m.speed_median_a.value, 1e-12);
+  EXPECT_NEAR(mp.speed_sigma_ln, m.speed_sigma_ln.value, 1e-12);
+  EXPECT_NEAR(mp.alpha_median_rad, m.alpha_median_rad.value, 1e-12);
+  // Threshold through the C API = the fitted A_N times the Eq. 12 regressor.
+  double ut = 0;
+  ASSERT_EQ(entrain_threshold(sch, mi, 300e-6, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 5.0, nullptr, &ut, &err), ENTRAIN_OK);
+  EXPECT_NEAR(ut, m.A_N.value * fit::shao_lu_regressor(300e-6, 2650.0, 5.0, 1.225, 9.8), 1e-12);
+
+  // Sampling reproduces the fitted distributions (KS against the fitted laws).
+  const std::size_t n = 4000;
+  const double u_star = 0.5;
+  std::vector<double> us(n, u_star), d(n, 200e-6), u(n), v(n), w(n);
+  entrain_options opt;
+  entrain_options_init(&opt);
+  entrain_batch batch{n, 1, 1000, 1, 0};
+  size_t bad = 0;
+  ASSERT_EQ(entrain_sample_launch(sch, mi, &opt, 42u, 0u, &batch, {us.data(), 1, 0}, {d.data(), 1, 0},
+                                  {u.data(), 1, 0}, {v.data(), 1, 0}, {w.data(), 1, 0}, &bad, &err),
+            ENTRAIN_OK)
+      << err.message;
+  EXPECT_EQ(bad, 0u);
+  std::vector<double> speed(n), alpha(n), beta(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    speed[i] = std::sqrt(u[i] * u[i] + v[i] * v[i] + w[i] * w[i]);
+    alpha[i] = std::atan(w[i] / u[i]);
+    beta[i] = std::atan(v[i] / u[i]);
+  }
+  const double med = m.speed_median_a.value + m.speed_median_b.value * u_star;
+  const double sl = m.speed_sigma_ln.value;
+  EXPECT_GT(fit::ks_test(speed, [&](double x) { return fit::lognormal_cdf(x, med, sl); }).p_value, 1e-3);
+  // alpha is clamped to 90 deg by the sampler (docs/scheme-format.md): compare below 80 deg.
+  const double am = m.alpha_median_rad.value, as = m.alpha_sigma_ln.value;
+  const double cap = 80.0 * M_PI / 180.0;
+  std::vector<double> alpha_below;
+  for (double a : alpha)
+    if (a < cap) alpha_below.push_back(a);
+  const double Fcap = fit::lognormal_cdf(cap, am, as);
+  EXPECT_GT(fit::ks_test(alpha_below, [&](double x) { return fit::lognormal_cdf(x, am, as) / Fcap; }).p_value, 1e-3);
+  const double bm = m.beta_mean_rad.value, bs = m.beta_std_rad.value;
+  EXPECT_GT(fit::ks_test(beta, [&](double x) { return fit::normal_cdf(x, bm, bs); }).p_value, 1e-3);
+  // And it is not a test that always passes: a wrong median is rejected.
+  EXPECT_LT(fit::ks_test(speed, [&](double x) { return fit::lognormal_cdf(x, 1.1 * med, sl); }).p_value, 1e-3);
+  entrain_scheme_free(sch);
+  fs::remove_all(dir);
+}
+
+TEST(Scheme, ProvenanceNamesProducerDateSettingsSeeds) {
+  const std::string dir = fresh_dir("prov");
+  const json j = json::parse(calibrated_scheme(dir));
+  EXPECT_EQ(j["format"], "entrain-scheme");
+  EXPECT_EQ(j["provenance"]["producer"], "entrain-calibrate test");
+  EXPECT_EQ(j["provenance"]["date"], "2026-12-12T15:00:00Z");
+  EXPECT_EQ(j["provenance"]["settings"]["preset"], "quick");
+  EXPECT_EQ(j["provenance"]["settings"]["campaign"]["name"], "tiny");
+  EXPECT_GE(j["provenance"]["seeds"].size(), 2u);
+  EXPECT_EQ(j["provenance"]["seeds"][0], 7);
+  const json& xi = j["materials"]["sand"]["rate"]["xi"];
+  EXPECT_TRUE(xi.contains("ci95"));
+  EXPECT_TRUE(xi.contains("n"));
+  EXPECT_LE(xi["ci95"][0].get<double>(), xi["value"].get<double>());
+  EXPECT_GE(xi["ci95"][1].get<double>(), xi["value"].get<double>());
+  fs::remove_all(dir);
+}
+
+TEST(Report, WritesCsvFiguresAndSummary) {
+  const std::string dir = fresh_dir("report");
+  fit::SchemeFit sf;
+  const json scheme = json::parse(calibrated_scheme(dir, &sf));
+  const ResultStore s = ResultStore::open_existing(dir);
+  const ReportSummary r = write_report(s, sf, scheme, (fs::path(dir) / "report").string());
+  for (const char* f : {"fig2_threshold_vs_diameter.csv", "fig3_threshold_vs_cohesion.csv", "fig4_tcrit_vs_ustar.csv",
+                        "fig6_rate_vs_ustar.csv", "fig6_eq13_curves.csv", "fig7a_speed_pdf.csv", "fig7b_speed_vs_ustar.csv",
+                        "fig8a_alpha_pdf.csv", "fig8b_beta_pdf.csv", "summary.md"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / f)) << f;
+  std::ifstream md(r.summary_path);
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("Table 3: sand"), std::string::npos);
+  EXPECT_NE(text.find("0.111"), std::string::npos);  // the seed's value beside the fit
+  EXPECT_NE(text.find("0.62"), std::string::npos);
+  const bool gnuplot = std::system((gnuplot_program() + " --version > /dev/null 2>&1").c_str()) == 0;
+  if (gnuplot) {
+    EXPECT_EQ(r.png_written, r.figures.size());
+    EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / "fig6_rate_vs_ustar.png"));
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Report, MissingGnuplotIsAWarningNotAFailure) {
+  const std::string dir = fresh_dir("nognuplot");
+  fit::SchemeFit sf;
+  const json scheme = json::parse(calibrated_scheme(dir, &sf));
+  const ResultStore s = ResultStore::open_existing(dir);
+  ::setenv("ENTRAIN_GNUPLOT", "/nonexistent/gnuplot", 1);
+  const ReportSummary r = write_report(s, sf, scheme, (fs::path(dir) / "report").string());
+  ::unsetenv("ENTRAIN_GNUPLOT");
+  EXPECT_EQ(r.png_written, 0u);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings[0].find("gnuplot"), std::string::npos);
+  EXPECT_GE(r.csv_written, 9u);
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / "summary.md"));
+  fs::remove_all(dir);
+}
