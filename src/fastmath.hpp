@@ -78,49 +78,59 @@ inline double exp(double x) {
   return p * scale;
 }
 
-// sin x and cos x for |x| <= pi/2: Taylor to x^21 / x^22 (truncation < 3e-16).
-inline double sin_half_pi(double x) {
-  const double z = x * x;
-  double p = 1.0 / 51090942171709440000.0;  // 1/21!
-  p = p * z - 1.0 / 121645100408832000.0;
-  p = p * z + 1.0 / 355687428096000.0;
-  p = p * z - 1.0 / 1307674368000.0;
+// sin y and cos y for |y| <= pi/4: Taylor to y^15 / y^16 (truncation < 5e-17).
+inline void sincos_quarter_pi(double y, double& s, double& c) {
+  const double z = y * y;
+  double p = -1.0 / 1307674368000.0;
   p = p * z + 1.0 / 6227020800.0;
   p = p * z - 1.0 / 39916800.0;
   p = p * z + 1.0 / 362880.0;
   p = p * z - 1.0 / 5040.0;
   p = p * z + 1.0 / 120.0;
   p = p * z - 1.0 / 6.0;
-  return x + x * z * p;
-}
-inline double cos_half_pi(double x) {
-  const double z = x * x;
-  double p = -1.0 / 1124000727777607680000.0;  // -1/22!
-  p = p * z + 1.0 / 2432902008176640000.0;
-  p = p * z - 1.0 / 6402373705728000.0;
-  p = p * z + 1.0 / 20922789888000.0;
-  p = p * z - 1.0 / 87178291200.0;
-  p = p * z + 1.0 / 479001600.0;
-  p = p * z - 1.0 / 3628800.0;
-  p = p * z + 1.0 / 40320.0;
-  p = p * z - 1.0 / 720.0;
-  p = p * z + 1.0 / 24.0;
-  p = p * z - 0.5;
-  return 1.0 + z * p;
+  s = y + y * z * p;
+  double q = 1.0 / 20922789888000.0;
+  q = q * z - 1.0 / 87178291200.0;
+  q = q * z + 1.0 / 479001600.0;
+  q = q * z - 1.0 / 3628800.0;
+  q = q * z + 1.0 / 40320.0;
+  q = q * z - 1.0 / 720.0;
+  q = q * z + 1.0 / 24.0;
+  q = q * z - 0.5;
+  c = 1.0 + z * q;
 }
 
-// cos(2 pi u) and sin(2 pi u) for u in [0, 1), the Box-Muller angle.
+constexpr double kHalfPi = 1.57079632679489661923;
+constexpr double kQuarterPi = 0.78539816339744830962;
+
+// sin x and cos x for |x| <= pi/2: |x| > pi/4 uses the complement pi/2 - |x| (exact by
+// Sterbenz), so small angles keep their relative accuracy.
+inline void sincos_half_pi(double x, double& s, double& c) {
+  const double ax = x < 0.0 ? -x : x;
+  const bool big = ax > kQuarterPi;
+  const double y = big ? kHalfPi - ax : ax;
+  double sy, cy;
+  sincos_quarter_pi(y, sy, cy);
+  const double sa = big ? cy : sy;
+  c = big ? sy : cy;
+  s = x < 0.0 ? -sa : sa;
+}
+
+// sin(2 pi u) and cos(2 pi u) for u in [0, 1), the Box-Muller angle. The reduction is exact:
+// 4u = k + f with quadrant k and f in [0, 1); the octant folds f to 1 - f.
 inline void sincos_2pi(double u, double& s, double& c) {
-  constexpr double kPi = 3.14159265358979323846;
-  // 2 pi u = pi + phi, phi = 2 pi (u - 1/2) in [-pi, pi): cos = -cos(phi), sin = -sin(phi).
-  const double phi = 2.0 * kPi * (u - 0.5);
-  const bool fold = phi > 0.5 * kPi || phi < -0.5 * kPi;
-  const double half = phi < 0.0 ? -kPi : kPi;
-  const double x = fold ? half - phi : phi;  // cos(phi) = -cos(x), sin(phi) = sin(x) when folded
-  const double sx = sin_half_pi(x);
-  const double cx = cos_half_pi(x);
-  s = -sx;
-  c = fold ? cx : -cx;
+  const double t = 4.0 * u;
+  const int k = int(t);                 // 0..3, u >= 0
+  const double f = t - double(k);       // exact
+  const bool sw = f > 0.5;
+  const double g = sw ? 1.0 - f : f;    // exact, in [0, 1/2]
+  double sy, cy;
+  sincos_quarter_pi(g * kHalfPi, sy, cy);
+  const double st = sw ? cy : sy;       // sin and cos of f pi/2
+  const double ct = sw ? sy : cy;
+  // Rotate by k quarter turns.
+  s = k == 0 ? st : (k == 1 ? ct : (k == 2 ? -st : -ct));
+  c = k == 0 ? ct : (k == 1 ? -st : (k == 2 ? -ct : st));
 }
 
 }  // namespace entrain::detail::fast

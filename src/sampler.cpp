@@ -123,8 +123,9 @@ void launch_fast(const LaunchSetup& s, size_t n, const uint64_t* id, const doubl
     const double V = median[i] * fast::exp(sigma[i] * z0);
     const double al = clamp(am * fast::exp(as * z1), 0.0, kHalfPi);
     const double be = clamp(bm + bs * z2, -kHalfPi, kHalfPi);
-    const double ca = fast::cos_half_pi(al), sa = fast::sin_half_pi(al);
-    const double cb = fast::cos_half_pi(be), sb = fast::sin_half_pi(be);
+    double ca, sa, cb, sb;
+    fast::sincos_half_pi(al, sa, ca);
+    fast::sincos_half_pi(be, sb, cb);
     const double inv = V / std::sqrt(cb * cb + ca * ca * (sb * sb));
     u[i] = ca * cb * inv;
     v[i] = ca * sb * inv;

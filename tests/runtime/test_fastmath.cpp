@@ -70,10 +70,21 @@ TEST(FastMath, SinCosHalfPi) {
   double worst = 0;
   for (int i = -100000; i <= 100000; ++i) {
     const double x = i * (1.5707963267948966 / 100000);
-    worst = std::fmax(worst, std::fabs(fm::sin_half_pi(x) - std::sin(x)));
-    worst = std::fmax(worst, std::fabs(fm::cos_half_pi(x) - std::cos(x)));
+    double s, c;
+    fm::sincos_half_pi(x, s, c);
+    worst = std::fmax(worst, std::fabs(s - std::sin(x)));
+    worst = std::fmax(worst, std::fabs(c - std::cos(x)));
+    if (x != 0.0) {
+      EXPECT_NEAR(s / std::sin(x), 1.0, 1e-15) << x;  // relative, small angles too
+    }
   }
   EXPECT_LT(worst, 1e-15);
+  double s, c;
+  fm::sincos_half_pi(1e-9, s, c);
+  EXPECT_DOUBLE_EQ(s, std::sin(1e-9));
+  fm::sincos_half_pi(1.5707963267948966, s, c);
+  EXPECT_EQ(s, 1.0);
+  EXPECT_LT(std::fabs(c), 1e-16);
 }
 
 TEST(FastMath, BoxMullerAngle) {
@@ -85,7 +96,7 @@ TEST(FastMath, BoxMullerAngle) {
     worst = std::fmax(worst, std::fabs(s - std::sin(2 * M_PI * u)));
     worst = std::fmax(worst, std::fabs(c - std::cos(2 * M_PI * u)));
   }
-  EXPECT_LT(worst, 1e-14);
+  EXPECT_LT(worst, 2e-15);
 }
 
 }  // namespace
