@@ -63,6 +63,18 @@ class ProgressPrinter {
   double done0_ = 0.0;
 };
 
+// The bed's grains as a LIGGGHTS-style dump (id type x y z radius), for `metrics`.
+void dump_bed(const PreparedBed& b, const std::string& path) {
+  const Engine e = Engine::load_state(b.state_path);
+  const ParticleStore& p = e.particles();
+  std::ofstream f(path);
+  if (!f) throw RuntimeError("cannot write " + path);
+  f.precision(10);
+  f << "ITEM: NUMBER OF ATOMS\n" << p.size() << "\nITEM: ATOMS id type x y z radius\n";
+  for (std::size_t i = 0; i < p.size(); ++i)
+    f << p.id[i] << " 1 " << p.x[i] << ' ' << p.y[i] << ' ' << p.z[i] << ' ' << p.radius[i] << '\n';
+}
+
 void print_bed(const PreparedBed& b, double d) {
   const auto& s = b.stats;
   std::printf("bed %s (%s): %lld grains, trimmed %lld, H0 = %.3f d, surface before trim %.3f d, "
@@ -74,7 +86,8 @@ void print_bed(const PreparedBed& b, double d) {
               s.simulated_time_s, s.wall_s);
 }
 
-int metrics(const std::string& path, double lx, double ly, double d, int skip) {
+int metrics(const std::string& path, double lx, double ly, double d, int skip, double gap_d,
+            double slab_top_d) {
   std::ifstream f(path);
   if (!f) throw ConfigError("cannot read dump " + path);
   bed::Packing p;
@@ -101,21 +114,23 @@ int metrics(const std::string& path, double lx, double ly, double d, int skip) {
   }
   if (p.size() == 0) throw ConfigError("no grains read from " + path);
   const double surf = bed::surface_height(p, d);
-  const double top = std::max(3.0 * d, std::min(6.0 * d, surf - 2.0 * d));
-  double por = 0, z = 0;
-  bed::measure(p, 2.0 * d, top, por, z);
+  const double top = slab_top_d > 0.0 ? slab_top_d * d
+                                      : std::max(3.0 * d, std::min(6.0 * d, surf - 2.0 * d));
+  const double por = 1.0 - bed::solid_fraction(p, 2.0 * d, top);
+  const double z = bed::mean_coordination(p, 2.0 * d, top, gap_d * d);
   std::printf("{\"grains\": %zu, \"surface_d\": %.4f, \"slab_d\": [2, %.3f], \"porosity\": %.5f, "
-              "\"coordination\": %.4f}\n",
-              p.size(), surf / d, top / d, por, z);
+              "\"coordination\": %.4f, \"gap_d\": %g}\n",
+              p.size(), surf / d, top / d, por, z, gap_d);
   return 0;
 }
 
-int run_scene(ExperimentScene x, bool quiet, bool bed_only) {
+int run_scene(ExperimentScene x, bool quiet, bool bed_only, const std::string& dump) {
   ProgressPrinter pp(x.progress && !quiet);
   const double d = x.spec.diameter_m;
   const auto t0 = Clock::now();
   const PreparedBed b = prepare_bed(x.spec, x.cache_dir, pp.fn());
   print_bed(b, d);
+  if (!dump.empty()) dump_bed(b, dump);
   if (bed_only) return 0;
   fs::create_directories(x.output_dir);
   nlohmann::json res = {{"bed", to_json(b.stats)}, {"bed_key", b.key_hash}};
@@ -157,6 +172,8 @@ int main_impl(int argc, char** argv) {
   bool quiet = false;
   double lx = 0, ly = 0, d = 0;
   int skip = -1;
+  double gap_d = 0.0, slab_top_d = 0.0;
+  std::string bed_dump;
   auto* run = app.add_subcommand("run", "bed + threshold search and/or rate runs");
   run->add_option("scene", scene, "experiment scene JSON")->required();
   run->add_option("--out", out, "output directory (overrides outputs.directory)");
@@ -166,21 +183,26 @@ int main_impl(int argc, char** argv) {
   bedc->add_option("scene", scene, "experiment scene JSON")->required();
   bedc->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(0, 1024));
   bedc->add_flag("--quiet", quiet, "no progress on stderr");
+  bedc->add_option("--dump", bed_dump, "write the bed as a dump (id type x y z radius)");
   auto* met = app.add_subcommand("metrics", "porosity and coordination of a peer code's dump");
   met->add_option("dump", dump, "LAMMPS/LIGGGHTS custom dump with id type x y z radius")->required();
   met->add_option("--lx", lx, "periodic length in x, m")->required()->check(CLI::PositiveNumber);
   met->add_option("--ly", ly, "periodic length in y, m")->required()->check(CLI::PositiveNumber);
   met->add_option("--d", d, "grain diameter, m")->required()->check(CLI::PositiveNumber);
   met->add_option("--skip", skip, "header lines to skip for a plain table");
+  met->add_option("--gap-d", gap_d, "count pairs closer than this gap (in d) as contacts")
+      ->check(CLI::Range(0.0, 1.0));
+  met->add_option("--slab-top-d", slab_top_d, "top of the bulk slab [2 d, top] in d (0: auto)")
+      ->check(CLI::Range(0.0, 1000.0));
   CLI11_PARSE(app, argc, argv);
-  if (*met) return metrics(dump, lx, ly, d, skip);
+  if (*met) return metrics(dump, lx, ly, d, skip, gap_d, slab_top_d);
   ExperimentScene x = load_experiment_scene(scene);
   if (threads >= 0) x.spec.threads = threads;
   if (!out.empty()) {
     x.output_dir = out;
     x.spec.trajectory_dir = out;
   }
-  return run_scene(x, quiet, static_cast<bool>(*bedc));
+  return run_scene(x, quiet, static_cast<bool>(*bedc), bed_dump);
 }
 
 }  // namespace

@@ -266,7 +266,10 @@ struct Engine::Impl {
   }
 
   // ---- neighbour list ----------------------------------------------------------------------
-  void rebuild() {
+  /// Builds the half list. sort: re-sort grains by cell and wrap periodic positions (the step's
+  /// rebuild); without it (queries after grains were added, removed or moved between steps) the
+  /// grain order and positions are left as the caller set them.
+  void rebuild(bool sort = true) {
     const std::size_t n = p.size();
     const Box& b = cfg.box;
     const bool per[3] = {b.x_lo == Boundary::periodic, b.y_lo == Boundary::periodic, false};
@@ -288,6 +291,13 @@ struct Engine::Impl {
 
     // Wrap periodic axes into [lo, hi).
     double* pos[3] = {p.x.data(), p.y.data(), p.z.data()};
+    std::vector<double> wrapped[2];
+    if (!sort) {
+      for (int a = 0; a < 2; ++a) {
+        wrapped[a].assign(pos[a], pos[a] + n);
+        pos[a] = wrapped[a].data();
+      }
+    }
     for (int a = 0; a < 2; ++a) {
       if (!per[a]) continue;
       for (std::size_t i = 0; i < n; ++i) {
@@ -322,9 +332,14 @@ struct Engine::Impl {
     }
     for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
     std::vector<std::int32_t> perm(n);  // perm[new] = old
+    std::vector<std::int32_t> members;   // grains by cell (new indices), for the stencil loop
     {
       std::vector<std::int32_t> fill(count.begin(), count.end() - 1);
       for (std::size_t i = 0; i < n; ++i) perm[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
+      if (!sort) {
+        members = perm;
+        std::iota(perm.begin(), perm.end(), 0);
+      }
     }
     std::vector<std::int32_t> inv(n);
     for (std::size_t k = 0; k < n; ++k) inv[perm[k]] = static_cast<std::int32_t>(k);
@@ -355,6 +370,7 @@ struct Engine::Impl {
 
     // Permute grain arrays into cell order.
     auto apply = [&](auto& v) {
+      if (!sort) return;
       using T = typename std::decay_t<decltype(v)>::value_type;
       std::vector<T> t(n);
       for (std::size_t k = 0; k < n; ++k) t[k] = v[perm[k]];
@@ -394,10 +410,14 @@ struct Engine::Impl {
     std::vector<Pair> fresh;
     fresh.reserve(pairs.size() + n);
     std::vector<std::int32_t> nb;
-    const double* X = p.x.data();
-    const double* Y = p.y.data();
+    const double* X = sort ? p.x.data() : pos[0];
+    const double* Y = sort ? p.y.data() : pos[1];
     const double* Z = p.z.data();
     const double* R = p.radius.data();
+    if (sort) {
+      members.resize(n);
+      std::iota(members.begin(), members.end(), 0);
+    }
     for (std::size_t i = 0; i < n; ++i) {
       const int c = cell_sorted[i];
       const int cx = c % nc[0], cy = (c / nc[0]) % nc[1], cz = c / (nc[0] * nc[1]);
@@ -424,8 +444,9 @@ struct Engine::Impl {
       std::sort(nb.begin(), nb.end());
       nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
       for (int cc : nb) {
-        for (std::int32_t j = std::max<std::int32_t>(count[cc], static_cast<std::int32_t>(i) + 1);
-             j < count[cc + 1]; ++j) {
+        for (std::int32_t m = count[cc]; m < count[cc + 1]; ++m) {
+          const std::int32_t j = members[m];
+          if (j <= static_cast<std::int32_t>(i)) continue;
           double dx = X[j] - X[i], dy = Y[j] - Y[i], dz = Z[j] - Z[i];
           if (per[0]) dx = wrap_delta(dx, L[0], halfL[0]);
           if (per[1]) dy = wrap_delta(dy, L[1], halfL[1]);
@@ -963,6 +984,11 @@ struct Engine::Impl {
 
   Engine* owner = nullptr;
 
+  /// Queries between steps need a list that matches the grains; build one without re-sorting.
+  void ensure_list() {
+    if (!list_valid) rebuild(false);
+  }
+
   // ---- queries -----------------------------------------------------------------------------
   template <class F>
   void for_each_listed_pair(F&& f) const {
@@ -1058,6 +1084,50 @@ void Engine::zero_velocities() {
   for (auto* v : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) std::fill(v->begin(), v->end(), 0.0);
 }
 
+double Engine::relax_overlaps(double max_fraction, int max_iterations) {
+  if (!(max_fraction > 0.0) || max_fraction > 1.0)
+    throw ConfigError("relax_overlaps: max_overlap_fraction must be in (0, 1]");
+  if (max_iterations < 1) throw ConfigError("relax_overlaps: max_iterations must be >= 1");
+  Impl& m = *impl_;
+  auto& p = m.p;
+  double worst = 0.0;
+  for (int it = 0; it < max_iterations; ++it) {
+    if (m.dt_dirty) m.update_dt();
+    m.rebuild(false);
+    worst = 0.0;
+    std::vector<double> dx(p.size(), 0.0), dy(p.size(), 0.0), dz(p.size(), 0.0);
+    for (const Pair& q : m.pairs) {
+      double n3[3];
+      const double ov = m.pair_gap_overlap(q.i, q.j, n3);
+      const double dmin = 2.0 * std::min(p.radius[q.i], p.radius[q.j]);
+      worst = std::max(worst, ov / dmin);
+      if (ov <= max_fraction * dmin) continue;
+      // Move each free grain by half the excess (all of it if the partner is frozen); the
+      // Jacobi sweep may under-correct clusters, hence the iterations.
+      const double excess = ov - 0.5 * max_fraction * dmin;
+      const bool fi = p.frozen[q.i], fj = p.frozen[q.j];
+      if (fi && fj) continue;
+      const double si = fi ? 0.0 : (fj ? 1.0 : 0.5), sj = fj ? 0.0 : (fi ? 1.0 : 0.5);
+      dx[q.i] -= si * excess * n3[0];
+      dy[q.i] -= si * excess * n3[1];
+      dz[q.i] -= si * excess * n3[2];
+      dx[q.j] += sj * excess * n3[0];
+      dy[q.j] += sj * excess * n3[1];
+      dz[q.j] += sj * excess * n3[2];
+    }
+    if (worst <= max_fraction) break;
+    // Half steps: a grain pushed by several partners at once would overshoot with full ones.
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.x[i] += 0.5 * dx[i];
+      p.y[i] += 0.5 * dy[i];
+      p.z[i] += 0.5 * dz[i];
+    }
+  }
+  for (Pair& q : m.pairs) q.hx = q.hy = q.hz = q.fn = 0.0;
+  m.invalidate();
+  return worst;
+}
+
 const ParticleStore& Engine::particles() const { return impl_->p; }
 std::size_t Engine::size() const { return impl_->p.size(); }
 
@@ -1117,6 +1187,7 @@ void Engine::set_time_step(const TimeStepRule& r) {
 }
 
 std::vector<ContactInfo> Engine::contacts() const {
+  impl_->ensure_list();
   std::vector<ContactInfo> out;
   impl_->for_each_listed_pair([&](const Pair& q, std::size_t a, std::size_t b) {
     const double ov = impl_->pair_gap_overlap(a, b, nullptr);
@@ -1158,6 +1229,7 @@ std::vector<WallContactInfo> Engine::wall_contacts() const {
 }
 
 std::size_t Engine::contact_count() const {
+  impl_->ensure_list();
   std::size_t c = 0;
   impl_->for_each_listed_pair([&](const Pair& q, std::size_t a, std::size_t b) {
     if ((q.flags & kBonded) || impl_->pair_gap_overlap(a, b, nullptr) >= 0.0) ++c;
@@ -1174,10 +1246,7 @@ std::size_t Engine::form_bonds(const std::function<bool(std::uint64_t, std::uint
   if (!m.cfg.effects.bonds)
     throw ConfigError("form_bonds: effects.bonds is off; switch it on to form bonds");
   if (m.dt_dirty) m.update_dt();
-  if (!m.list_valid) {
-    m.rebuild();
-    m.forces_valid = false;
-  }
+  m.ensure_list();
   std::size_t made = 0;
   for (Pair& q : m.pairs) {
     if (q.flags & kBonded) continue;
@@ -1197,6 +1266,7 @@ void Engine::set_bond_strength(double F) {
 }
 
 std::size_t Engine::bond_count() const {
+  impl_->ensure_list();
   std::size_t c = 0;
   impl_->for_each_listed_pair([&](const Pair& q, std::size_t, std::size_t) {
     if (q.flags & kBonded) ++c;
@@ -1226,6 +1296,7 @@ double Engine::rotational_energy_J() const {
 double Engine::kinetic_energy_J() const { return translational_energy_J() + rotational_energy_J(); }
 
 double Engine::elastic_energy_J() const {
+  impl_->ensure_list();
   const Impl& m = *impl_;
   const double inv_kstar = 1.0 / m.cfg.material.stiffness_ratio;
   double e = 0.0;

@@ -11,7 +11,9 @@
 //
 // Between steps the caller may add/remove grains, freeze/unfreeze them, set velocities and
 // positions, switch effects and form bonds; the engine rebuilds its neighbour list at the start
-// of the next step and keeps contact history (by id) for pairs that still exist.
+// of the next step and keeps contact history (by id) for pairs that still exist. Grain indices
+// change only inside step()/run() (cell re-sorting) and on removal; queries between steps
+// (contacts, energies, bonds) never re-order grains.
 #pragma once
 
 #include <cstddef>
@@ -139,6 +141,12 @@ class Engine {
   void set_angular_velocity(std::uint64_t id, Vec3 w_rad_s);
   /// Zero all translational and angular velocities (bed calming).
   void zero_velocities();
+  /// Push overlapping grains apart geometrically (positions only, velocities untouched, frozen
+  /// grains do not move) until no grain-grain overlap exceeds max_overlap_fraction of the
+  /// smaller diameter, or max_iterations sweeps are done. For grains placed overlapping (a
+  /// scene, an insertion): the elastic energy of deep overlaps would otherwise be released as
+  /// speeds of order omega_0 * overlap. Returns the largest remaining overlap / diameter.
+  double relax_overlaps(double max_overlap_fraction = 0.01, int max_iterations = 1000);
   const ParticleStore& particles() const;
   std::size_t size() const;
 
