@@ -54,15 +54,20 @@ class DemRunner final : public CaseRunner {
       };
     };
 
+    using clk = std::chrono::steady_clock;
+    auto since = [](clk::time_point a) { return std::chrono::duration<double>(clk::now() - a).count(); };
+    auto tp = clk::now();
     const ex::PreparedBed bed = ex::prepare_bed(s, cache_dir_, sub(0.0, f_bed, "bed"));
+    r.bed_wall_s = since(tp);
     r.porosity = bed.stats.porosity;
     r.h_bed_m = bed.stats.h_bed_m;
     r.grains = bed.stats.grains;
     r.bed_from_cache = bed.from_cache;
-    if (!bed.from_cache) r.particle_steps += bed.stats.particle_steps;
+    if (!bed.from_cache) r.bed_particle_steps = bed.stats.particle_steps;
 
     ex::ThresholdSearch ts;
     ts.relative_tolerance = p.threshold_rel_tol;
+    tp = clk::now();
     try {
       const ex::ThresholdResult t = ex::find_threshold(s, bed, ts, sub(f_bed, f_thr, "threshold"));
       r.threshold_found = true;
@@ -70,12 +75,15 @@ class DemRunner final : public CaseRunner {
       r.bracket_lo_m_s = t.lower_m_s;
       r.bracket_hi_m_s = t.upper_m_s;
       r.t_crit_s = t.t_crit_s;
-      r.particle_steps += t.cost.particle_steps;
+      r.threshold_particle_steps = t.cost.particle_steps;
+      r.threshold_probes = static_cast<int>(t.probes.size());
       if (!t.converged) r.threshold_note = "bracket did not reach the tolerance within the probe limit";
     } catch (const dem::RuntimeError& e) {
       r.threshold_found = false;
       r.threshold_note = e.what();
     }
+    r.threshold_wall_s = since(tp);
+    tp = clk::now();
 
     std::vector<double> us;
     if (campaign.u_star.mode == UStarRule::Mode::absolute) {
@@ -97,10 +105,12 @@ class DemRunner final : public CaseRunner {
       rr.steady = q.steady;
       rr.t_first_s = q.t_crit_s;
       for (const auto& e : q.run.events) rr.takeoffs.push_back({e.speed_m_s, e.alpha_deg, e.beta_deg, e.time_s});
-      r.particle_steps += q.run.cost.particle_steps;
+      r.rates_particle_steps += q.run.cost.particle_steps;
       r.rates.push_back(std::move(rr));
     }
-    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.rates_wall_s = since(tp);
+    r.particle_steps = r.bed_particle_steps + r.threshold_particle_steps + r.rates_particle_steps;
+    r.wall_s = since(t0);
     if (progress) progress("done", 1.0);
     return r;
   }

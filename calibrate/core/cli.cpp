@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <tuple>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -175,6 +177,69 @@ int default_threads(const MpiSession& mpi) {
   return std::max(1, hw / std::max(1, local));
 }
 
+// Cost model from measured cases: per (material, d) the bed build, and per (material, d,
+// cohesion) the threshold search and the rate runs per u* level; a target case takes the
+// nearest measured diameter and cohesion of its material. Wall time on P cores: the beds are
+// the scheduling units (a worker runs all cases of one bed), so the time is at least the total
+// over P and at least the longest bed.
+int estimate_campaign(const ResultStore& sample, const Campaign& target, int cores) {
+  const auto results = sample.load_all();
+  if (results.empty()) {
+    std::fprintf(stderr, "estimate: no finished cases in \"%s\"\n", sample.dir().c_str());
+    return 1;
+  }
+  if (preset_to_json(sample.campaign().accuracy) != preset_to_json(target.accuracy))
+    std::fprintf(stderr, "estimate: warning: the sample ran preset %s, the target uses %s (with its overrides); "
+                 "the projection assumes the sample's cost\n", sample.campaign().accuracy.name.c_str(), target.accuracy.name.c_str());
+  struct Acc { double sum = 0; int n = 0; double mean() const { return n ? sum / n : 0.0; } };
+  std::map<std::pair<std::string, double>, Acc> bed;
+  std::map<std::tuple<std::string, double, double>, std::pair<Acc, Acc>> phase;  // threshold, rate per u*
+  for (const auto& r : results) {
+    if (!r.bed_from_cache) { bed[{r.material, r.diameter_m}].sum += r.bed_wall_s; bed[{r.material, r.diameter_m}].n++; }
+    auto& ph = phase[{r.material, r.diameter_m, r.cohesion_G}];
+    ph.first.sum += r.threshold_wall_s;
+    ph.first.n++;
+    if (!r.rates.empty()) { ph.second.sum += r.rates_wall_s / r.rates.size(); ph.second.n++; }
+  }
+  auto nearest = [](double want, const std::vector<double>& have) {
+    double best = have.front();
+    for (double h : have) if (std::abs(std::log(std::max(h, 1e-9) / std::max(want, 1e-9))) < std::abs(std::log(std::max(best, 1e-9) / std::max(want, 1e-9)))) best = h;
+    return best;
+  };
+  const std::size_t nu = target.u_star.values.size();
+  double total = 0, longest = 0;
+  std::size_t ncases = 0;
+  std::map<std::string, double> bed_cost;
+  std::printf("| material | d (um) | cohesion (G) | sample used (d, G) | bed build (s) | threshold (s) | rates (s, %zu u*) | case (s) |\n|---|---|---|---|---|---|---|---|\n", nu);
+  for (const auto& c : enumerate_cases(target)) {
+    std::vector<double> ds, cs;
+    for (const auto& [k, a] : phase) if (std::get<0>(k) == c.material.name) ds.push_back(std::get<1>(k));
+    if (ds.empty()) {
+      std::fprintf(stderr, "estimate: the sample has no case of material \"%s\"\n", c.material.name.c_str());
+      return 1;
+    }
+    const double d = nearest(c.diameter_m, ds);
+    for (const auto& [k, a] : phase) if (std::get<0>(k) == c.material.name && std::get<1>(k) == d) cs.push_back(std::get<2>(k));
+    const double coh = nearest(std::max(c.cohesion_G, 1e-3), cs);
+    const auto& ph = phase[{c.material.name, d, coh}];
+    const double b = bed.count({c.material.name, d}) ? bed[{c.material.name, d}].mean() : 0.0;
+    const bool first_of_bed = !bed_cost.count(c.bed_key);
+    const double cost = (first_of_bed ? b : 0.0) + ph.first.mean() + ph.second.mean() * nu;
+    bed_cost[c.bed_key] += cost;
+    total += cost;
+    ++ncases;
+    if (c.repeat == 0)
+      std::printf("| %s | %g | %g | %g, %g | %.1f | %.1f | %.1f | %.1f |\n", c.material.name.c_str(), c.diameter_m * 1e6,
+                  c.cohesion_G, d * 1e6, coh, b, ph.first.mean(), ph.second.mean() * nu, cost);
+  }
+  for (const auto& [k, v] : bed_cost) longest = std::max(longest, v);
+  const double wall = std::max(total / cores, longest);
+  std::printf("\ntarget \"%s\": %zu cases on %zu beds, %.0f core-s (%.2f core-h) in all; on %d cores about %.0f s (%.2f h); "
+              "longest bed %.0f s.\n", target.name.c_str(), ncases, bed_cost.size(), total, total / 3600.0, cores, wall,
+              wall / 3600.0, longest);
+  return 0;
+}
+
 }  // namespace
 
 int cli_main(int argc, char** argv, const RunnerFactory& make_runner, const std::string& program) {
@@ -214,6 +279,13 @@ int cli_main(int argc, char** argv, const RunnerFactory& make_runner, const std:
   auto* status = app.add_subcommand("status", "how many cases of a result directory are finished");
   status->add_option("--out", out_dir, "result directory")->required();
 
+  std::string target_path;
+  int cores = 2;
+  auto* estimate = app.add_subcommand("estimate", "project the wall time of a campaign from the measured cases of a sample run");
+  estimate->add_option("--out", out_dir, "result directory of the sample run (same preset)")->required();
+  estimate->add_option("--target", target_path, "the campaign to estimate (e.g. campaigns/jia-wang-table2.json)")->required();
+  estimate->add_option("--cores", cores, "cores of the target machine")->check(CLI::Range(1, 1000000));
+
   auto* presets = app.add_subcommand("presets", "print the accuracy presets (JSON)");
   auto* camp = app.add_subcommand("campaign", "print the embedded quick campaign (JSON)");
 
@@ -234,6 +306,10 @@ int cli_main(int argc, char** argv, const RunnerFactory& make_runner, const std:
     if (camp->parsed()) {
       if (mpi.rank() == 0) std::cout << quick_campaign_json().dump(2) << "\n";
       return 0;
+    }
+    if (estimate->parsed()) {
+      if (mpi.rank() != 0) return 0;
+      return estimate_campaign(ResultStore::open_existing(out_dir), load_campaign(target_path), cores);
     }
     if (status->parsed()) {
       const ResultStore s = ResultStore::open_existing(out_dir);

@@ -204,9 +204,9 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
         }
     w.csv("fig2_shao_lu_curves.csv", "material,cohesion_G,diameter_um,shao_lu_seed_m_s,shao_lu_fitted_m_s", curve2);
     w.csv("fig3_shao_lu_curves.csv", "material,cohesion_G,diameter_um,shao_lu_seed_m_s,shao_lu_fitted_m_s", curve3);
-    std::string p2 = "set title 'Threshold friction velocity vs diameter (Fig. 2): DEM (min-max bars), Shao & Lu (lines: fitted A_N; dashed: A_N = 0.111)'\n"
+    std::string p2 = "set title 'u*_t vs d (Fig. 2): runs (mean, min-max); Shao and Lu, fitted A_N (solid), A_N = 0.111 (dashed)'\nset xrange [40:1100]\n"
                      "set xlabel 'd (um)'\nset ylabel 'u*_t (m/s)'\nset logscale x\nplot ";
-    std::string p3 = "set title 'Threshold vs cohesion (Fig. 3)'\nset xlabel 'F_{/Symbol F} (G)'\nset ylabel 'u*_t (m/s)'\nplot ";
+    std::string p3 = "set title 'u*_t vs cohesion (Fig. 3): runs (mean, min-max); Shao and Lu, fitted A_N (solid), A_N = 0.111 (dashed)'\nset xlabel 'F_{/Symbol F} (G)'\nset ylabel 'u*_t (m/s)'\nplot ";
     int lt = 1;
     bool first2 = true, first3 = true;
     for (const auto& m : c.materials)
@@ -343,7 +343,7 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
     for (const auto& m : sf.materials) {
       const std::string sel = "(strcol(1) eq '" + m.material + "' ? ";
       pa += std::string(first ? "" : ", ") + quote(w.path("fig7a_speed_pdf.csv")) + " skip 1 using 2:" + sel +
-            "$3 : NaN) with boxes lt " + std::to_string(lt) + " title '" + m.material + " DEM', " +
+            "$3 : NaN) with boxes lt " + std::to_string(lt) + " title '" + m.material + " runs', " +
             quote(w.path("fig7a_speed_pdf.csv")) + " skip 1 using 2:" + sel + "$4 : NaN) with lines lw 2 lt " +
             std::to_string(lt) + " title '" + m.material + " lognormal fit'";
       pb += std::string(first ? "" : ", ") + quote(w.path("fig7b_speed_vs_ustar.csv")) + " skip 1 using 4:" + sel +
@@ -391,7 +391,7 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
       for (auto* pp : {&pa, &pb}) {
         const std::string file = pp == &pa ? w.path("fig8a_alpha_pdf.csv") : w.path("fig8b_beta_pdf.csv");
         *pp += std::string(first ? "" : ", ") + quote(file) + " skip 1 using 2:" + sel + "$3 : NaN) with boxes lt " +
-               std::to_string(lt) + " title '" + m.material + " DEM', " + quote(file) + " skip 1 using 2:" + sel +
+               std::to_string(lt) + " title '" + m.material + " runs', " + quote(file) + " skip 1 using 2:" + sel +
                "$4 : NaN) with lines lw 2 lt " + std::to_string(lt) + " title '" + m.material + " fit'";
       }
       first = false;
@@ -453,13 +453,27 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
     md << "| " << mat << " | " << g(d * 1e6) << " | " << g(coh) << " | " << gr.beds << " | " << g(mean) << " | " << g(mn)
        << " | " << g(mx) << " | " << g(tc) << " | " << g(0.111 * fit::shao_lu_regressor(d, density[mat], coh, rho_f, grav)) << " |\n";
   }
-  double wall = 0, ps = 0;
+  double wall = 0, ps = 0, bw = 0, tw = 0, rw = 0, bp = 0, tp = 0, rp = 0;
+  int probes = 0, built = 0;
   for (const auto& r : results) {
     wall += r.wall_s;
     ps += r.particle_steps;
+    bw += r.bed_wall_s;
+    tw += r.threshold_wall_s;
+    rw += r.rates_wall_s;
+    bp += r.bed_particle_steps;
+    tp += r.threshold_particle_steps;
+    rp += r.rates_particle_steps;
+    probes += r.threshold_probes;
+    built += r.bed_from_cache ? 0 : 1;
   }
   md << "\n## Cost\n\n" << results.size() << " cases, " << g(wall, 4) << " s of case wall time in all ("
-     << g(results.empty() ? NAN : wall / results.size(), 4) << " s per case), " << g(ps, 4) << " particle-steps.\n\n";
+     << g(results.empty() ? NAN : wall / results.size(), 4) << " s per case, one thread each), " << g(ps, 4)
+     << " particle-steps (" << g(wall > 0 ? ps / wall : NAN, 3) << " per second of case wall time).\n\n"
+     << "| phase | wall (s) | share | particle-steps |\n|---|---|---|---|\n"
+     << "| bed build (" << built << " built, the others from the cache) | " << g(bw, 4) << " | " << g(wall > 0 ? 100 * bw / wall : NAN, 3) << "% | " << g(bp, 4) << " |\n"
+     << "| threshold search (" << probes << " probes) | " << g(tw, 4) << " | " << g(wall > 0 ? 100 * tw / wall : NAN, 3) << "% | " << g(tp, 4) << " |\n"
+     << "| rate runs | " << g(rw, 4) << " | " << g(wall > 0 ? 100 * rw / wall : NAN, 3) << "% | " << g(rp, 4) << " |\n\n";
   md << "## Figures\n\n";
   for (const auto& f : w.summary.figures) md << "- `" << f << ".png` (data: `" << f << "*.csv`, script: `" << f << ".gp`)\n";
   for (const auto& wn : w.summary.warnings) md << "\n> warning: " << wn << "\n";

@@ -61,7 +61,16 @@ json to_json(const CaseResult& r) {
               {"bed", {{"porosity", r.porosity}, {"h_bed_m", r.h_bed_m}, {"grains", r.grains},
                        {"from_cache", r.bed_from_cache}}},
               {"rates", rates},
-              {"cost", {{"wall_s", r.wall_s}, {"particle_steps", r.particle_steps}, {"runner", r.runner}}}};
+              {"cost", {{"wall_s", r.wall_s},
+                        {"particle_steps", r.particle_steps},
+                        {"bed_wall_s", r.bed_wall_s},
+                        {"threshold_wall_s", r.threshold_wall_s},
+                        {"rates_wall_s", r.rates_wall_s},
+                        {"bed_particle_steps", r.bed_particle_steps},
+                        {"threshold_particle_steps", r.threshold_particle_steps},
+                        {"rates_particle_steps", r.rates_particle_steps},
+                        {"threshold_probes", r.threshold_probes},
+                        {"runner", r.runner}}}};
 }
 
 CaseResult case_result_from_json(const json& j) {
@@ -116,6 +125,13 @@ CaseResult case_result_from_json(const json& j) {
   r.wall_s = field<double>(cost, "wall_s", wi + " cost");
   r.particle_steps = field<double>(cost, "particle_steps", wi + " cost");
   r.runner = field<std::string>(cost, "runner", wi + " cost");
+  r.bed_wall_s = cost.value("bed_wall_s", 0.0);
+  r.threshold_wall_s = cost.value("threshold_wall_s", 0.0);
+  r.rates_wall_s = cost.value("rates_wall_s", 0.0);
+  r.bed_particle_steps = cost.value("bed_particle_steps", 0.0);
+  r.threshold_particle_steps = cost.value("threshold_particle_steps", 0.0);
+  r.rates_particle_steps = cost.value("rates_particle_steps", 0.0);
+  r.threshold_probes = cost.value("threshold_probes", 0);
   return r;
 }
 

@@ -57,6 +57,11 @@ struct CaseResult {
   // cost
   double wall_s = 0.0;
   double particle_steps = 0.0;
+  // The same split by phase (what dominates the cost): bed build (0 when the bed came from the
+  // cache), threshold probes, rate runs.
+  double bed_wall_s = 0.0, threshold_wall_s = 0.0, rates_wall_s = 0.0;
+  double bed_particle_steps = 0.0, threshold_particle_steps = 0.0, rates_particle_steps = 0.0;
+  int threshold_probes = 0;
   std::string runner;
 };
 
