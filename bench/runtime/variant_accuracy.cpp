@@ -15,15 +15,19 @@
 
 namespace {
 
+// KS distance; samples at or above `atom` (alpha clamped to 90 deg) form a point mass whose
+// size is compared with 1 - F(atom) instead of being treated as continuous.
 double ks(std::vector<double>& x, double (*cdf)(double, const entrain_material_params&, double),
-          const entrain_material_params& p, double u_star) {
+          const entrain_material_params& p, double u_star, double atom = HUGE_VAL) {
   std::sort(x.begin(), x.end());
   const double n = double(x.size());
   double d = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
+  size_t i = 0;
+  for (; i < x.size() && x[i] < atom; ++i) {
     const double f = cdf(x[i], p, u_star);
     d = std::max({d, f - double(i) / n, double(i + 1) / n - f});
   }
+  if (i < x.size()) d = std::max(d, std::fabs(double(i) / n - cdf(atom, p, u_star)));
   return d;
 }
 double speed_cdf(double x, const entrain_material_params& p, double us) {
@@ -74,13 +78,17 @@ int main(int argc, char** argv) {
         times.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / double(n));
       }
       std::sort(times.begin(), times.end());
-      std::vector<double> sp(nn), al(nn), be(nn);
+      std::vector<double> sp(nn), al(nn), be;
+      be.reserve(nn);
       for (size_t i = 0; i < size_t(n); ++i) {
         sp[i] = std::sqrt(u[i] * u[i] + v[i] * v[i] + w[i] * w[i]);
         al[i] = std::atan2(w[i], u[i]);
-        be[i] = std::atan2(v[i], u[i]);
+        // beta = atan(v/u) is undefined for a vertical launch (u = 0, alpha clamped to 90 deg).
+        if (u[i] > 1e-12 * sp[i]) be.push_back(std::atan2(v[i], u[i]));
       }
-      const double ds = ks(sp, speed_cdf, p, us), da = ks(al, alpha_cdf, p, us), db = ks(be, beta_cdf, p, us);
+      const double ds = ks(sp, speed_cdf, p, us);
+      const double da = ks(al, alpha_cdf, p, us, 0.5 * 3.14159265358979323846 * (1.0 - 1e-15));
+      const double db = ks(be, beta_cdf, p, us);
       // E[D] for a correct sampler: sqrt(pi/2) ln 2 / sqrt(n) = 0.8687 / sqrt(n).
       std::printf("%s,%ld,%.3e,%.3e,%.3e,%.3e,%.3f\n", names[t], n, ds, da, db, 0.8687 / std::sqrt(double(n)), times[2]);
       std::fflush(stdout);
