@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 
 #include "dem/core/error.hpp"
 #include "dem/experiment/entrainment_case.hpp"
@@ -121,8 +120,8 @@ class DemRunner final : public CaseRunner {
 
 }  // namespace
 
-std::unique_ptr<CaseRunner> make_dem_runner(const Campaign&, const std::string& store_dir) {
-  return std::make_unique<DemRunner>((std::filesystem::path(store_dir) / "bed-cache").string());
+std::unique_ptr<CaseRunner> make_dem_runner(const Campaign&, const RunnerContext& ctx) {
+  return std::make_unique<DemRunner>(ctx.bed_cache_dir);
 }
 
 }  // namespace entrain::cal

@@ -9,7 +9,8 @@
 
 namespace entrain::cal {
 
-// Beds are cached under <store_dir>/bed-cache (shared by the cohesion levels of one bed).
-std::unique_ptr<CaseRunner> make_dem_runner(const Campaign& campaign, const std::string& store_dir);
+// Beds are cached in ctx.bed_cache_dir (shared by the cohesion levels of one bed, and by any
+// campaign whose beds have the same key).
+std::unique_ptr<CaseRunner> make_dem_runner(const Campaign& campaign, const RunnerContext& ctx);
 
 }  // namespace entrain::cal

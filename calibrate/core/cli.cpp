@@ -260,6 +260,8 @@ int cli_main(int argc, char** argv, const RunnerFactory& make_runner, const std:
   run->add_option("--shard", shard_text, "run only shard i of N (0-based, e.g. 0/4); merge the shards later");
   run->add_option("--progress-interval", progress_s, "seconds between progress lines on stderr")->check(CLI::Range(0.05, 3600.0));
   run->add_flag("--no-report", no_report, "write the scheme but not the report");
+  std::string bed_cache;
+  run->add_option("--bed-cache", bed_cache, "directory of reusable DEM beds (default: <out>/bed-cache; may be shared by campaigns)");
 
   std::vector<std::string> merge_inputs;
   auto* merge = app.add_subcommand("merge", "combine shard result directories into one; fits and reports when complete");
@@ -390,7 +392,8 @@ int cli_main(int argc, char** argv, const RunnerFactory& make_runner, const std:
     if (mpi.rank() != 0) store = std::make_unique<ResultStore>(ResultStore::open_or_create(out_dir, c));
     const auto all = enumerate_cases(c);
     const auto mine = select_cases(all, shard, Partition{mpi.rank(), mpi.size()});
-    auto runner = make_runner(c, out_dir);
+    RunnerContext ctx{out_dir, bed_cache.empty() ? (fs::path(out_dir) / "bed-cache").string() : bed_cache};
+    auto runner = make_runner(c, ctx);
     ExecOptions eo;
     eo.threads = threads > 0 ? threads : default_threads(mpi);
     eo.progress_interval_s = progress_s;

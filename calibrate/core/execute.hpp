@@ -27,7 +27,11 @@ class CaseRunner {
                          const CaseProgressFn& progress) = 0;
 };
 
-using RunnerFactory = std::function<std::unique_ptr<CaseRunner>(const Campaign&, const std::string& store_dir)>;
+struct RunnerContext {
+  std::string store_dir;
+  std::string bed_cache_dir;  // where a runner keeps reusable beds (default <store_dir>/bed-cache)
+};
+using RunnerFactory = std::function<std::unique_ptr<CaseRunner>(const Campaign&, const RunnerContext&)>;
 
 struct Partition {
   int index = 0;  // 0-based

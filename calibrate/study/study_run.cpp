@@ -44,8 +44,9 @@ Quantities q_from_json(const json& j, const std::string& field) {
   return q;
 }
 
-std::string cpu_path(const std::string& run, const std::string& id) {
-  return (fs::path(run) / "cpu" / (id + ".json")).string();
+// Beside the calibration store (which refuses foreign files in its directory).
+std::string cpu_path(const std::string& cpu_dir, const std::string& id) {
+  return (fs::path(cpu_dir) / (id + ".json")).string();
 }
 
 // Measures each case's thread CPU time around the real runner and records it before the case
@@ -81,6 +82,7 @@ json to_json(const ConfigResult& r) {
               {"rel_se", q_to_json(r.rel_se)},
               {"cpu_s", r.cpu_s},
               {"case_wall_s", r.case_wall_s},
+              {"bed_wall_s", r.bed_wall_s},
               {"particle_steps", r.particle_steps},
               {"cases", r.cases},
               {"thresholds_found", r.thresholds_found},
@@ -101,6 +103,7 @@ ConfigResult config_result_from_json(const json& j) {
     r.config = need("config");
     r.cpu_s = need("cpu_s").get<double>();
     r.case_wall_s = need("case_wall_s").get<double>();
+    r.bed_wall_s = need("bed_wall_s").get<double>();
     r.particle_steps = need("particle_steps").get<double>();
     r.cases = need("cases").get<std::size_t>();
     r.thresholds_found = need("thresholds_found").get<std::size_t>();
@@ -166,6 +169,7 @@ ConfigResult summarise(const StudyDefinition& d, const StudyConfig& c, const std
     beds.push_back(to_bed_record(k));
     r.cpu_s += case_cpu_s[i];
     r.case_wall_s += k.wall_s;
+    r.bed_wall_s += k.bed_wall_s;
     r.particle_steps += k.particle_steps;
     r.thresholds_found += k.threshold_found ? 1 : 0;
     for (const RateRecord& q : k.rates) r.takeoffs += q.takeoffs.size();
@@ -204,13 +208,25 @@ std::vector<ConfigResult> run_study(const StudyDefinition& d, const std::string&
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
   if (options.on_progress) options.on_progress(prog);
 
-  for (const StudyConfig& c : d.configs) {
+  // The reference first: the noise floor and every error need it.
+  std::vector<const StudyConfig*> order;
+  for (const StudyConfig& c : d.configs)
+    if (c.name == d.reference) order.push_back(&c);
+  for (const StudyConfig& c : d.configs)
+    if (c.name != d.reference) order.push_back(&c);
+  for (const StudyConfig* cp : order) {
+    const StudyConfig& c = *cp;
     if (is_done(c.name)) continue;
     const Campaign campaign = campaign_of(d, c);
     const std::string run = run_dir(out_dir, c.name);
-    fs::create_directories(fs::path(run) / "cpu");
+    const std::string cpu_dir = (fs::path(out_dir) / "cpu" / c.name).string();
+    fs::create_directories(cpu_dir);
     const ResultStore store = ResultStore::open_or_create(run, campaign);
-    CpuTimingRunner runner(make_runner(campaign, store.dir()), run);
+    // Each configuration builds its own beds (its own cache), so its CPU time includes them.
+    RunnerContext ctx;
+    ctx.store_dir = store.dir();
+    ctx.bed_cache_dir = (fs::path(run) / "bed-cache").string();
+    CpuTimingRunner runner(make_runner(campaign, ctx), cpu_dir);
     const std::vector<CaseSpec> cases = enumerate_cases(campaign);
     const double cost = predicted_cost(d, c);
 
@@ -240,7 +256,7 @@ std::vector<ConfigResult> run_study(const StudyDefinition& d, const std::string&
     std::vector<CaseResult> results = store.load_all();
     std::vector<double> cpu;
     for (const CaseResult& k : results) {
-      const std::string p = cpu_path(run, k.id);
+      const std::string p = cpu_path(cpu_dir, k.id);
       if (!fs::exists(p))
         throw StudyError(p + ": CPU time of case " + k.id + " is missing; delete " + run + " to recompute the configuration");
       try {

@@ -7,7 +7,7 @@
 //   <out>/runs/<name>/          the configuration's calibration result store (cases/<id>.json,
 //                               bed-cache/), so a configuration killed half-way keeps its
 //                               finished cases
-//   <out>/runs/<name>/cpu/<id>.json  CPU time of each finished case (thread CPU, getrusage)
+//   <out>/cpu/<name>/<id>.json  CPU time of each finished case (thread CPU, getrusage)
 #pragma once
 
 #include <functional>
@@ -29,6 +29,8 @@ struct ConfigResult {
   Quantities rel_se;         // their relative standard errors (bootstrap over beds)
   double cpu_s = 0.0;        // sum over cases of the case's thread CPU time
   double case_wall_s = 0.0;  // sum over cases of the case's wall time
+  double bed_wall_s = 0.0;   // of which building the beds (the share a campaign amortises
+                             // over the cohesion levels that share a bed)
   double particle_steps = 0.0;
   std::size_t cases = 0;
   std::size_t thresholds_found = 0;

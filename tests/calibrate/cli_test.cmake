@@ -127,3 +127,25 @@ if(WITH_MPI)
 else()
   message(STATUS "MPI part skipped (configure with -DENTRAIN_MPI=ON and install OpenMPI)")
 endif()
+
+# 8. one tiny real DEM campaign (2 beds of 8d x 8d, 2 u* levels): one process, then two ranks
+#    (or two shards without MPI) on the same bed cache, giving the same scheme.
+if(DEM)
+  file(WRITE ${WORK}/dem.json [=[{"format": "entrain-campaign", "version": 1, "name": "tiny-dem",
+    "materials": ["sand"], "diameters_um": [200], "cohesions_G": [0],
+    "u_star": {"relative_to_threshold": [1.4, 2.0]}, "repeats": 2, "seed": 5,
+    "accuracy": {"preset": "quick", "overrides": {"box_x_d": 8, "box_y_d": 8, "box_z_d": 16, "grains_per_d2": 6,
+      "threshold_window_s": 0.02, "rate_duration_s": 0.02, "rate_transient_s": 0.002, "threshold_rel_tol": 0.25,
+      "insert_height_d": 10, "frozen_depth_d": 2}},
+    "fit": {"bootstrap_replicates": 50}}]=])
+  run_ok(dem_single ${DEM} run ${WORK}/dem.json --out ${WORK}/dem1 --threads 2 --no-report --bed-cache ${WORK}/beds)
+  if(WITH_MPI)
+    run_ok(dem_mpi ${MPIRUN} -n 2 --allow-run-as-root --oversubscribe
+           ${DEM} run ${WORK}/dem.json --out ${WORK}/dem2 --threads 1 --no-report --bed-cache ${WORK}/beds)
+    expect_same_scheme(${WORK}/dem1 ${WORK}/dem2 "real DEM, mpirun -n 2")
+  else()
+    run_ok(dem_s0 ${DEM} run ${WORK}/dem.json --shard 0/2 --out ${WORK}/dem2 --threads 1 --no-report --bed-cache ${WORK}/beds)
+    run_ok(dem_s1 ${DEM} run ${WORK}/dem.json --shard 1/2 --out ${WORK}/dem2 --threads 1 --no-report --bed-cache ${WORK}/beds)
+    expect_same_scheme(${WORK}/dem1 ${WORK}/dem2 "real DEM, two shards in one directory")
+  endif()
+endif()

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   const int sleep_ms = s ? std::atoi(s) : 0;
   return entrain::cal::cli_main(
       argc, argv,
-      [=](const entrain::cal::Campaign&, const std::string&) -> std::unique_ptr<entrain::cal::CaseRunner> {
+      [=](const entrain::cal::Campaign&, const entrain::cal::RunnerContext&) -> std::unique_ptr<entrain::cal::CaseRunner> {
         return std::make_unique<KillingRunner>(kill_after, sleep_ms);
       },
       "entrain-calibrate-synthetic");

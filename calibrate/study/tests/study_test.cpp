@@ -248,7 +248,7 @@ StudyDefinition small_definition() {
 }
 
 RunnerFactory factory(std::atomic<int>* calls, int fail_after = -1) {
-  return [calls, fail_after](const Campaign&, const std::string&) {
+  return [calls, fail_after](const Campaign&, const RunnerContext&) {
     return std::make_unique<SyntheticRunner>(calls, fail_after);
   };
 }
@@ -272,7 +272,9 @@ TEST(StudyResume, FinishedConfigurationsAreNotRecomputed) {
   // The quick configuration's threshold carries its dt bias (1 + 0.1 vs 1 + 0.02).
   const Comparison c = compare(d, second);
   for (const auto& row : c.rows)
-    if (row.name == "dt-quick") EXPECT_NEAR(row.error.v[kUStarT], 0.08 / 1.02, 0.06);
+    if (row.name == "dt-quick") {
+      EXPECT_NEAR(row.error.v[kUStarT], 0.08 / 1.02, 0.06);
+    }
 }
 
 TEST(StudyResume, KilledConfigurationKeepsItsFinishedCases) {
@@ -280,8 +282,8 @@ TEST(StudyResume, KilledConfigurationKeepsItsFinishedCases) {
   const StudyDefinition d = small_definition();
   std::atomic<int> calls{0};
   StudyOptions o;
-  // The "kill": after 4 cases every case fails; the reference (3 cases) is finished and saved,
-  // the next configuration keeps its one finished case.
+  // The "kill": after 4 cases every case fails; the reference (3 cases, run first) is finished
+  // and saved, the next configuration (quick) keeps its one finished case.
   EXPECT_THROW(run_study(d, tmp.p.string(), factory(&calls, 4), o), StudyError);
   EXPECT_TRUE(fs::exists(result_path(tmp.p.string(), "reference")));
   EXPECT_FALSE(fs::exists(result_path(tmp.p.string(), d.configs[1].name)));
