@@ -16,7 +16,7 @@ namespace entrain::detail {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr size_t kBlock = 256;  // elements gathered per kernel call
+constexpr size_t kBlock = 256;  // elements gathered per kernel call (a multiple of 16)
 
 inline philox4x32_ctr_t philox(uint32_t seed, uint32_t purpose, uint64_t id, uint32_t step,
                                uint32_t draw) {
@@ -160,51 +160,116 @@ inline bool good_diameter(double x) { return std::isfinite(x) && x > 0.0; }
 
 }  // namespace
 
+// Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
+inline bool in_u_star(double x) { return x >= 0.0 && x <= std::numeric_limits<double>::max(); }
+inline bool in_diameter(double x) { return x > 0.0 && x <= std::numeric_limits<double>::max(); }
+inline bool finite3(double a, double b, double c) {
+  const double m = std::numeric_limits<double>::max();
+  return a >= -m && a <= m && b >= -m && b <= m && c >= -m && c <= m;
+}
+
+// Cloned too: its gather, check and scatter loops vectorise with the kernel's width.
+ENTRAIN_CLONES
 size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, entrain_view d,
                      entrain_out u, entrain_out v, entrain_out w) {
   const size_t total = wk.n0 * wk.n1;
   size_t bad = 0;
   uint64_t ids[kBlock];
-  double med[kBlock], sig[kBlock], ou[kBlock], ov[kBlock], ow[kBlock];
-  bool ok[kBlock];
+  double us[kBlock], dd[kBlock], med[kBlock], sig[kBlock], ou[kBlock], ov[kBlock], ow[kBlock];
+  unsigned char ok[kBlock];
+  const bool simple = s.model == ENTRAIN_LAUNCH_SCHEME && s.p.speed_rule == 0;
+  const double a = s.p.speed_median_a_m_s, b = s.p.speed_median_b, sg = s.p.speed_sigma_ln;
   Cursor in(wk.n0), out(wk.n0);
   for (size_t start = 0; start < total; start += kBlock) {
     const size_t n = total - start < kBlock ? total - start : kBlock;
-    for (size_t j = 0; j < n; ++j, in.next()) {
-      ids[j] = id_of(wk, in);
-      const double us = at(u_star, in);
-      const double dd = at(d, in);
-      ok[j] = !s.check || (good_u_star(us) && good_diameter(dd));
-      if (s.model == ENTRAIN_LAUNCH_ANDERSON_HAFF) {
-        // Classic vertical launch at sqrt(2 g d): deterministic, no draws.
+    if (wk.n1 == 1) {  // 1-D batch: element index = start + j, no cursor
+      const uint64_t ib = wk.id_base + uint64_t(start) * uint64_t(wk.id_s0);
+      const ptrdiff_t o = ptrdiff_t(start);
+      for (size_t j = 0; j < n; ++j) {
+        ids[j] = ib + uint64_t(j) * uint64_t(wk.id_s0);
+        us[j] = u_star.data[(o + ptrdiff_t(j)) * u_star.stride0];
+        dd[j] = d.data[(o + ptrdiff_t(j)) * d.stride0];
+      }
+    } else {
+      for (size_t j = 0; j < n; ++j, in.next()) {
+        ids[j] = id_of(wk, in);
+        us[j] = at(u_star, in);
+        dd[j] = at(d, in);
+      }
+    }
+    if (s.model == ENTRAIN_LAUNCH_ANDERSON_HAFF) {
+      // Classic vertical launch at sqrt(2 g d): deterministic, no draws.
+      for (size_t j = 0; j < n; ++j) {
+        ok[j] = !s.check || (in_u_star(us[j]) && in_diameter(dd[j]));
         ou[j] = 0.0;
         ov[j] = 0.0;
-        ow[j] = std::sqrt(2.0 * s.gravity_m_s2 * dd);
-        continue;
+        ow[j] = std::sqrt(2.0 * s.gravity_m_s2 * dd[j]);
       }
-      speed_params(s, ok[j] ? us : 0.0, med[j], sig[j]);
-      if (s.check) {
-        ok[j] = ok[j] && med[j] > 0.0 && std::isfinite(med[j]) && std::isfinite(sig[j]);
-        if (!ok[j]) {  // keep the kernel on harmless numbers; the element is NaN below
+    } else {
+      if (simple) {  // the common case, vectorised: median = a + b u*, constant sigma_ln
+#pragma omp simd
+        for (size_t j = 0; j < n; ++j) {
+          const bool in_ok = in_u_star(us[j]) && in_diameter(dd[j]);
+          const double m = a + b * (in_ok ? us[j] : 0.0);
+          const bool good = in_ok && m > 0.0 && m <= std::numeric_limits<double>::max();
+          ok[j] = !s.check || good;
+          // Keep the kernel on harmless numbers; a bad element is NaN below.
+          med[j] = s.check && !good ? 1.0 : m;
+          sig[j] = sg;
+        }
+      } else {
+        for (size_t j = 0; j < n; ++j) {
+          const bool in_ok = in_u_star(us[j]) && in_diameter(dd[j]);
+          speed_params(s, in_ok ? us[j] : 0.0, med[j], sig[j]);
+          const bool good = in_ok && med[j] > 0.0 && std::isfinite(med[j]) && std::isfinite(sig[j]);
+          ok[j] = !s.check || good;
+          if (s.check && !good) {
+            med[j] = 1.0;
+            sig[j] = 0.0;
+          }
+        }
+      }
+      if (s.transform == ENTRAIN_TRANSFORM_FAST) {
+        // Pad to a multiple of 16 (the widest clone handles 16 per iteration) so that small
+        // batches run the vector loop, not the scalar
+        // remainder; the padding's results are discarded.
+        const size_t np = n < 4 ? n : (n + 15) & ~size_t(15);  // below 4 the scalar loop is cheaper
+        for (size_t j = n; j < np; ++j) {
+          ids[j] = 0;
           med[j] = 1.0;
           sig[j] = 0.0;
         }
-      }
-    }
-    if (s.model != ENTRAIN_LAUNCH_ANDERSON_HAFF) {
-      if (s.transform == ENTRAIN_TRANSFORM_FAST)
-        launch_fast(s, n, ids, med, sig, ou, ov, ow);
-      else
+        launch_fast(s, np, ids, med, sig, ou, ov, ow);
+      } else {
         launch_exact(s, n, ids, med, sig, ou, ov, ow);
-    }
-    for (size_t j = 0; j < n; ++j, out.next()) {
-      if (s.check && !(ok[j] && std::isfinite(ou[j]) && std::isfinite(ov[j]) && std::isfinite(ow[j]))) {
-        ou[j] = ov[j] = ow[j] = kNaN;
-        ++bad;
       }
-      at(u, out) = ou[j];
-      at(v, out) = ov[j];
-      at(w, out) = ow[j];
+    }
+    if (s.check) {
+      size_t nb = 0;
+#pragma omp simd reduction(+ : nb)
+      for (size_t j = 0; j < n; ++j) {
+        const bool b_ = !(ok[j] && finite3(ou[j], ov[j], ow[j]));
+        ou[j] = b_ ? kNaN : ou[j];
+        ov[j] = b_ ? kNaN : ov[j];
+        ow[j] = b_ ? kNaN : ow[j];
+        nb += b_ ? 1 : 0;
+      }
+      bad += nb;
+    }
+    if (u.stride0 == 1 && v.stride0 == 1 && w.stride0 == 1 && wk.n1 == 1) {
+      // Contiguous 1-D output: plain copies.
+      const ptrdiff_t o = ptrdiff_t(start);
+      for (size_t j = 0; j < n; ++j) {
+        u.data[o + ptrdiff_t(j)] = ou[j];
+        v.data[o + ptrdiff_t(j)] = ov[j];
+        w.data[o + ptrdiff_t(j)] = ow[j];
+      }
+    } else {
+      for (size_t j = 0; j < n; ++j, out.next()) {
+        at(u, out) = ou[j];
+        at(v, out) = ov[j];
+        at(w, out) = ow[j];
+      }
     }
   }
   return bad;
