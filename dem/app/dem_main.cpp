@@ -1,6 +1,7 @@
 // entrain-dem: run a DEM scene file (dem/scene/scene.hpp) and write its outputs.
 //
-//   entrain-dem scene.json [--resume state.bin] [--threads N] [--steps N] [--out DIR] [--quiet]
+//   entrain-dem scene.json [--resume state.bin] [--threads N] [--steps N] [--timed-steps N]
+//               [--out DIR] [--quiet]
 //
 // Progress (steps done/total, rate, ETA) goes to stderr; the final summary line and, with
 // duration.timed_steps, the timed phase's throughput go to stdout.
@@ -32,12 +33,14 @@ int run(int argc, char** argv) {
   CLI::App app{"entrain-dem: run a DEM scene (grains, box, contacts, bonds) and write VTK/CSV/JSON/state"};
   std::string scene_path, resume, out_dir;
   int threads = -1;
-  long long steps_override = -1;
+  long long steps_override = -1, timed_override = -1;
   bool quiet = false;
   app.add_option("scene", scene_path, "scene JSON file")->required();
   app.add_option("--resume", resume, "continue from this state file (scene gives outputs and duration)");
   app.add_option("--threads", threads, "OpenMP threads (overrides the scene)")->check(CLI::Range(0, 1024));
   app.add_option("--steps", steps_override, "total steps (overrides duration)")->check(CLI::Range(0LL, 1LL << 50));
+  app.add_option("--timed-steps", timed_override, "time the last N steps separately (overrides duration.timed_steps)")
+      ->check(CLI::Range(0LL, 1LL << 50));
   app.add_option("--out", out_dir, "output directory (overrides outputs.directory)");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -57,6 +60,7 @@ int run(int argc, char** argv) {
   std::int64_t total = scene.duration.steps;
   if (scene.duration.time_s > 0.0) total = static_cast<std::int64_t>(std::ceil(scene.duration.time_s / eng.dt_s()));
   if (steps_override >= 0) total = steps_override;
+  if (timed_override >= 0) scene.duration.timed_steps = timed_override;
   const std::int64_t timed = std::min<std::int64_t>(scene.duration.timed_steps, total);
 
   std::unique_ptr<SummaryCsv> csv;

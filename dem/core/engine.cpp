@@ -311,11 +311,21 @@ struct Engine::Impl {
 
     // Cells of side >= cut, linear index (iz * ny + iy) * nx + ix: periodic partners lie within
     // the same z-layers, which keeps the index spread of each thread's pairs small.
+    // A box much larger than the grains (open boundaries, a few grains) would need a huge grid:
+    // cap the cell count at max(4096, 4 N) by enlarging the cells (grains outside the box are
+    // clamped into the border cells, which stays correct).
     int nc[3];
     double inv_cell[3];
+    double side = cut;
+    const double cap = std::max<double>(4096.0, 4.0 * static_cast<double>(n));
+    for (;;) {
+      double total = 1.0;
+      for (int a = 0; a < 3; ++a) total *= std::max(1.0, std::floor(L[a] / side));
+      if (total <= cap) break;
+      side *= 1.25;
+    }
     for (int a = 0; a < 3; ++a) {
-      nc[a] = std::max(1, static_cast<int>(std::floor(L[a] / cut)));
-      nc[a] = std::min(nc[a], 1 << 10);
+      nc[a] = std::max(1, static_cast<int>(std::floor(L[a] / side)));
       inv_cell[a] = nc[a] / L[a];
     }
     const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
