@@ -187,19 +187,30 @@ const StudyConfig& find_config(const StudyDefinition& d, const std::string& name
 }
 
 Campaign campaign_of(const StudyDefinition& d, const StudyConfig& c) {
-  Campaign k;
-  k.name = "study-" + c.name;
-  k.description = "accuracy study configuration " + c.name + ": " + c.description;
-  k.materials = {d.case_spec.material};
-  k.diameters_m = {d.case_spec.diameter_m};
-  k.cohesions_G = {d.case_spec.cohesion_G};
-  k.u_star.mode = UStarRule::Mode::relative;
-  k.u_star.values = d.case_spec.u_star_factors;
-  k.repeats = c.preset.repeats;
-  k.seed = d.case_spec.seed;
-  k.accuracy = c.preset;
-  k.fit.bootstrap_replicates = 0;  // the study fits the records itself
-  return k;
+  // Through the campaign parser, so that the configuration is validated exactly as a campaign
+  // file with this preset and these overrides would be.
+  nlohmann::json over = preset_to_json(c.preset);
+  over.erase("preset");
+  over.erase("repeats");
+  const StudyCase& k = d.case_spec;
+  const nlohmann::json j = {
+      {"format", "entrain-campaign"},
+      {"version", 1},
+      {"name", "study-" + c.name},
+      {"description", "accuracy study configuration " + c.name + ": " + c.description},
+      {"materials", {{{"name", k.material.name}, {"density_kg_m3", k.material.density_kg_m3}}}},
+      {"diameters_um", {k.diameter_m * 1e6}},
+      {"cohesions_G", {k.cohesion_G}},
+      {"u_star", {{"relative_to_threshold", k.u_star_factors}}},
+      {"repeats", c.preset.repeats},
+      {"seed", k.seed},
+      {"accuracy", {{"preset", c.preset.name}, {"overrides", over}}},
+      {"fit", {{"bootstrap_replicates", 0}}}};  // the study fits the records itself
+  try {
+    return parse_campaign(j);
+  } catch (const CampaignError& e) {
+    throw StudyError("configuration \"" + c.name + "\": " + e.what());
+  }
 }
 
 nlohmann::json config_to_json(const StudyConfig& c) {

@@ -115,6 +115,7 @@ Comparison compare(const StudyDefinition& d, const std::vector<ConfigResult>& re
     row.is_reference = k.name == d.reference;
     row.cpu_s = r->cpu_s;
     row.case_wall_s = r->case_wall_s;
+    row.bed_share = r->case_wall_s > 0.0 ? r->bed_wall_s / r->case_wall_s : kNaN;
     row.cases = r->cases;
     row.takeoffs = r->takeoffs;
     row.thresholds_found = r->thresholds_found;
@@ -138,7 +139,7 @@ Comparison compare(const StudyDefinition& d, const std::vector<ConfigResult>& re
 
 std::string comparison_csv(const Comparison& c) {
   std::ostringstream o;
-  o << "config,factor,change,cpu_s,case_wall_s,cases,thresholds_found,takeoffs";
+  o << "config,factor,change,cpu_s,case_wall_s,bed_share,cases,thresholds_found,takeoffs";
   for (int q = 0; q < kQuantityCount; ++q) {
     const std::string n = quantity_name(q);
     o << "," << n << "," << n << "_rel_err," << n << "_rel_noise";
@@ -146,7 +147,7 @@ std::string comparison_csv(const Comparison& c) {
   o << ",combined_rel_err,combined_rel_noise,pareto\n";
   for (const ComparisonRow& r : c.rows) {
     o << csv_field(r.name) << "," << csv_field(r.factor) << "," << csv_field(r.description) << "," << num(r.cpu_s)
-      << "," << num(r.case_wall_s) << "," << r.cases << "," << r.thresholds_found << "," << r.takeoffs;
+      << "," << num(r.case_wall_s) << "," << num(r.bed_share, "%.3f") << "," << r.cases << "," << r.thresholds_found << "," << r.takeoffs;
     for (int q = 0; q < kQuantityCount; ++q)
       o << "," << num(r.value.v[q]) << "," << num(r.error.v[q]) << "," << num(r.noise.v[q]);
     o << "," << num(r.combined_error) << "," << num(r.combined_noise) << "," << (r.on_front ? 1 : 0) << "\n";
@@ -175,11 +176,11 @@ std::string summary_markdown(const Comparison& c, const StudyDefinition& d) {
     << " m/s. Errors are relative to the configuration \"" << c.reference
     << "\"; the noise column is the standard deviation such an error has from bed-to-bed scatter alone "
        "(bootstrap over beds, both configurations).\n\n";
-  o << "| config | change | CPU s | wall s | u*t | xi | mu_u | alpha med | beta width | combined (noise) | front |\n";
-  o << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|:-:|\n";
+  o << "| config | change | CPU s | wall s | bed | u*t | xi | mu_u | alpha med | beta width | combined (noise) | front |\n";
+  o << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|\n";
   for (const ComparisonRow& r : c.rows) {
     o << "| " << r.name << " | " << r.description << " | " << num(r.cpu_s, "%.0f") << " | "
-      << num(r.case_wall_s, "%.0f") << " | ";
+      << num(r.case_wall_s, "%.0f") << " | " << pct(r.bed_share) << " | ";
     if (r.is_reference) {
       o << num(r.value.v[kUStarT], "%.3f") << " m/s | " << num(r.value.v[kXi], "%.3g") << " | "
         << num(r.value.v[kMuU], "%.3f") << " m/s | " << num(r.value.v[kAlphaMedian], "%.1f") << " deg | "
@@ -189,7 +190,7 @@ std::string summary_markdown(const Comparison& c, const StudyDefinition& d) {
     for (int q = 0; q < kQuantityCount; ++q) o << pct(r.error.v[q]) << " | ";
     o << pct(r.combined_error) << " (" << pct(r.combined_noise) << ") | " << (r.on_front ? "yes" : "") << " |\n";
   }
-  o << "| noise floor | sqrt(2) x reference bootstrap se | | | ";
+  o << "| noise floor | sqrt(2) x reference bootstrap se | | | | ";
   for (int q = 0; q < kQuantityCount; ++q) o << pct(c.floor.floor.v[q]) << " | ";
   o << pct(c.floor.combined) << " | |\n";
   return o.str();

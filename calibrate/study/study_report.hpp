@@ -18,6 +18,7 @@ struct ComparisonRow {
   std::string name, factor, description;
   bool is_reference = false;
   double cpu_s = 0.0, case_wall_s = 0.0;
+  double bed_share = 0.0;  // share of the wall time spent building beds
   std::size_t cases = 0, takeoffs = 0, thresholds_found = 0;
   Quantities value;
   Quantities error;  // relative error against the reference

@@ -286,7 +286,8 @@ TEST(StudyResume, KilledConfigurationKeepsItsFinishedCases) {
   // and saved, the next configuration (quick) keeps its one finished case.
   EXPECT_THROW(run_study(d, tmp.p.string(), factory(&calls, 4), o), StudyError);
   EXPECT_TRUE(fs::exists(result_path(tmp.p.string(), "reference")));
-  EXPECT_FALSE(fs::exists(result_path(tmp.p.string(), d.configs[1].name)));
+  EXPECT_FALSE(fs::exists(result_path(tmp.p.string(), "quick")));
+  EXPECT_FALSE(fs::exists(result_path(tmp.p.string(), "dt-quick")));
   calls = 0;
   const auto res = run_study(d, tmp.p.string(), factory(&calls), o);
   EXPECT_EQ(res.size(), 3u);
