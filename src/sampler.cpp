@@ -98,6 +98,15 @@ void launch_exact(const LaunchSetup& s, size_t n, const uint64_t* id, const doub
   }
 }
 
+// The simd hints are GCC's; clang vectorises on its own judgement (and warns when a hint fails).
+#if defined(__GNUC__) && !defined(__clang__)
+#define ENTRAIN_SIMD _Pragma("omp simd")
+#define ENTRAIN_SIMD_SUM_NB _Pragma("omp simd reduction(+ : nb)")
+#else
+#define ENTRAIN_SIMD
+#define ENTRAIN_SIMD_SUM_NB
+#endif
+
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(ENTRAIN_NO_CLONES)
 // Same IEEE operations in every clone (-ffp-contract=off): identical bits, only wider vectors.
 #define ENTRAIN_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
@@ -111,7 +120,7 @@ void launch_fast(const LaunchSetup& s, size_t n, const uint64_t* id, const doubl
   const double am = s.p.alpha_median_rad, as = s.p.alpha_sigma_ln;
   const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
   const uint32_t seed = s.seed, purpose = s.purpose, step = s.step;
-#pragma omp simd
+ENTRAIN_SIMD
   for (size_t i = 0; i < n; ++i) {
     const Words a = philox_words(seed, purpose, uint32_t(id[i]), uint32_t(id[i] >> 32), step, 0);
     const double r1 = std::sqrt(-2.0 * fast::log(u32(a.v0)));
@@ -207,7 +216,7 @@ size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, 
       }
     } else {
       if (simple) {  // the common case, vectorised: median = a + b u*, constant sigma_ln
-#pragma omp simd
+ENTRAIN_SIMD
         for (size_t j = 0; j < n; ++j) {
           const bool in_ok = in_u_star(us[j]) && in_diameter(dd[j]);
           const double m = a + b * (in_ok ? us[j] : 0.0);
@@ -246,7 +255,7 @@ size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, 
     }
     if (s.check) {
       size_t nb = 0;
-#pragma omp simd reduction(+ : nb)
+ENTRAIN_SIMD_SUM_NB
       for (size_t j = 0; j < n; ++j) {
         const bool b_ = !(ok[j] && finite3(ou[j], ov[j], ow[j]));
         ou[j] = b_ ? kNaN : ou[j];
@@ -307,14 +316,19 @@ size_t sample_counts(const CountSetup& s, const Walk& wk, entrain_view u_star, e
   const size_t total = wk.n0 * wk.n1;
   size_t bad = 0;
   Cursor c(wk.n0);
+  double last_d = kNaN, last_ut = kNaN;  // Eq. 12 once per distinct diameter in a row
   for (size_t i = 0; i < total; ++i, c.next()) {
     const double us = at(u_star, c);
     const double dd = at(d, c);
     const double A = at(area, c);
     double ut;
     if (s.own_threshold) {
-      const double g = cohesion_gamma_N_m(s.p, dd, s.c.gravity_m_s2, ENTRAIN_COHESION_SCHEME_DEFAULT, 0.0);
-      ut = threshold_u_star(s.p, s.c, dd, g);
+      if (!(dd == last_d)) {
+        const double g = cohesion_gamma_N_m(s.p, dd, s.c.gravity_m_s2, ENTRAIN_COHESION_SCHEME_DEFAULT, 0.0);
+        last_ut = threshold_u_star(s.p, s.c, dd, g);
+        last_d = dd;
+      }
+      ut = last_ut;
     } else {
       ut = at(u_star_t, c);
     }
@@ -326,8 +340,12 @@ size_t sample_counts(const CountSetup& s, const Walk& wk, entrain_view u_star, e
     double k = kNaN, m = kNaN;
     if (ok) {
       m = lambda;
-      const philox4x32_ctr_t r = philox(s.seed, s.purpose, id_of(wk, c), s.step, 0);
-      k = poisson_from_uniforms(lambda, u53(r.v[0], r.v[1]), u53(r.v[2], r.v[3]));
+      if (lambda > 0.0) {  // a zero mean gives zero whatever the draw: skip the block
+        const philox4x32_ctr_t r = philox(s.seed, s.purpose, id_of(wk, c), s.step, 0);
+        k = poisson_from_uniforms(lambda, u53(r.v[0], r.v[1]), u53(r.v[2], r.v[3]));
+      } else {
+        k = std::isnan(lambda) ? kNaN : 0.0;  // NaN only with checks off
+      }
     } else {
       ++bad;
     }

@@ -14,7 +14,6 @@
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Kolmogorov-Smirnov distance of a sample from a CDF.
 double ks_distance(std::vector<double> x, const std::function<double(double)>& cdf) {
