@@ -13,12 +13,12 @@ command -v clang++ >/dev/null || { echo "run-fuzz.sh: clang++ not found (apt-get
 build=build/fuzz
 cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENTRAIN_FUZZ=ON -DENTRAIN_BUILD_TOOLS=OFF \
-      -DENTRAIN_BUILD_BENCH=OFF -DENTRAIN_BUILD_FORTRAN=OFF -DENTRAIN_INSTALL=OFF >"$build.configure.log" 2>&1 \
+      -DENTRAIN_BUILD_TESTS=OFF -DENTRAIN_BUILD_BENCH=OFF -DENTRAIN_BUILD_FORTRAN=OFF -DENTRAIN_INSTALL=OFF >"$build.configure.log" 2>&1 \
   || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" --target entrain_fuzz_loader -j"$(nproc)"
 work="$build/corpus"
 rm -rf "$work" && mkdir -p "$work"
 cp tests/runtime/corpus/*.json schemes/*.json tests/runtime/data/*.json "$work"/
 echo "run-fuzz.sh: fuzzing the scheme loader for ${seconds}s" >&2
-"$build/tests/runtime/entrain_fuzz_loader" -max_total_time="$seconds" -max_len=16384 \
+"$build/src/entrain_fuzz_loader" -max_total_time="$seconds" -max_len=16384 \
     -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "$work"

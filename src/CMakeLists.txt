@@ -69,6 +69,14 @@ if(ENTRAIN_FUZZ)
   target_compile_options(entrain_fuzz_runtime PRIVATE -ffp-contract=off -fno-trapping-math
     -fopenmp-simd -fno-math-errno -fsanitize=fuzzer-no-link,address,undefined)
   target_link_libraries(entrain_fuzz_runtime PRIVATE nlohmann_json::nlohmann_json entrain_warnings)
+  # The fuzzer (scripts/run-fuzz.sh); defined here so a fuzz build needs no test dependencies.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ENTRAIN_FUZZ needs clang (libFuzzer); configure with CXX=clang++")
+  endif()
+  add_executable(entrain_fuzz_loader ${PROJECT_SOURCE_DIR}/tests/runtime/fuzz_loader.cpp)
+  target_compile_options(entrain_fuzz_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(entrain_fuzz_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(entrain_fuzz_loader PRIVATE entrain_fuzz_runtime entrain_warnings)
 endif()
 
 if(ENTRAIN_BUILD_FORTRAN)

@@ -44,11 +44,6 @@ if(ENTRAIN_INSTALL)
   set_tests_properties(runtime.install_and_consume PROPERTIES LABELS "runtime" TIMEOUT 300)
 endif()
 
-# libFuzzer target for the scheme loader (clang, -DENTRAIN_FUZZ=ON; scripts/run-fuzz.sh).
-if(ENTRAIN_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "ENTRAIN_FUZZ needs clang (libFuzzer); configure with CXX=clang++")
-  endif()
   add_executable(entrain_fuzz_loader fuzz_loader.cpp)
   target_compile_options(entrain_fuzz_loader PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(entrain_fuzz_loader PRIVATE -fsanitize=fuzzer,address,undefined)
