@@ -208,7 +208,7 @@ TEST(SchemeFit, BadRecordsAreRefusedWithTheField) {
 // deterministic.
 TEST(SchemeFit, NinetyFivePercentIntervalsCoverTheTruth) {
   SyntheticTruth t;
-  t.takeoffs_per_rate = 15;
+  t.takeoffs_per_rate = 10;
   auto rng = make_rng(20240613);
   fit::FitOptions o;
   o.bootstrap_replicates = 200;
@@ -220,7 +220,9 @@ TEST(SchemeFit, NinetyFivePercentIntervalsCoverTheTruth) {
   };
   for (int r = 0; r < R; ++r) {
     o.bootstrap_seed = 1000 + r;
-    const auto beds = synthetic_campaign(t, rng.get(), 5, false);
+    // 40 beds (2 d x 2 cohesions x 10 repeats): with fewer, the percentile bootstrap's own
+    // undercoverage (about 1.5% at 20 beds, after the expansion) eats into the band.
+    const auto beds = synthetic_campaign(t, rng.get(), 10, false);
     const auto s = fit::fit_scheme(beds, o);
     const auto& m = s.materials[0];
     check("A_N", m.A_N, t.A_N);
