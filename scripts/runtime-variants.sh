@@ -17,7 +17,7 @@ set terminal pngcairo size 900,600 noenhanced
 set output 'docs/perf/runtime-variants.png'
 set datafile separator ','
 set logscale xy
-set xlabel 'time per launch vector (ns, median of 5, one core)'
+set xlabel 'CPU time per launch vector (ns, median of 5, one core)'
 set ylabel 'largest KS distance of speed, alpha, beta from the analytic CDF'
 set title 'entrain runtime: distribution error against cost (labels: sample size)'
 set key top right

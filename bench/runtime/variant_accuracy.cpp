@@ -1,11 +1,11 @@
 // Distribution error against cost for the runtime's transform variants (issue 6): for each
 // variant and sample size, the Kolmogorov-Smirnov distance of speed, alpha and beta from the
-// analytic CDFs (GSL) and the time per launch vector, median of repeats in this one run.
+// analytic CDFs (GSL) and the CPU time per launch vector, median of 5 repeats in this one run.
 //   entrain_runtime_variants [max_n]   -> CSV on stdout, progress on stderr
 #include <gsl/gsl_cdf.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -68,14 +68,16 @@ int main(int argc, char** argv) {
       o.transform = t;
       std::vector<double> times;
       for (int rep = 0; rep < 5; ++rep) {  // same draws every repeat; median time
-        const auto t0 = std::chrono::steady_clock::now();
+        timespec t0{}, t1{};  // CPU time of this thread: robust to other jobs on the machine
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
         for (long lo = 0; lo < n; lo += 65536) {
           const long m = std::min(65536L, n - lo);
           entrain_batch b{size_t(m), 1, uint64_t(lo), 1, 0};
           entrain_sample_launch(s, 1, &o, 3, 0, &b, {&us, 0, 0}, {&d, 0, 0}, {u.data() + lo, 1, 0},
                                 {v.data() + lo, 1, 0}, {w.data() + lo, 1, 0}, nullptr, nullptr);
         }
-        times.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / double(n));
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+        times.push_back((double(t1.tv_sec - t0.tv_sec) * 1e9 + double(t1.tv_nsec - t0.tv_nsec)) / double(n));
       }
       std::sort(times.begin(), times.end());
       std::vector<double> sp(nn), al(nn), be;
