@@ -28,6 +28,8 @@ endif()
 if(ENTRAIN_NATIVE_ARCH)
   target_compile_options(entrain_dem PRIVATE -march=native)
 endif()
+# sqrt is never called on negative values in the kernels: let it inline without the errno path.
+target_compile_options(entrain_dem PRIVATE -fno-math-errno)
 
 # Commands: one main file per command in app/ (entrain-dem, entrain-experiment, ...).
 file(GLOB ENTRAIN_DEM_APPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_main.cpp)

@@ -27,6 +27,9 @@ namespace entrain::dem {
 namespace {
 
 constexpr std::uint32_t kBonded = 1u;
+/// Per-grain loops (kicks, drift, packing, walls) run threaded only above this many grains: a
+/// parallel region costs microseconds, far more than these loops over a small system.
+constexpr std::size_t kParallelMin = 4096;
 
 /// One half-list entry; 64 bytes, one cache line. History (h, fn) lives with the pair.
 struct alignas(64) Pair {
@@ -550,6 +553,8 @@ struct Engine::Impl {
     pk_b.resize(8 * n);
     double* __restrict a = pk_a.data();
     double* __restrict b = pk_b.data();
+    const int T = static_cast<int>(tbuf.size());
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1 && n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       a[4 * i + 0] = p.x[i];
       a[4 * i + 1] = p.y[i];
@@ -584,9 +589,28 @@ struct Engine::Impl {
     const double* __restrict B = pk_b.data();
     double* __restrict F = o.f - 8 * static_cast<std::ptrdiff_t>(o.off);
     Pair* __restrict P = pairs.data();
+    // The list is sorted by i: grain i's force and torque are summed in registers over its run
+    // of pairs and written once (halves the read-modify-write traffic of the scatter).
+    std::int32_t cur = -1;
+    double ax = 0.0, ay = 0.0, az = 0.0, bx = 0.0, by = 0.0, bz = 0.0;
+    auto flush = [&] {
+      if (cur < 0) return;
+      double* __restrict fc = F + 8 * static_cast<std::ptrdiff_t>(cur);
+      fc[0] += ax;
+      fc[1] += ay;
+      fc[2] += az;
+      fc[3] += bx;
+      fc[4] += by;
+      fc[5] += bz;
+      ax = ay = az = bx = by = bz = 0.0;
+    };
     for (std::size_t k = kb; k < ke; ++k) {
       Pair& q = P[k];
       const std::int32_t i = q.i, j = q.j;
+      if (i != cur) {
+        flush();
+        cur = i;
+      }
       const double* __restrict ai4 = A + 4 * static_cast<std::ptrdiff_t>(i);
       const double* __restrict aj4 = A + 4 * static_cast<std::ptrdiff_t>(j);
       double dx = aj4[0] - ai4[0], dy = aj4[1] - ai4[1];
@@ -670,25 +694,25 @@ struct Engine::Impl {
       q.fn = Fn;
       // Force on i: -Fn n + Ft; on j the opposite.
       const double Fx = -Fn * nx + ftx, Fy = -Fn * ny + fty, Fz = -Fn * nz + ftz;
-      double* __restrict fi = F + 8 * static_cast<std::ptrdiff_t>(i);
       double* __restrict fj = F + 8 * static_cast<std::ptrdiff_t>(j);
-      fi[0] += Fx;
-      fi[1] += Fy;
-      fi[2] += Fz;
+      ax += Fx;
+      ay += Fy;
+      az += Fz;
       fj[0] -= Fx;
       fj[1] -= Fy;
       fj[2] -= Fz;
       if (ROT && (FRIC || BOND)) {
         // M = r x F_s with r = a n for i and -a n for j (force -F_s): both a (n x F_s).
         const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-        fi[3] += ai * cx;
-        fi[4] += ai * cy;
-        fi[5] += ai * cz;
+        bx += ai * cx;
+        by += ai * cy;
+        bz += ai * cz;
         fj[3] += aj * cx;
         fj[4] += aj * cy;
         fj[5] += aj * cz;
       }
     }
+    flush();
   }
 
   template <bool ROT, bool FRIC>
@@ -708,6 +732,8 @@ struct Engine::Impl {
     const double E = m.youngs_modulus_Pa;
     WallHist* H = wall[w].data();
     const std::size_t n = p.size();
+    const int T = static_cast<int>(tbuf.size());
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1 && n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       const double gap = s * (plane - pos[i]);  // centre to wall along nw
       const double delta = p.radius[i] - gap;
@@ -817,6 +843,8 @@ struct Engine::Impl {
     if (e.gravity) {
       const Vec3 g = cfg.gravity_m_s2;
       const std::size_t n = p.size();
+      const int T = static_cast<int>(tbuf.size());
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1 && n >= kParallelMin)
       for (std::size_t i = 0; i < n; ++i) {
         p.fx[i] += p.mass[i] * g.x;
         p.fy[i] += p.mass[i] * g.y;
@@ -864,6 +892,8 @@ struct Engine::Impl {
     const double* __restrict fz = p.fz.data();
     const double* __restrict im = p.inv_mass.data();
     const std::uint8_t* __restrict fr = p.frozen.data();
+    const int T = static_cast<int>(tbuf.size());
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1 && n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       const double s = fr[i] ? 0.0 : h * im[i];
       vx[i] += s * fx[i];
@@ -878,6 +908,7 @@ struct Engine::Impl {
       const double* __restrict ty = p.ty.data();
       const double* __restrict tz = p.tz.data();
       const double* __restrict iI = p.inv_inertia.data();
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1 && n >= kParallelMin)
       for (std::size_t i = 0; i < n; ++i) {
         const double s = fr[i] ? 0.0 : h * iI[i];
         wx[i] += s * tx[i];
@@ -900,10 +931,13 @@ struct Engine::Impl {
     const double* __restrict ry = yr.data();
     const double* __restrict rz = zr.data();
     double m2 = 0.0, v2max = 0.0;
+    const int T = static_cast<int>(tbuf.size());
+    const double h = dt;
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1 && n >= kParallelMin) reduction(max : m2, v2max)
     for (std::size_t i = 0; i < n; ++i) {
-      x[i] += vx[i] * dt;
-      y[i] += vy[i] * dt;
-      z[i] += vz[i] * dt;
+      x[i] += vx[i] * h;
+      y[i] += vy[i] * h;
+      z[i] += vz[i] * h;
       const double ex = x[i] - rx[i], ey = y[i] - ry[i], ez = z[i] - rz[i];
       m2 = std::max(m2, ex * ex + ey * ey + ez * ez);
       v2max = std::max(v2max, vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]);

@@ -114,21 +114,23 @@ TEST(Skin, GrainOutrunningSkinDetected) {
   }
 }
 
-Engine settling_scene(int threads) {
+// A compressed, slightly disordered lattice with random velocities: contacts, friction and
+// bonds from the first step, without a costly settling phase.
+Engine packed_scene(int threads) {
   EngineConfig cfg = bed_box(5, 5, 10);
   cfg.threads = threads;
   cfg.effects.bonds = true;
-  cfg.bond_strength_N = 1000 * grain_mass(kD, 2650) * kG;  // the bed is still moving
+  cfg.bond_strength_N = 20 * grain_mass(kD, 2650) * kG;
   Engine e(cfg);
-  GeneratorSpec g;
-  g.count = 100;
-  g.diameter_min_m = 0.8 * kD;
-  g.diameter_max_m = 1.2 * kD;
-  g.region_lo_m = {0, 0, 0.5 * kD};
-  g.region_hi_m = {5 * kD, 5 * kD, 6.5 * kD};
-  g.seed = 17;
-  g.velocity_m_s = {0, 0, -0.3};
-  for (const auto& gi : generate_grains(g)) e.add_grain(gi);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double a = 0.999 * kD;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 5; ++i) {
+        const double r = kR * (1.0 + 0.002 * u(rng));
+        e.add_grain({r, {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a}, {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)}, {}});
+      }
   return e;
 }
 
@@ -147,16 +149,16 @@ bool same_state(const Engine& a, const Engine& b) {
 
 TEST(State, ResumeIsBitIdentical) {
   for (int threads : {1, 2}) {
-    Engine a = settling_scene(threads);
-    a.run(8000);
-    EXPECT_GT(a.form_bonds(), 20u) << a.contact_count();
-    a.run(500);
+    Engine a = packed_scene(threads);
+    a.run(200);
+    EXPECT_GT(a.form_bonds(), 100u) << a.contact_count();
+    a.run(300);
     const std::string path = ::testing::TempDir() + "dem_state_" + std::to_string(threads) + ".bin";
     a.save_state(path);
     Engine b = Engine::load_state(path);
     EXPECT_TRUE(same_state(a, b));
-    a.run(1500);
-    b.run(1500);
+    a.run(500);
+    b.run(500);
     EXPECT_TRUE(same_state(a, b)) << threads << " threads";
     EXPECT_GT(a.bond_count(), 0u);
     std::remove(path.c_str());
@@ -170,7 +172,7 @@ TEST(State, CorruptFileRefused) {
   std::fclose(f);
   EXPECT_THROW(Engine::load_state(path), RuntimeError);
   EXPECT_THROW(Engine::load_state(path + ".missing"), RuntimeError);
-  Engine a = settling_scene(1);
+  Engine a = packed_scene(1);
   a.run(10);
   a.save_state(path);
   std::FILE* g = std::fopen(path.c_str(), "r+b");
@@ -189,9 +191,9 @@ TEST(State, CorruptFileRefused) {
 }
 
 TEST(Threads, TwoThreadsAgreeWithOne) {
-  Engine a = settling_scene(1), b = settling_scene(2);
-  a.run(2000);
-  b.run(2000);
+  Engine a = packed_scene(1), b = packed_scene(2);
+  a.run(400);
+  b.run(400);
   const auto& p = a.particles();
   const auto& q = b.particles();
   ASSERT_EQ(p.id, q.id);
