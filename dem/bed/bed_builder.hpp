@@ -36,7 +36,8 @@ struct BedSpec {
   double calm_threshold = 2.0e-3;   ///< v_max / sqrt(g d) below which the bed is calm, (0, 1)
   double dt_fraction = 0.05;        ///< dt = fraction * contact time, (0, 0.2]
   /// Insertion height in diameters (grains start in [0.5 d, insert_height_d * d]); 0 = the
-  /// whole box as the seed. A lower region is the documented faster way to the same bed.
+  /// whole box as the seed. Small test beds use it to keep the box short; it is not offered as
+  /// a validated faster route to the seed's bed (docs/physics-entrainment.md).
   double insert_height_d = 0.0;
   double max_calm_time_s = 2.0;     ///< per calm phase; beyond it the build fails, (0, 100]
   double gravity_m_s2 = 9.8;
