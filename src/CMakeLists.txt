@@ -52,6 +52,10 @@ target_include_directories(entrain SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DI
 target_compile_options(entrain PRIVATE -ffp-contract=off -fno-trapping-math -fopenmp-simd -fno-math-errno)
 target_link_libraries(entrain PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
                                       $<BUILD_INTERFACE:entrain_warnings>)
+if(NOT ENTRAIN_SHARED)
+  # A static libentrain brings its C++ runtime needs to C and Fortran hosts.
+  target_link_libraries(entrain INTERFACE stdc++ m)
+endif()
 if(ENTRAIN_SHARED)
   # Nothing of the C++ runtime or the private headers leaks into the exported symbol table.
   target_link_options(entrain PRIVATE -Wl,--exclude-libs,ALL
