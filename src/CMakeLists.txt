@@ -122,9 +122,9 @@ if(ENTRAIN_INSTALL)
                 ${PROJECT_BINARY_DIR}/generated/entrainConfigVersion.cmake
           DESTINATION ${ENTRAIN_CMAKE_DIR})
   if(ENTRAIN_SHARED)
-    set(ENTRAIN_PC_LIBS_PRIVATE "")
+    set(ENTRAIN_PC_LIBS_STATIC "")
   else()
-    set(ENTRAIN_PC_LIBS_PRIVATE "-lstdc++ -lm")
+    set(ENTRAIN_PC_LIBS_STATIC "-lstdc++ -lm")  # a static archive needs the C++ runtime
   endif()
   configure_file(${PROJECT_SOURCE_DIR}/cmake/entrain.pc.in ${PROJECT_BINARY_DIR}/generated/entrain.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/generated/entrain.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
