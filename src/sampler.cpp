@@ -114,6 +114,32 @@ void launch_exact(const LaunchSetup& s, size_t n, const uint64_t* id, const doub
 #define ENTRAIN_CLONES
 #endif
 
+// One launch vector of the fast transform; shared by both fast kernels so they give the same bits.
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline void fast_one(uint32_t seed, uint32_t purpose, uint32_t step, uint64_t id, double median,
+                     double sigma, double am, double as, double bm, double bs, double& u, double& v,
+                     double& w) {
+  const Words a = philox_words(seed, purpose, uint32_t(id), uint32_t(id >> 32), step, 0);
+  const double r1 = std::sqrt(-2.0 * fast::log(u32(a.v0)));
+  const double r2 = std::sqrt(-2.0 * fast::log(u32(a.v2)));
+  double s1, c1, s2, c2;
+  fast::sincos_2pi(u32(a.v1), s1, c1);
+  fast::sincos_2pi(u32(a.v3), s2, c2);
+  const double z0 = r1 * c1, z1 = r1 * s1, z2 = r2 * c2;
+  const double V = median * fast::exp(sigma * z0);
+  const double al = clamp(am * fast::exp(as * z1), 0.0, kHalfPi);
+  const double be = clamp(bm + bs * z2, -kHalfPi, kHalfPi);
+  double ca, sa, cb, sb;
+  fast::sincos_half_pi(al, sa, ca);
+  fast::sincos_half_pi(be, sb, cb);
+  const double inv = V / std::sqrt(cb * cb + ca * ca * (sb * sb));
+  u = ca * cb * inv;
+  v = ca * sb * inv;
+  w = sa * cb * inv;
+}
+
 ENTRAIN_CLONES
 void launch_fast(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
                  const double* sigma, double* u, double* v, double* w) {
@@ -121,25 +147,48 @@ void launch_fast(const LaunchSetup& s, size_t n, const uint64_t* id, const doubl
   const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
   const uint32_t seed = s.seed, purpose = s.purpose, step = s.step;
 ENTRAIN_SIMD
+  for (size_t i = 0; i < n; ++i)
+    fast_one(seed, purpose, step, id[i], median[i], sigma[i], am, as, bm, bs, u[i], v[i], w[i]);
+}
+
+// Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
+inline bool in_u_star(double x) { return x >= 0.0 && x <= std::numeric_limits<double>::max(); }
+inline bool in_diameter(double x) { return x > 0.0 && x <= std::numeric_limits<double>::max(); }
+inline bool finite3(double a, double b, double c) {
+  const double m = std::numeric_limits<double>::max();
+  return a >= -m && a <= m && b >= -m && b <= m && c >= -m && c <= m;
+}
+
+// The common production case in one pass: a 1-D batch, the scheme's speed law with constant
+// sigma_ln, the fast transform, contiguous outputs. Same operations as the blocked path
+// (checks, the median a + b u*, fast_one, NaN marking), so the same bits.
+ENTRAIN_CLONES
+size_t launch_fast_fused(const LaunchSetup& s, size_t n, uint64_t id_base, int64_t id_s0,
+                         const double* us, ptrdiff_t uss, const double* dd, ptrdiff_t ds,
+                         double* u, double* v, double* w) {
+  const double am = s.p.alpha_median_rad, as = s.p.alpha_sigma_ln;
+  const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
+  const double a = s.p.speed_median_a_m_s, b = s.p.speed_median_b, sg = s.p.speed_sigma_ln;
+  const uint32_t seed = s.seed, purpose = s.purpose, step = s.step;
+  const bool check = s.check;
+  size_t nb = 0;
+ENTRAIN_SIMD_SUM_NB
   for (size_t i = 0; i < n; ++i) {
-    const Words a = philox_words(seed, purpose, uint32_t(id[i]), uint32_t(id[i] >> 32), step, 0);
-    const double r1 = std::sqrt(-2.0 * fast::log(u32(a.v0)));
-    const double r2 = std::sqrt(-2.0 * fast::log(u32(a.v2)));
-    double s1, c1, s2, c2;
-    fast::sincos_2pi(u32(a.v1), s1, c1);
-    fast::sincos_2pi(u32(a.v3), s2, c2);
-    const double z0 = r1 * c1, z1 = r1 * s1, z2 = r2 * c2;
-    const double V = median[i] * fast::exp(sigma[i] * z0);
-    const double al = clamp(am * fast::exp(as * z1), 0.0, kHalfPi);
-    const double be = clamp(bm + bs * z2, -kHalfPi, kHalfPi);
-    double ca, sa, cb, sb;
-    fast::sincos_half_pi(al, sa, ca);
-    fast::sincos_half_pi(be, sb, cb);
-    const double inv = V / std::sqrt(cb * cb + ca * ca * (sb * sb));
-    u[i] = ca * cb * inv;
-    v[i] = ca * sb * inv;
-    w[i] = sa * cb * inv;
+    const double x = us[ptrdiff_t(i) * uss], dv = dd[ptrdiff_t(i) * ds];
+    const bool in_ok = in_u_star(x) && in_diameter(dv);
+    const double m = a + b * (in_ok ? x : 0.0);
+    const bool good = in_ok && m > 0.0 && m <= std::numeric_limits<double>::max();
+    const bool ok = !check || good;
+    double uu, vv, ww;
+    fast_one(seed, purpose, step, id_base + uint64_t(i) * uint64_t(id_s0), check && !good ? 1.0 : m,
+             sg, am, as, bm, bs, uu, vv, ww);
+    const bool bad = check && !(ok && finite3(uu, vv, ww));
+    u[i] = bad ? kNaN : uu;
+    v[i] = bad ? kNaN : vv;
+    w[i] = bad ? kNaN : ww;
+    nb += bad ? 1 : 0;
   }
+  return nb;
 }
 
 // Walks a batch in storage-independent order i = i0 + n0 * i1.
@@ -169,24 +218,21 @@ inline bool good_diameter(double x) { return std::isfinite(x) && x > 0.0; }
 
 }  // namespace
 
-// Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
-inline bool in_u_star(double x) { return x >= 0.0 && x <= std::numeric_limits<double>::max(); }
-inline bool in_diameter(double x) { return x > 0.0 && x <= std::numeric_limits<double>::max(); }
-inline bool finite3(double a, double b, double c) {
-  const double m = std::numeric_limits<double>::max();
-  return a >= -m && a <= m && b >= -m && b <= m && c >= -m && c <= m;
-}
 
 // Cloned too: its gather, check and scatter loops vectorise with the kernel's width.
 ENTRAIN_CLONES
 size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, entrain_view d,
                      entrain_out u, entrain_out v, entrain_out w) {
   const size_t total = wk.n0 * wk.n1;
+  const bool simple = s.model == ENTRAIN_LAUNCH_SCHEME && s.p.speed_rule == 0;
+  if (simple && s.transform == ENTRAIN_TRANSFORM_FAST && wk.n1 == 1 && total >= 64 &&
+      u.stride0 == 1 && v.stride0 == 1 && w.stride0 == 1)
+    return launch_fast_fused(s, total, wk.id_base, wk.id_s0, u_star.data, u_star.stride0, d.data,
+                             d.stride0, u.data, v.data, w.data);
   size_t bad = 0;
   uint64_t ids[kBlock];
   double us[kBlock], dd[kBlock], med[kBlock], sig[kBlock], ou[kBlock], ov[kBlock], ow[kBlock];
   unsigned char ok[kBlock];
-  const bool simple = s.model == ENTRAIN_LAUNCH_SCHEME && s.p.speed_rule == 0;
   const double a = s.p.speed_median_a_m_s, b = s.p.speed_median_b, sg = s.p.speed_sigma_ln;
   Cursor in(wk.n0), out(wk.n0);
   for (size_t start = 0; start < total; start += kBlock) {
