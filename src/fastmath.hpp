@@ -34,11 +34,11 @@ inline double log(double x) {
   const bool big = m > kSqrt2;
   m = big ? 0.5 * m : m;                        // [sqrt(1/2), sqrt(2))
   const double e = big ? e0 + 1.0 : e0;
-  // ln m = 2 atanh(s), s = (m - 1)/(m + 1), |s| <= 0.1716: odd series to s^19.
+  // ln m = 2 atanh(s), s = (m - 1)/(m + 1), |s| <= 0.1716: odd series to s^17 (truncation
+  // 2 s^19 / 19 < 3e-16).
   const double s = (m - 1.0) / (m + 1.0);
   const double z = s * s;
-  double p = 1.0 / 19.0;
-  p = p * z + 1.0 / 17.0;
+  double p = 1.0 / 17.0;
   p = p * z + 1.0 / 15.0;
   p = p * z + 1.0 / 13.0;
   p = p * z + 1.0 / 11.0;
@@ -59,9 +59,8 @@ inline double exp(double x) {
   const double k = t - kShift;
   const uint64_t kb = to_bits(t);                  // low bits hold k (two's complement)
   const double r = (x - k * kLn2Hi) - k * kLn2Lo;  // |r| <= ln2/2
-  // Taylor to r^12: truncation < 1e-15 relative.
-  double p = 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
+  // Taylor to r^11: truncation r^12/12! < 7e-15 relative.
+  double p = 1.0 / 39916800.0;
   p = p * r + 1.0 / 3628800.0;
   p = p * r + 1.0 / 362880.0;
   p = p * r + 1.0 / 40320.0;
