@@ -1,5 +1,7 @@
 #include "calibrate/app/dem_runner.hpp"
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 
@@ -10,6 +12,13 @@ namespace entrain::cal {
 namespace {
 
 namespace ex = entrain::dem::experiment;
+
+// CPU seconds of the calling thread (each case runs single-threaded on its worker).
+double thread_cpu_s() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 ex::CaseSpec experiment_spec(const CaseSpec& c, const AccuracyPreset& p) {
   ex::CaseSpec s;
@@ -55,9 +64,12 @@ class DemRunner final : public CaseRunner {
 
     using clk = std::chrono::steady_clock;
     auto since = [](clk::time_point a) { return std::chrono::duration<double>(clk::now() - a).count(); };
+    const double c0 = thread_cpu_s();
     auto tp = clk::now();
     const ex::PreparedBed bed = ex::prepare_bed(s, cache_dir_, sub(0.0, f_bed, "bed"));
     r.bed_wall_s = since(tp);
+    const double c1 = thread_cpu_s();
+    r.bed_cpu_s = c1 - c0;
     r.porosity = bed.stats.porosity;
     r.h_bed_m = bed.stats.h_bed_m;
     r.grains = bed.stats.grains;
@@ -82,6 +94,8 @@ class DemRunner final : public CaseRunner {
       r.threshold_note = e.what();
     }
     r.threshold_wall_s = since(tp);
+    const double c2 = thread_cpu_s();
+    r.threshold_cpu_s = c2 - c1;
     tp = clk::now();
 
     std::vector<double> us;
@@ -108,6 +122,8 @@ class DemRunner final : public CaseRunner {
       r.rates.push_back(std::move(rr));
     }
     r.rates_wall_s = since(tp);
+    r.rates_cpu_s = thread_cpu_s() - c2;
+    r.cpu_s = thread_cpu_s() - c0;
     r.particle_steps = r.bed_particle_steps + r.threshold_particle_steps + r.rates_particle_steps;
     r.wall_s = since(t0);
     if (progress) progress("done", 1.0);

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -188,49 +189,68 @@ int estimate_campaign(const ResultStore& sample, const Campaign& target, int cor
     std::fprintf(stderr, "estimate: no finished cases in \"%s\"\n", sample.dir().c_str());
     return 1;
   }
+  std::printf("Projection from %zu measured cases in %s (preset %s). Per (material, d, cohesion), repeat 0:\n\n", results.size(),
+              sample.dir().c_str(), sample.campaign().accuracy.name.c_str());
   if (preset_to_json(sample.campaign().accuracy) != preset_to_json(target.accuracy))
     std::fprintf(stderr, "estimate: warning: the sample ran preset %s, the target uses %s (with its overrides); "
                  "the projection assumes the sample's cost\n", sample.campaign().accuracy.name.c_str(), target.accuracy.name.c_str());
   struct Acc { double sum = 0; int n = 0; double mean() const { return n ? sum / n : 0.0; } };
   std::map<std::pair<std::string, double>, Acc> bed;
   std::map<std::tuple<std::string, double, double>, std::pair<Acc, Acc>> phase;  // threshold, rate per u*
+  // CPU seconds where recorded (a loaded machine inflates wall time), else wall seconds.
+  const bool cpu = std::all_of(results.begin(), results.end(), [](const CaseResult& r) { return r.cpu_s > 0.0; });
   for (const auto& r : results) {
-    if (!r.bed_from_cache) { bed[{r.material, r.diameter_m}].sum += r.bed_wall_s; bed[{r.material, r.diameter_m}].n++; }
+    const double bs = cpu ? r.bed_cpu_s : r.bed_wall_s, ts = cpu ? r.threshold_cpu_s : r.threshold_wall_s,
+                 rs = cpu ? r.rates_cpu_s : r.rates_wall_s;
+    if (!r.bed_from_cache) { bed[{r.material, r.diameter_m}].sum += bs; bed[{r.material, r.diameter_m}].n++; }
     auto& ph = phase[{r.material, r.diameter_m, r.cohesion_G}];
-    ph.first.sum += r.threshold_wall_s;
+    ph.first.sum += ts;
     ph.first.n++;
-    if (!r.rates.empty()) { ph.second.sum += r.rates_wall_s / r.rates.size(); ph.second.n++; }
+    if (!r.rates.empty()) { ph.second.sum += rs / r.rates.size(); ph.second.n++; }
   }
+  std::printf("Cost measure: %s.\n\n", cpu ? "CPU seconds of each case's thread" : "wall seconds (no CPU times recorded)");
   auto nearest = [](double want, const std::vector<double>& have) {
     double best = have.front();
     for (double h : have) if (std::abs(std::log(std::max(h, 1e-9) / std::max(want, 1e-9))) < std::abs(std::log(std::max(best, 1e-9) / std::max(want, 1e-9)))) best = h;
     return best;
   };
+  std::map<std::string, double> sample_density;
+  for (const auto& r : results) sample_density[r.material] = r.density_kg_m3;
   const std::size_t nu = target.u_star.values.size();
   double total = 0, longest = 0;
   std::size_t ncases = 0;
   std::map<std::string, double> bed_cost;
-  std::printf("| material | d (um) | cohesion (G) | sample used (d, G) | bed build (s) | threshold (s) | rates (s, %zu u*) | case (s) |\n|---|---|---|---|---|---|---|---|\n", nu);
+  std::printf("| material | d (um) | cohesion (G) | sample used (material, d, G) | scale | bed build (s) | threshold (s) | rates (s, %zu u*) | case (s) |\n|---|---|---|---|---|---|---|---|---|\n", nu);
   for (const auto& c : enumerate_cases(target)) {
-    std::vector<double> ds, cs;
-    for (const auto& [k, a] : phase) if (std::get<0>(k) == c.material.name) ds.push_back(std::get<1>(k));
-    if (ds.empty()) {
-      std::fprintf(stderr, "estimate: the sample has no case of material \"%s\"\n", c.material.name.c_str());
-      return 1;
+    // The sample of the same material, else the one of the nearest density.
+    std::string mat = c.material.name;
+    if (!sample_density.count(mat)) {
+      double best = 1e300;
+      for (const auto& [m, rho] : sample_density)
+        if (std::abs(std::log(rho / c.material.density_kg_m3)) < best) {
+          best = std::abs(std::log(rho / c.material.density_kg_m3));
+          mat = m;
+        }
     }
+    std::vector<double> ds, cs;
+    for (const auto& [k, a] : phase) if (std::get<0>(k) == mat) ds.push_back(std::get<1>(k));
     const double d = nearest(c.diameter_m, ds);
-    for (const auto& [k, a] : phase) if (std::get<0>(k) == c.material.name && std::get<1>(k) == d) cs.push_back(std::get<2>(k));
+    for (const auto& [k, a] : phase) if (std::get<0>(k) == mat && std::get<1>(k) == d) cs.push_back(std::get<2>(k));
     const double coh = nearest(std::max(c.cohesion_G, 1e-3), cs);
-    const auto& ph = phase[{c.material.name, d, coh}];
-    const double b = bed.count({c.material.name, d}) ? bed[{c.material.name, d}].mean() : 0.0;
+    const auto& ph = phase[{mat, d, coh}];
+    // Same box, grains and windows in seconds: the cost scales with the steps, 1/dt, and
+    // dt ~ t_c = pi d sqrt(rho_p / (3 E)) (Eq. 4 with k_n = pi d E / 4).
+    const double scale = (d / c.diameter_m) * std::sqrt(sample_density[mat] / c.material.density_kg_m3);
+    const double b = (bed.count({mat, d}) ? bed[{mat, d}].mean() : 0.0) * scale;
     const bool first_of_bed = !bed_cost.count(c.bed_key);
-    const double cost = (first_of_bed ? b : 0.0) + ph.first.mean() + ph.second.mean() * nu;
+    const double thr = ph.first.mean() * scale, rates = ph.second.mean() * nu * scale;
+    const double cost = (first_of_bed ? b : 0.0) + thr + rates;
     bed_cost[c.bed_key] += cost;
     total += cost;
     ++ncases;
     if (c.repeat == 0)
-      std::printf("| %s | %g | %g | %g, %g | %.1f | %.1f | %.1f | %.1f |\n", c.material.name.c_str(), c.diameter_m * 1e6,
-                  c.cohesion_G, d * 1e6, coh, b, ph.first.mean(), ph.second.mean() * nu, cost);
+      std::printf("| %s | %g | %g | %s, %g, %g | %.3f | %.1f | %.1f | %.1f | %.1f |\n", c.material.name.c_str(), c.diameter_m * 1e6,
+                  c.cohesion_G, mat.c_str(), d * 1e6, coh, scale, b, thr, rates, cost);
   }
   for (const auto& [k, v] : bed_cost) longest = std::max(longest, v);
   const double wall = std::max(total / cores, longest);

@@ -66,6 +66,10 @@ json to_json(const CaseResult& r) {
                         {"bed_wall_s", r.bed_wall_s},
                         {"threshold_wall_s", r.threshold_wall_s},
                         {"rates_wall_s", r.rates_wall_s},
+                        {"cpu_s", r.cpu_s},
+                        {"bed_cpu_s", r.bed_cpu_s},
+                        {"threshold_cpu_s", r.threshold_cpu_s},
+                        {"rates_cpu_s", r.rates_cpu_s},
                         {"bed_particle_steps", r.bed_particle_steps},
                         {"threshold_particle_steps", r.threshold_particle_steps},
                         {"rates_particle_steps", r.rates_particle_steps},
@@ -128,6 +132,10 @@ CaseResult case_result_from_json(const json& j) {
   r.bed_wall_s = cost.value("bed_wall_s", 0.0);
   r.threshold_wall_s = cost.value("threshold_wall_s", 0.0);
   r.rates_wall_s = cost.value("rates_wall_s", 0.0);
+  r.cpu_s = cost.value("cpu_s", 0.0);
+  r.bed_cpu_s = cost.value("bed_cpu_s", 0.0);
+  r.threshold_cpu_s = cost.value("threshold_cpu_s", 0.0);
+  r.rates_cpu_s = cost.value("rates_cpu_s", 0.0);
   r.bed_particle_steps = cost.value("bed_particle_steps", 0.0);
   r.threshold_particle_steps = cost.value("threshold_particle_steps", 0.0);
   r.rates_particle_steps = cost.value("rates_particle_steps", 0.0);

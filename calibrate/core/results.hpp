@@ -60,6 +60,9 @@ struct CaseResult {
   // The same split by phase (what dominates the cost): bed build (0 when the bed came from the
   // cache), threshold probes, rate runs.
   double bed_wall_s = 0.0, threshold_wall_s = 0.0, rates_wall_s = 0.0;
+  // CPU time of the case's thread, by phase: the cost measure that a loaded machine does not
+  // inflate (the wall times above do).
+  double cpu_s = 0.0, bed_cpu_s = 0.0, threshold_cpu_s = 0.0, rates_cpu_s = 0.0;
   double bed_particle_steps = 0.0, threshold_particle_steps = 0.0, rates_particle_steps = 0.0;
   int threshold_probes = 0;
   std::string runner;

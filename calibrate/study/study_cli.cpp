@@ -58,23 +58,26 @@ int study_main(int argc, const char* const* argv, const RunnerFactory& make_runn
   app.require_subcommand(1);
   StudyScale scale;
   scale.box_factor = 0.3;
-  scale.window_factor = 1.0;
-  scale.max_repeats = 3;
+  scale.window_factor = 0.5;
+  scale.max_repeats = 2;
   std::string out_dir;
   std::vector<std::string> configs;
   int threads = 2, bootstrap = 400;
   double u_eval = 0.45, progress_s = 10.0;
+  std::vector<double> u_factors{1.3, 2.0};
   bool no_plot = false;
 
   auto add_scale = [&](CLI::App* s) {
     s->add_option("--box-factor", scale.box_factor, "footprint scale of every preset, (0, 1] (default 0.3)")
         ->check(CLI::Range(1e-3, 1.0));
-    s->add_option("--window-factor", scale.window_factor, "time-window scale of every preset, (0, 1] (default 1)")
+    s->add_option("--window-factor", scale.window_factor, "time-window scale of every preset, (0, 1] (default 0.5)")
         ->check(CLI::Range(1e-3, 1.0));
-    s->add_option("--max-repeats", scale.max_repeats, "cap on every preset's repeats, 0 = none (default 3)")
+    s->add_option("--max-repeats", scale.max_repeats, "cap on every preset's repeats, 0 = none (default 2)")
         ->check(CLI::Range(0, 1000));
     s->add_option("--u-star-eval", u_eval, "u* in m/s where mu_u = a + b u* is compared, (0, 10] (default 0.45)")
         ->check(CLI::Range(1e-3, 10.0));
+    s->add_option("--u-star-factors", u_factors, "comma-separated u* / u*t of the rate runs, each in (1, 100], at least 2 (default 1.3,2)")
+        ->delimiter(',');
     s->add_option("--bootstrap", bootstrap, "bootstrap replicates of the noise estimates, [20, 100000] (default 400)")
         ->check(CLI::Range(20, 100000));
   };
@@ -112,6 +115,7 @@ int study_main(int argc, const char* const* argv, const RunnerFactory& make_runn
     }
     d = default_definition(scale);
     d.case_spec.u_star_eval_m_s = u_eval;
+    d.case_spec.u_star_factors = u_factors;
     d.bootstrap_replicates = bootstrap;
     if (!configs.empty()) d = select_configs(d, configs);
     validate_definition(d);

@@ -120,6 +120,7 @@ Comparison compare(const StudyDefinition& d, const std::vector<ConfigResult>& re
     row.takeoffs = r->takeoffs;
     row.thresholds_found = r->thresholds_found;
     row.value = r->value;
+    row.note = r->note;
     for (int q = 0; q < kQuantityCount; ++q) {
       row.error.v[q] = row.is_reference ? 0.0 : relative_error(r->value.v[q], ref->value.v[q]);
       row.noise.v[q] = noise_of_difference(ref->rel_se.v[q], r->rel_se.v[q]);
@@ -193,6 +194,12 @@ std::string summary_markdown(const Comparison& c, const StudyDefinition& d) {
   o << "| noise floor | sqrt(2) x reference bootstrap se | | | | ";
   for (int q = 0; q < kQuantityCount; ++q) o << pct(c.floor.floor.v[q]) << " | ";
   o << pct(c.floor.combined) << " | |\n";
+  for (const ComparisonRow& r : c.rows) {
+    if (!r.note.empty()) o << "\n- " << r.name << ": " << r.note;
+    if (r.thresholds_found < r.cases)
+      o << "\n- " << r.name << ": threshold found on " << r.thresholds_found << " of " << r.cases << " beds";
+  }
+  o << "\n";
   return o.str();
 }
 

@@ -25,6 +25,7 @@ struct ComparisonRow {
   Quantities noise;  // noise_of_difference(reference se, own se): errors below it are not resolved
   double combined_error = 0.0;
   double combined_noise = 0.0;
+  std::string note;       // from the result: why quantities are missing
   bool on_front = false;  // Pareto-optimal in (CPU time, combined error); never the reference
 };
 

@@ -86,7 +86,8 @@ json to_json(const ConfigResult& r) {
               {"particle_steps", r.particle_steps},
               {"cases", r.cases},
               {"thresholds_found", r.thresholds_found},
-              {"takeoffs", r.takeoffs}};
+              {"takeoffs", r.takeoffs},
+              {"note", r.note}};
 }
 
 ConfigResult config_result_from_json(const json& j) {
@@ -108,6 +109,7 @@ ConfigResult config_result_from_json(const json& j) {
     r.cases = need("cases").get<std::size_t>();
     r.thresholds_found = need("thresholds_found").get<std::size_t>();
     r.takeoffs = need("takeoffs").get<std::size_t>();
+    r.note = j.value("note", "");
   } catch (const json::exception& e) {
     throw StudyError(std::string("malformed field: ") + e.what());
   }
@@ -176,9 +178,17 @@ ConfigResult summarise(const StudyDefinition& d, const StudyConfig& c, const std
   }
   r.cases = cases.size();
   if (beds.empty()) throw StudyError("configuration \"" + c.name + "\" has no finished cases");
-  r.value = quantities_of(beds, d.case_spec.u_star_eval_m_s);
-  r.rel_se = bootstrap_relative_se(beds, d.case_spec.u_star_eval_m_s, d.bootstrap_replicates,
-                                   d.bootstrap_seed);
+  // A configuration too coarse to determine the fit (e.g. no take-offs) is a result too: its
+  // quantities stay NaN and the note says why, rather than losing the measured cost.
+  try {
+    r.value = quantities_of(beds, d.case_spec.u_star_eval_m_s);
+    r.rel_se = bootstrap_relative_se(beds, d.case_spec.u_star_eval_m_s, d.bootstrap_replicates,
+                                     d.bootstrap_seed);
+  } catch (const std::invalid_argument& e) {
+    r.value = Quantities();
+    r.rel_se = Quantities();
+    r.note = std::string("fit failed: ") + e.what();
+  }
   return r;
 }
 

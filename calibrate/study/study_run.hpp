@@ -35,6 +35,7 @@ struct ConfigResult {
   std::size_t cases = 0;
   std::size_t thresholds_found = 0;
   std::size_t takeoffs = 0;
+  std::string note;  // why quantities are missing, when they are
 };
 
 nlohmann::json to_json(const ConfigResult& r);

@@ -350,6 +350,23 @@ TEST(StudyReport, TablesAndPlotScriptFromResults) {
   EXPECT_TRUE(fs::exists(tmp.p / "wp-combined-front.dat"));
 }
 
+TEST(StudyReport, ConfigurationWithoutTakeoffsKeepsItsCost) {
+  const StudyDefinition d = small_definition();
+  CaseSpec spec;
+  spec.id = "sand-d200um-c0G-r0";
+  spec.bed_key = "sand-d200um-r0";
+  spec.material = {"sand", 2650.0};
+  spec.diameter_m = 200e-6;
+  CaseResult r = result_skeleton(spec);
+  r.threshold_found = false;  // no bracket within the probe limit: no rate runs
+  r.wall_s = 2.0;
+  const ConfigResult c = summarise(d, find_config(d, "quick"), {r}, {1.5});
+  EXPECT_DOUBLE_EQ(c.cpu_s, 1.5);
+  EXPECT_EQ(c.thresholds_found, 0u);
+  for (int q = 0; q < kQuantityCount; ++q) EXPECT_TRUE(std::isnan(c.value.v[q])) << quantity_name(q);
+  EXPECT_THROW(summarise(d, find_config(d, "quick"), {r}, {}), std::invalid_argument);
+}
+
 // ---- command line ----
 
 int cli(const std::vector<std::string>& args, std::string* err_text, std::atomic<int>* calls) {
