@@ -409,7 +409,16 @@ int cli_main(int argc, char** argv, const RunnerFactory& make_runner, const std:
       }
     }
     if (mpi.sum(open_failed) > 0) return 1;
-    if (mpi.rank() != 0) store = std::make_unique<ResultStore>(ResultStore::open_or_create(out_dir, c));
+    if (mpi.rank() != 0) {
+      try {
+        store = std::make_unique<ResultStore>(ResultStore::open_or_create(out_dir, c));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
+        open_failed = 1;
+      }
+    }
+    // Every rank takes part in each collective, so a failing rank never leaves the others waiting.
+    if (mpi.sum(open_failed) > 0) return 1;
     const auto all = enumerate_cases(c);
     const auto mine = select_cases(all, shard, Partition{mpi.rank(), mpi.size()});
     RunnerContext ctx{out_dir, bed_cache.empty() ? (fs::path(out_dir) / "bed-cache").string() : bed_cache};
