@@ -27,7 +27,9 @@ if(ENTRAIN_MPI AND ENTRAIN_MPIRUN)
   set(ENTRAIN_CAL_MPI_TEST ON)
 endif()
 set(ENTRAIN_CAL_DEM_EXE "")
-if(TARGET entrain-calibrate)
+# The tiny real DEM campaign runs in the plain builds; under ASan + UBSan the DEM is some 10x
+# slower, and its engine has its own sanitized tests (tests/dem), so it is left out there.
+if(TARGET entrain-calibrate AND NOT ENTRAIN_SANITIZE)
   set(ENTRAIN_CAL_DEM_EXE $<TARGET_FILE:entrain-calibrate>)
 endif()
 add_test(NAME calibrate.cli
