@@ -11,6 +11,10 @@
 # peers, "timed phase:" for entrain-dem). Runs are interleaved (code A, B, C, A, B, C, ...) so
 # that load from other users of the machine hits all codes alike; medians of REPEATS are
 # reported with the ratios entrain / faster peer and entrain 2 threads / 1 thread.
+# On a machine shared with other work the wall-clock rates measure the share each code got; a
+# second table divides by the CPU time of the timed phase instead (LAMMPS: loop time x its "CPU
+# use"; LIGGGHTS: process CPU time x the phase's share of the loop time; entrain-dem: the CPU
+# time it prints, all threads summed, so it is a per-core figure, not a thread speed-up).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${1:-$ROOT/build-dem}"
@@ -35,23 +39,40 @@ mkdir -p "$OUT"
 
 # "Loop time of T on P procs for S steps with N atoms": the last such line is the timed phase.
 peer_rate() { grep "Loop time of" "$1" | tail -1 | awk '{print $9 * $12 / $4}'; }
+lammps_cpu_rate() {
+  local loop pct
+  loop=$(grep "Loop time of" "$1" | tail -1)
+  pct=$(grep "% CPU use" "$1" | tail -1 | awk '{print $1}' | tr -d '%')
+  echo "$loop" | awk -v p="$pct" '{print $9 * $12 / ($4 * p / 100)}'
+}
+liggghts_cpu_rate() {  # log, file with "user sys" CPU seconds of the whole process
+  local cpu
+  cpu=$(awk '{print $1 + $2}' "$2")
+  grep "Loop time of" "$1" | awk -v c="$cpu" '{t[NR] = $4; s[NR] = $9; n[NR] = $12; tot += $4}
+    END {share = t[NR] / tot; print s[NR] * n[NR] / (c * share)}'
+}
 
-declare -A RATES
+declare -A RATES CPURATES
 run_one() {  # name, repeat
   local name="$1" k="$2" log="$OUT/$1.$2.log"
   case "$name" in
-    liggghts) (cd "$PEERS/liggghts" && liggghts -var nsettle "$NSETTLE" -var nsteps "$NSTEPS" \
+    liggghts) (cd "$PEERS/liggghts" && /usr/bin/time -f "%U %S" -o "$OUT/liggghts.$k.cpu" \
+                 liggghts -var nsettle "$NSETTLE" -var nsteps "$NSTEPS" \
                  -in deposit.in -log none -echo none) > "$log" 2>&1
-              RATES[$name]+="$(peer_rate "$log") " ;;
+              RATES[$name]+="$(peer_rate "$log") "
+              CPURATES[$name]+="$(liggghts_cpu_rate "$log" "$OUT/liggghts.$k.cpu") " ;;
     lammps)   (cd "$PEERS/lammps" && lmp -var nsettle "$NSETTLE" -var nsteps "$NSTEPS" \
                  -in deposit.in -log none -echo none) > "$log" 2>&1
-              RATES[$name]+="$(peer_rate "$log") " ;;
+              RATES[$name]+="$(peer_rate "$log") "
+              CPURATES[$name]+="$(lammps_cpu_rate "$log") " ;;
     entrain-*) local t="${name#entrain-}"; t="${t%t}"
               OMP_WAIT_POLICY=passive "$DEM" "$SCENE" --threads "$t" --steps $((NSETTLE + NSTEPS)) \
                  --timed-steps "$NSTEPS" --out "$OUT/entrain-$t" --quiet > "$log" 2>&1
-              RATES[$name]+="$(grep '^timed phase' "$log" | awk '{print $(NF-1)}') " ;;
+              RATES[$name]+="$(grep '^timed phase:' "$log" | awk '{print $(NF-1)}') "
+              CPURATES[$name]+="$(grep -h '^timed phase' "$log" | awk '/^timed phase:/ {ps = $3 * $6} /^timed phase cpu:/ {c = $4} END {print ps / c}') " ;;
   esac
-  echo "  $name repeat $k: $(echo ${RATES[$name]} | awk '{print $NF}') particle-steps/s" >&2
+  echo "  $name repeat $k: $(echo ${RATES[$name]} | awk '{print $NF}') particle-steps/s (wall)," \
+       "$(echo ${CPURATES[$name]} | awk '{print $NF}') per CPU-second" >&2
 }
 
 CODES="liggghts lammps"
@@ -73,6 +94,14 @@ for t in $THREADS; do
   awk -v e="${MED[entrain-${t}t]}" -v p="$best_peer" -v t="$t" \
     'BEGIN {printf "ratio entrain(%d thread(s)) / faster peer = %.3f\n", t, e / p}'
 done
+echo "CPU-time throughput (particle-steps per CPU-second of the timed phase)"
+declare -A CMED
+for c in $CODES; do
+  CMED[$c]="$(echo "${CPURATES[$c]}" | median)"
+  printf "%-12s %.4g   %s\n" "$c" "${CMED[$c]}" "${CPURATES[$c]}"
+done
+best_cpu=$(awk -v a="${CMED[liggghts]}" -v b="${CMED[lammps]}" 'BEGIN {print (a > b) ? a : b}')
+awk -v e="${CMED[entrain-1t]:-0}" -v p="$best_cpu" 'BEGIN {if (e > 0) printf "ratio per CPU-second entrain(1 thread) / faster peer = %.3f\n", e / p}'
 first=$(echo $THREADS | awk '{print $1}')
 for t in $THREADS; do
   [ "$t" = "$first" ] && continue

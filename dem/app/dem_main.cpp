@@ -8,7 +8,9 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -89,6 +91,7 @@ int run(int argc, char** argv) {
   const std::int64_t start = eng.step_count();
   const std::int64_t end = start + total;
   Clock::time_point timed_t0;
+  std::clock_t timed_c0 = 0;
   std::int64_t timed_start = end - timed;
   outputs_at(eng.step_count());
   while (eng.step_count() < end) {
@@ -97,7 +100,10 @@ int run(int argc, char** argv) {
       const std::size_t made = eng.form_bonds();
       if (progress) std::fprintf(stderr, "step %lld: formed %zu bonds\n", static_cast<long long>(s), made);
     }
-    if (timed > 0 && s == timed_start) timed_t0 = Clock::now();
+    if (timed > 0 && s == timed_start) {
+      timed_t0 = Clock::now();
+      timed_c0 = std::clock();
+    }
     eng.step();
     outputs_at(eng.step_count());
     if (progress && (eng.step_count() & 1023) == 0) {
@@ -116,8 +122,12 @@ int run(int argc, char** argv) {
   const double wall = seconds_since(t0);
   if (timed > 0) {
     const double tt = seconds_since(timed_t0);
+    const double ct = static_cast<double>(std::clock() - timed_c0) / CLOCKS_PER_SEC;
+    // Wall-clock throughput (what the peers print) and, for a loaded machine, the CPU time of
+    // all threads of this process over the same phase.
     std::printf("timed phase: %lld steps with %zu grains in %.6g s = %.6g particle-steps/s\n",
                 static_cast<long long>(timed), eng.size(), tt, static_cast<double>(timed) * eng.size() / tt);
+    std::printf("timed phase cpu: %.6g s of CPU (all threads), %.1f%% of one core\n", ct, 100.0 * ct / tt);
   }
   const Summary sum = summarize(eng);
   if (csv && (o.summary_every_steps == 0 || eng.step_count() % o.summary_every_steps != 0)) csv->add(sum);

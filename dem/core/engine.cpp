@@ -622,7 +622,8 @@ struct Engine::Impl {
       const double rs = Ri + Rj;
       bool bonded = BOND && (q.flags & kBonded);
       if (r2 >= rs * rs && !bonded) {
-        q.hx = q.hy = q.hz = q.fn = 0.0;
+        // Apart: forget the history (written only when there is one, to keep lines clean).
+        if (q.fn != 0.0 || q.hx != 0.0 || q.hy != 0.0 || q.hz != 0.0) q.hx = q.hy = q.hz = q.fn = 0.0;
         continue;
       }
       const double r = std::sqrt(r2);
