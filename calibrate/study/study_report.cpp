@@ -216,13 +216,24 @@ std::string write_outputs(const Comparison& c, const StudyDefinition& d, const s
   double ref_cpu = kNaN;
   for (const ComparisonRow& r : c.rows)
     if (r.is_reference) ref_cpu = r.cpu_s;
+  // The x range spans every configuration and the reference line, with a margin.
+  double cpu_lo = std::numeric_limits<double>::infinity(), cpu_hi = 0.0;
+  for (const ComparisonRow& r : c.rows)
+    if (std::isfinite(r.cpu_s) && r.cpu_s > 0.0) {
+      cpu_lo = std::min(cpu_lo, r.cpu_s);
+      cpu_hi = std::max(cpu_hi, r.cpu_s);
+    }
+  if (!(cpu_hi > 0.0)) cpu_lo = cpu_hi = 1.0;
+  cpu_lo /= 2.0;
+  cpu_hi *= 2.0;
   std::ostringstream gp;
   gp << "# Work-precision plot of the accuracy study (entrain-study); run: gnuplot work-precision.gp\n"
      << "set terminal pngcairo size 1500,900 font ',10'\n"
      << "set output 'work-precision.png'\n"
      << "set multiplot layout 2,3 title 'entrain accuracy study: error against the reference vs CPU time "
         "(log-log; line: Pareto front; dashed: noise floor)'\n"
-     << "set logscale xy\nset grid\nset key bottom left font ',8'\n"
+     << "set termoption noenhanced\nset logscale xy\nset grid\nset key top right font ',8'\n"
+     << "set xrange [" << num(cpu_lo) << ":" << num(cpu_hi) << "]\n"
      << "set xlabel 'CPU time of the configuration [s]'\nset ylabel 'relative error'\n";
   for (int p = 0; p < panels; ++p) {
     const std::string tag = p < kQuantityCount ? quantity_name(p) : "combined";
