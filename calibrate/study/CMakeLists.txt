@@ -26,7 +26,7 @@ if(ENTRAIN_BUILD_TESTS)
   target_link_libraries(test_calibrate_study PRIVATE entrain_study GTest::gtest_main entrain_warnings)
   gtest_discover_tests(test_calibrate_study
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES LABELS "calibrate;study" TIMEOUT 60)
+    PROPERTIES LABELS calibrate TIMEOUT 60)
   # calibrate/ is processed before the top level calls enable_testing(), so this directory's
   # tests would be unseen by ctest; hand gtest's discovery include file to the top level.
   get_property(_study_test_includes DIRECTORY PROPERTY TEST_INCLUDE_FILES)
