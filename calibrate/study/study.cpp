@@ -245,7 +245,7 @@ std::string config_hash(const StudyDefinition& d, const StudyConfig& c) {
   j["config"].erase("description");
   j["campaign_hash"] = campaign_hash(campaign_of(d, c));
   char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv("entrain-study-v1\n" + j.dump())));
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv("entrain-study-v2 (two-stage bootstrap)\n" + j.dump())));
   return buf;
 }
 
@@ -297,6 +297,7 @@ Quantities bootstrap_relative_se(const std::vector<fit::BedRecord>& beds, double
   const Quantities point = quantities_of(beds, u_star_eval_m_s);
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, units.size() - 1);
+  std::normal_distribution<double> gauss(0.0, 1.0);
   std::vector<std::vector<double>> reps(kQuantityCount);
   for (int r = 0; r < replicates; ++r) {
     std::vector<fit::BedRecord> sample;
@@ -306,6 +307,20 @@ Quantities bootstrap_relative_se(const std::vector<fit::BedRecord>& beds, double
         fit::BedRecord b = beds[i];
         b.repeat = static_cast<int>(sample.size());  // resampled beds are distinct beds
         b.bed_key += "#" + std::to_string(k);
+        // Second stage: the grains of a bed are a sample too. With few beds the bed stage alone
+        // has almost no distinct resamples (2 beds: 3) and misses the take-off sampling error,
+        // so the take-offs are resampled within each bed and each rate gets its counting error.
+        for (fit::RatePoint& p : b.rates) {
+          if (!p.takeoffs.empty()) {
+            std::uniform_int_distribution<std::size_t> pt(0, p.takeoffs.size() - 1);
+            std::vector<fit::Takeoff> t;
+            t.reserve(p.takeoffs.size());
+            for (std::size_t m = 0; m < p.takeoffs.size(); ++m) t.push_back(p.takeoffs[pt(rng)]);
+            p.takeoffs = std::move(t);
+          }
+          if (p.rate_sigma_per_m2_s > 0.0)
+            p.rate_per_m2_s = std::max(0.0, p.rate_per_m2_s + p.rate_sigma_per_m2_s * gauss(rng));
+        }
         sample.push_back(std::move(b));
       }
     }

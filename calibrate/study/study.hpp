@@ -100,8 +100,9 @@ struct Quantities {
 // for unusable records; NaN fields where a quantity is undetermined.
 Quantities quantities_of(const std::vector<fit::BedRecord>& beds, double u_star_eval_m_s);
 
-// Relative standard error of each quantity by bootstrap over physical beds (bed_key); the fit
-// is refitted on each replicate. Replicates where a quantity is undetermined are left out of
+// Relative standard error of each quantity by a two-stage bootstrap: physical beds (bed_key)
+// resampled, then the take-offs within each bed, and each rate perturbed by its counting error
+// (rate_sigma); the fit is redone on each replicate. Replicates where a quantity is undetermined are left out of
 // that quantity; NaN if fewer than half remain or fewer than 2 beds.
 Quantities bootstrap_relative_se(const std::vector<fit::BedRecord>& beds, double u_star_eval_m_s,
                                  int replicates, std::uint64_t seed);

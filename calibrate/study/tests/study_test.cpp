@@ -127,6 +127,21 @@ TEST(StudyNoise, BootstrapSeMatchesBedToBedScatter) {
   EXPECT_TRUE(std::isnan(one.v[kUStarT]));
 }
 
+TEST(StudyNoise, BootstrapSeesTakeoffSamplingErrorWithFewBeds) {
+  // Two beds with the same take-offs: resampling beds alone would show no scatter at all; the
+  // within-bed stage must give the sampling error of a median, sigma_ln / sqrt(n).
+  Truth t;
+  std::mt19937_64 rng(21);
+  fit::BedRecord a = synthetic_bed(t, 0, rng, 200);
+  fit::BedRecord b = a;
+  b.repeat = 1;
+  b.bed_key = "bed1";
+  const Quantities se = bootstrap_relative_se({a, b}, 0.45, 600, 4);
+  const double n = 2.0 * 3.0 * 200.0;
+  EXPECT_NEAR(se.v[kAlphaMedian], t.alpha_sig / std::sqrt(n), 0.25 * t.alpha_sig / std::sqrt(n));
+  EXPECT_NEAR(se.v[kUStarT], 0.0, 1e-12);  // equal thresholds: no scatter to see
+}
+
 // ---- the study definition ----
 
 TEST(StudyDefinition, PresetsAndOneFactorVariations) {
