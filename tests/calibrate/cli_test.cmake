@@ -118,7 +118,10 @@ run_ok(status ${SYNTH} status --out ${WORK}/merged)
 
 # 7. mpirun -n 2
 if(WITH_MPI)
-  run_ok(mpi ${MPIRUN} -n 2 --allow-run-as-root --oversubscribe
+  # OpenMPI itself leaks at MPI_Finalize (libmpi, libopen-pal); LeakSanitizer would fail the
+  # sanitized build on that, so leak detection is off for the MPI runs only.
+  set(ENV{ASAN_OPTIONS} "$ENV{ASAN_OPTIONS}:detect_leaks=0")
+  run_ok(mpi ${MPIRUN} -n 2 --allow-run-as-root --oversubscribe -x ASAN_OPTIONS
          ${SYNTH} run ${WORK}/campaign.json --out ${WORK}/mpi --threads 1 --no-report)
   if(NOT LAST_ERR MATCHES "rank 0/2" OR NOT LAST_ERR MATCHES "rank 1/2")
     message(FATAL_ERROR "mpirun -n 2 did not run two ranks:\n${LAST_ERR}")
@@ -140,7 +143,7 @@ if(DEM)
     "fit": {"bootstrap_replicates": 50}}]=])
   run_ok(dem_single ${DEM} run ${WORK}/dem.json --out ${WORK}/dem1 --threads 2 --no-report --bed-cache ${WORK}/beds)
   if(WITH_MPI)
-    run_ok(dem_mpi ${MPIRUN} -n 2 --allow-run-as-root --oversubscribe
+    run_ok(dem_mpi ${MPIRUN} -n 2 --allow-run-as-root --oversubscribe -x ASAN_OPTIONS
            ${DEM} run ${WORK}/dem.json --out ${WORK}/dem2 --threads 1 --no-report --bed-cache ${WORK}/beds)
     expect_same_scheme(${WORK}/dem1 ${WORK}/dem2 "real DEM, mpirun -n 2")
   else()
