@@ -18,7 +18,9 @@ command -v liggghts >/dev/null || { echo "liggghts not found (apt-get install -y
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp "$peer" "$work/deposit.in"
-printf 'dump dfinal all custom 1 bed.dump id type x y z radius vx vy vz\nrun 0\n' >> "$work/deposit.in"
+# Full precision: the default %g keeps 6 digits (~1e-9 m here), coarser than the ~1e-5 d
+# overlaps of a calm bed, which would turn most strict contacts into gaps.
+printf 'dump dfinal all custom 1 bed.dump id type x y z radius vx vy vz\ndump_modify dfinal format "%%d %%d %%.15g %%.15g %%.15g %%.15g %%.15g %%.15g %%.15g"\nrun 0\n' >> "$work/deposit.in"
 echo "LIGGGHTS: $nsettle settling steps (dt 1 us)..." >&2
 t0=$(date +%s)
 (cd "$work" && liggghts -var nsettle "$nsettle" -var nsteps 0 -in deposit.in -log none -echo none > liggghts.log)
