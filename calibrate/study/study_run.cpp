@@ -177,6 +177,13 @@ ConfigResult summarise(const StudyDefinition& d, const StudyConfig& c, const std
     for (const RateRecord& q : k.rates) r.takeoffs += q.takeoffs.size();
   }
   r.cases = cases.size();
+  // Each configuration has its own bed cache, so a cached bed was built by an earlier,
+  // interrupted attempt at this configuration whose CPU time was lost with it.
+  std::size_t cached = 0;
+  for (const CaseResult& k : cases) cached += k.bed_from_cache ? 1 : 0;
+  if (cached > 0)
+    r.note = std::to_string(cached) + " of " + std::to_string(cases.size()) +
+             " beds came from an interrupted attempt's cache: the CPU time leaves out building them";
   if (beds.empty()) throw StudyError("configuration \"" + c.name + "\" has no finished cases");
   // A configuration too coarse to determine the fit (e.g. no take-offs) is a result too: its
   // quantities stay NaN and the note says why, rather than losing the measured cost.
@@ -187,7 +194,7 @@ ConfigResult summarise(const StudyDefinition& d, const StudyConfig& c, const std
   } catch (const std::invalid_argument& e) {
     r.value = Quantities();
     r.rel_se = Quantities();
-    r.note = std::string("fit failed: ") + e.what();
+    r.note += std::string(r.note.empty() ? "" : "; ") + "fit failed: " + e.what();
   }
   return r;
 }

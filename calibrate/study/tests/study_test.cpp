@@ -379,7 +379,13 @@ TEST(StudyReport, ConfigurationWithoutTakeoffsKeepsItsCost) {
   EXPECT_DOUBLE_EQ(c.cpu_s, 1.5);
   EXPECT_EQ(c.thresholds_found, 0u);
   for (int q = 0; q < kQuantityCount; ++q) EXPECT_TRUE(std::isnan(c.value.v[q])) << quantity_name(q);
+  EXPECT_TRUE(c.note.empty()) << c.note;
   EXPECT_THROW(summarise(d, find_config(d, "quick"), {r}, {}), std::invalid_argument);
+  // A bed found in the configuration's own cache was built by an interrupted attempt whose
+  // CPU time is lost: the result says so.
+  r.bed_from_cache = true;
+  const ConfigResult cc = summarise(d, find_config(d, "quick"), {r}, {1.5});
+  EXPECT_NE(cc.note.find("1 of 1 beds came from an interrupted attempt"), std::string::npos) << cc.note;
 }
 
 // ---- command line ----
