@@ -220,6 +220,18 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   TimeStepRule rule;
   rule.fraction = s.dt_fraction;
   e.set_time_step(rule);
+  {
+    // A grain still on the bed (centre below H_bed + d) is pushed by drag no faster than the
+    // wind at its top, 1.5 d above H_bed. Cap dt so that such a grain moves at most half the
+    // neighbour skin per step: the strong winds of cohesive cases (2x a 50 G threshold) would
+    // otherwise move grains ~0.1 d per step, which the engine refuses as unresolved.
+    const double v_bound = wind_at(s, u_star).u_x(1.5 * d);
+    const double skin = e.config().skin_m > 0.0 ? e.config().skin_m : 0.1 * d;  // engine default
+    if (v_bound > 0.0 && e.dt_s() * v_bound > 0.5 * skin) {
+      rule.dt_s = 0.5 * skin / v_bound;
+      e.set_time_step(rule);
+    }
+  }
   if (eff.bonds) {
     // Bonds on every contact of the calm bed when the wind starts (docs/physics-entrainment.md).
     e.set_bond_strength(s.bond_strength_G * grain_mass(s) * kGravity);
@@ -236,6 +248,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
 
   WindRun run;
   run.u_star_m_s = u_star;
+  run.dt_s = e.dt_s();
   run.h_bed_start_m = hb.value_m();
   run.grains_start = static_cast<std::int64_t>(e.size());
   std::unique_ptr<DeepGrains> deep;

@@ -116,6 +116,9 @@ struct RunCost {
 struct WindRun {
   double u_star_m_s = 0.0;
   double duration_s = 0.0;            ///< simulated time run
+  /// Time step used: spec.dt_fraction of the contact time, or smaller where the wind at 1.5 d
+  /// above H_bed would move a grain more than half the neighbour skin per step.
+  double dt_s = 0.0;
   std::vector<TakeoffEvent> events;
   double first_takeoff_s = -1.0;      ///< -1: none
   double h_bed_start_m = 0.0, h_bed_end_m = 0.0;

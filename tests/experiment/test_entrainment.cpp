@@ -59,6 +59,25 @@ TEST(Entrainment, CalmBedBelowThresholdLosesNoGrain) {
   EXPECT_NEAR(w.duration_s, 0.04, 2e-6);
 }
 
+// Strong winds cap the time step so that a grain driven at the wind speed of its top (1.5 d
+// above H_bed) moves at most half the neighbour skin (0.1 d) per step; moderate winds keep the
+// preset's fraction of the contact time.
+TEST(Entrainment, StrongWindCapsTheTimeStepToTheSkin) {
+  const CaseSpec s = small_case();
+  WindRunOptions o;
+  o.duration_s = 2e-5;
+  const WindRun calm = run_wind(s, small_bed(), 0.2, o);
+  const double m = M_PI / 6.0 * s.density_kg_m3 * std::pow(s.diameter_m, 3);
+  const double kn = M_PI * s.diameter_m * s.youngs_modulus_Pa / 4.0;
+  const double tc = M_PI * std::sqrt(0.5 * m / kn);
+  EXPECT_NEAR(calm.dt_s, s.dt_fraction * tc, 1e-3 * s.dt_fraction * tc);
+  const double u_star = 8.0;
+  const WindRun strong = run_wind(s, small_bed(), u_star, o);
+  const double u_top = u_star / s.kappa * std::log(1.5 / s.z0_d);
+  EXPECT_LT(strong.dt_s, calm.dt_s);
+  EXPECT_NEAR(strong.dt_s * u_top, 0.5 * 0.1 * s.diameter_m, 1e-9 * s.diameter_m);
+}
+
 TEST(Entrainment, FarAboveThresholdGrainsLeaveAndEveryOneIsRecordedOnce) {
   CaseSpec s = small_case();
   s.rate_duration_s = 0.04;
