@@ -82,7 +82,7 @@ std::vector<GrainInit> random_grains(const BedSpec& s, double lx, double ly, dou
 // v_max over the grains whose centre is more than 1 d above the floor. A grain in a void of the
 // floor layer can roll on the flat wall for ever (the contact law has no rolling resistance), so
 // the seed's v_max criterion would never be met; those grains lie far below the surface the
-// experiment acts on (docs/physics-entrainment.md, "calm").
+// experiment acts on (docs/physics.md (part 2), "calm").
 double max_speed_above_floor_layer(const Engine& e, double d) {
   const ParticleStore& p = e.particles();
   const double z_floor = e.config().box.lo.z + d;

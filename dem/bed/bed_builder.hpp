@@ -1,5 +1,5 @@
 // The seed's bed procedure (Sec. 2.4 steps 1-3): random grains fall freely, calm, trim at H0,
-// re-calm, twice; with the project's consistent choice of H0 (docs/physics-entrainment.md).
+// re-calm, twice; with the project's consistent choice of H0 (docs/physics.md (part 2)).
 #pragma once
 
 #include <cstdint>
@@ -37,7 +37,7 @@ struct BedSpec {
   double dt_fraction = 0.05;        ///< dt = fraction * contact time, (0, 0.2]
   /// Insertion height in diameters (grains start in [0.5 d, insert_height_d * d]); 0 = the
   /// whole box as the seed. Small test beds use it to keep the box short; it is not offered as
-  /// a validated faster route to the seed's bed (docs/physics-entrainment.md).
+  /// a validated faster route to the seed's bed (docs/physics.md (part 2)).
   double insert_height_d = 0.0;
   double max_calm_time_s = 2.0;     ///< per calm phase; beyond it the build fails, (0, 100]
   double gravity_m_s2 = 9.8;

@@ -233,7 +233,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
     }
   }
   if (eff.bonds) {
-    // Bonds on every contact of the calm bed when the wind starts (docs/physics-entrainment.md).
+    // Bonds on every contact of the calm bed when the wind starts (docs/physics.md (part 2)).
     e.set_bond_strength(s.bond_strength_G * grain_mass(s) * kGravity);
     e.form_bonds();
   }

@@ -35,7 +35,7 @@ struct CaseSpec {
   double damping_normal = 0.2;
   double damping_tangential = 0.2;
   /// F_Phi in units of the grain weight G = m g, [0, 1000]. Bonds form on every contact of the
-  /// calm bed when the wind starts (docs/physics-entrainment.md). 0 = no cohesion.
+  /// calm bed when the wind starts (docs/physics.md (part 2)). 0 = no cohesion.
   double bond_strength_G = 0.0;
 
   // ---- bed (shapes the cached bed) ----
@@ -61,7 +61,7 @@ struct CaseSpec {
   /// Threshold: a u* entrains when the first take-off happens within this window, (0, 100] s.
   /// Default 0.1 s, chosen by convergence: on the test bed the threshold found with windows of
   /// 0.02 / 0.05 / 0.1 / 0.2 s is 0.44 / 0.296 / 0.268 / 0.268 m/s, so 0.1 s is the shortest
-  /// window whose doubling leaves it inside the 3% bracket (docs/physics-entrainment.md).
+  /// window whose doubling leaves it inside the 3% bracket (docs/physics.md (part 2)).
   double threshold_window_s = 0.1;
   /// Rate run: total simulated time after wind start, (0, 100] s.
   double rate_duration_s = 0.05;

@@ -34,7 +34,7 @@ const PreparedBed& small_bed() {
   return b;
 }
 
-// Far above the threshold of this bed (about 0.6 m/s, see docs/physics-entrainment.md).
+// Far above the threshold of this bed (about 0.6 m/s, see docs/physics.md (part 2)).
 constexpr double kStrongWind = 1.6;
 
 }  // namespace
