@@ -47,6 +47,11 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
+# Before any add_subdirectory: a folder that registers tests (calibrate/study) must see it.
+if(ENTRAIN_BUILD_TESTS)
+  enable_testing()
+endif()
+
 # The runtime library that hosts link (issue: runtime). Depends on neither dem/ nor calibrate/.
 add_subdirectory(src)
 
@@ -59,7 +64,6 @@ if(ENTRAIN_BUILD_TOOLS)
 endif()
 
 if(ENTRAIN_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
   if(EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
     add_subdirectory(examples)

@@ -27,8 +27,4 @@ if(ENTRAIN_BUILD_TESTS)
   gtest_discover_tests(test_calibrate_study
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS calibrate TIMEOUT 60)
-  # calibrate/ is processed before the top level calls enable_testing(), so this directory's
-  # tests would be unseen by ctest; hand gtest's discovery include file to the top level.
-  get_property(_study_test_includes DIRECTORY PROPERTY TEST_INCLUDE_FILES)
-  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${_study_test_includes})
 endif()
