@@ -36,23 +36,6 @@ std::string num(double v) {
   return buf;
 }
 
-nlohmann::json stats_json(const BedStats& s) {
-  return {{"grains", s.grains},
-          {"trimmed_total", s.trimmed_total},
-          {"h0_m", s.h0_m},
-          {"surface_first_calm_m", s.surface_first_calm_m},
-          {"porosity", s.porosity},
-          {"coordination", s.coordination},
-          {"porosity_untrimmed", s.porosity_untrimmed},
-          {"coordination_untrimmed", s.coordination_untrimmed},
-          {"h_bed_m", s.h_bed_m},
-          {"solid_volume_m3", s.solid_volume_m3},
-          {"simulated_time_s", s.simulated_time_s},
-          {"steps", s.steps},
-          {"particle_steps", s.particle_steps},
-          {"wall_s", s.wall_s}};
-}
-
 BedStats stats_from(const nlohmann::json& j) {
   BedStats s;
   s.grains = j.at("grains").get<std::int64_t>();
@@ -107,6 +90,23 @@ std::string check(const BedSpec& spec, const std::string& dir, BedStats* stats) 
 }
 
 }  // namespace
+
+nlohmann::json stats_to_json(const BedStats& s) {
+  return {{"grains", s.grains},
+          {"trimmed_total", s.trimmed_total},
+          {"h0_m", s.h0_m},
+          {"surface_first_calm_m", s.surface_first_calm_m},
+          {"porosity", s.porosity},
+          {"coordination", s.coordination},
+          {"porosity_untrimmed", s.porosity_untrimmed},
+          {"coordination_untrimmed", s.coordination_untrimmed},
+          {"h_bed_m", s.h_bed_m},
+          {"solid_volume_m3", s.solid_volume_m3},
+          {"simulated_time_s", s.simulated_time_s},
+          {"steps", s.steps},
+          {"particle_steps", s.particle_steps},
+          {"wall_s", s.wall_s}};
+}
 
 std::string bed_key(const BedSpec& s) {
   std::ostringstream k;
@@ -173,7 +173,7 @@ CachedBed get_or_build_bed(const BedSpec& spec, const std::string& cache_dir,
   nlohmann::json j = {{"key", bed_key(spec)},
                       {"state_size", size},
                       {"state_fnv1a64", hex16(sum)},
-                      {"stats", stats_json(out.stats)}};
+                      {"stats", stats_to_json(out.stats)}};
   {
     std::ofstream m(base + ".json" + tag);
     m << j.dump(2) << "\n";

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "dem/bed/bed_builder.hpp"
 
 namespace entrain::dem::bed {
@@ -28,6 +30,9 @@ struct CachedBed {
 /// corrupt. Creates cache_dir if needed. Writes are atomic (temporary file + rename).
 CachedBed get_or_build_bed(const BedSpec& spec, const std::string& cache_dir,
                            const ProgressFn& progress = {});
+
+/// The bed statistics as stored in the cache record (and reported by the commands).
+nlohmann::json stats_to_json(const BedStats& s);
 
 /// Checks a cached bed for spec without building: "" when valid, else the reason.
 std::string check_cached_bed(const BedSpec& spec, const std::string& cache_dir);

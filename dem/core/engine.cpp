@@ -62,6 +62,16 @@ inline double wrap_delta(double d, double L, double halfL) {
   return d;
 }
 
+// Face w of the box: axis w / 2, lower (even w) or upper (odd w) plane.
+double face_plane(const Box& b, int w) {
+  const bool upper = w & 1;
+  switch (w / 2) {
+    case 0: return upper ? b.hi.x : b.lo.x;
+    case 1: return upper ? b.hi.y : b.lo.y;
+    default: return upper ? b.hi.z : b.lo.z;
+  }
+}
+
 }  // namespace
 
 struct Engine::Impl {
@@ -721,9 +731,7 @@ struct Engine::Impl {
     // Face w: axis w/2, lower (even) or upper (odd). nw points from the grain to the wall.
     const int axis = w / 2;
     const bool upper = w & 1;
-    const double plane = axis == 0 ? (upper ? cfg.box.hi.x : cfg.box.lo.x)
-                       : axis == 1 ? (upper ? cfg.box.hi.y : cfg.box.lo.y)
-                                   : (upper ? cfg.box.hi.z : cfg.box.lo.z);
+    const double plane = face_plane(cfg.box, w);
     const double s = upper ? 1.0 : -1.0;
     const double* pos = axis == 0 ? p.x.data() : axis == 1 ? p.y.data() : p.z.data();
     const Material& m = cfg.material;
@@ -957,9 +965,7 @@ struct Engine::Impl {
       const bool upper = w & 1;
       double* pos = axis == 0 ? p.x.data() : axis == 1 ? p.y.data() : p.z.data();
       double* vel = axis == 0 ? p.vx.data() : axis == 1 ? p.vy.data() : p.vz.data();
-      const double plane = axis == 0 ? (upper ? cfg.box.hi.x : cfg.box.lo.x)
-                         : axis == 1 ? (upper ? cfg.box.hi.y : cfg.box.lo.y)
-                                     : (upper ? cfg.box.hi.z : cfg.box.lo.z);
+      const double plane = face_plane(cfg.box, w);
       // The grain surface reflects at the plane: centre mirrored about plane -/+ r.
       for (std::size_t i = 0; i < p.size(); ++i) {
         const double r = p.radius[i];
@@ -1259,9 +1265,7 @@ std::vector<WallContactInfo> Engine::wall_contacts() const {
     const int axis = w / 2;
     const bool upper = w & 1;
     const Box& b = m.cfg.box;
-    const double plane = axis == 0 ? (upper ? b.hi.x : b.lo.x)
-                       : axis == 1 ? (upper ? b.hi.y : b.lo.y)
-                                   : (upper ? b.hi.z : b.lo.z);
+    const double plane = face_plane(b, w);
     const double* pos = axis == 0 ? m.p.x.data() : axis == 1 ? m.p.y.data() : m.p.z.data();
     for (std::size_t i = 0; i < m.p.size(); ++i) {
       const double gap = upper ? plane - pos[i] : pos[i] - plane;
@@ -1356,9 +1360,7 @@ double Engine::elastic_energy_J() const {
     const int axis = w / 2;
     const bool upper = w & 1;
     const Box& b = m.cfg.box;
-    const double plane = axis == 0 ? (upper ? b.hi.x : b.lo.x)
-                       : axis == 1 ? (upper ? b.hi.y : b.lo.y)
-                                   : (upper ? b.hi.z : b.lo.z);
+    const double plane = face_plane(b, w);
     const double* pos = axis == 0 ? m.p.x.data() : axis == 1 ? m.p.y.data() : m.p.z.data();
     for (std::size_t i = 0; i < m.p.size(); ++i) {
       const double gap = upper ? plane - pos[i] : pos[i] - plane;

@@ -198,21 +198,7 @@ json to_json(const TakeoffEvent& e) {
           {"h_bed_m", e.h_bed_m}};
 }
 
-json to_json(const bed::BedStats& s) {
-  return {{"grains", s.grains},
-          {"trimmed_total", s.trimmed_total},
-          {"h0_m", s.h0_m},
-          {"surface_first_calm_m", s.surface_first_calm_m},
-          {"porosity", s.porosity},
-          {"coordination", s.coordination},
-          {"porosity_untrimmed", s.porosity_untrimmed},
-          {"coordination_untrimmed", s.coordination_untrimmed},
-          {"h_bed_m", s.h_bed_m},
-          {"simulated_time_s", s.simulated_time_s},
-          {"steps", s.steps},
-          {"particle_steps", s.particle_steps},
-          {"wall_s", s.wall_s}};
-}
+json to_json(const bed::BedStats& s) { return bed::stats_to_json(s); }
 
 json to_json(const ThresholdResult& t) {
   json probes = json::array();
