@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -116,4 +117,29 @@ TEST(HardExperiment, SnowAt200um) {
   const RateResult r = measure_rate(s, snow.bed, 3.0 * snow.threshold.u_star_t_m_s);
   expect_consistent(r.run, s.diameter_m);
   EXPECT_GT(r.run.events.size(), 5u);
+}
+
+// Strong cohesion under wind (issue 6): with every contact of the calm bed bonded, a wind far
+// above the cohesionless threshold (about 0.6 m/s on this bed) lifts no grain at 1000 G (Shao &
+// Lu's Eq. 12 puts that threshold near 5 m/s) and fewer at 50 G than without bonds; nothing
+// turns non-finite. The cohesionless run at the same wind is the control that makes it fail.
+TEST(HardExperiment, StrongCohesionBedHoldsUnderWind) {
+  const double d = 200e-6, u_star = 1.6;
+  WindRunOptions o;
+  o.duration_s = 0.02;
+  std::map<double, WindRun> runs;
+  for (double G : {0.0, 50.0, 1000.0}) {
+    CaseSpec s = small_case(2650.0);
+    s.bond_strength_G = G;
+    const PreparedBed bed = prepare_bed(s, ENTRAIN_EXP_HARD_CACHE);
+    runs[G] = run_wind(s, bed, u_star, o);
+    expect_consistent(runs[G], d);
+    EXPECT_TRUE(std::isfinite(runs[G].h_bed_end_m));
+    std::printf("F_phi = %g G: %zu take-offs in %g s at u* = %g m/s\n", G,
+                runs[G].events.size(), o.duration_s, u_star);
+  }
+  EXPECT_GT(runs[0.0].events.size(), 5u);
+  EXPECT_LT(runs[50.0].events.size(), runs[0.0].events.size());
+  EXPECT_EQ(runs[1000.0].events.size(), 0u);
+  EXPECT_EQ(runs[1000.0].grains_end, runs[1000.0].grains_start);
 }
