@@ -66,7 +66,7 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
   sum.total = cases.size();
 
   const std::set<std::string> finished = store.finished();
-  std::vector<std::vector<CaseSpec>> todo;
+  std::vector<std::vector<CaseSpec>> case_groups;
   for (auto& g : group_by_bed(cases)) {
     std::vector<CaseSpec> left;
     for (const CaseSpec& c : g) {
@@ -75,14 +75,14 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
       else
         left.push_back(c);
     }
-    if (!left.empty()) todo.push_back(std::move(left));
+    if (!left.empty()) case_groups.push_back(std::move(left));
   }
 
   std::mutex mu;
   std::condition_variable cv;
   std::size_t next_group = 0;
   std::size_t remaining = 0;
-  for (const auto& g : todo) remaining += g.size();
+  for (const auto& g : case_groups) remaining += g.size();
   std::map<int, std::pair<std::string, std::pair<std::string, double>>> running;  // worker -> (id, (stage, f))
   std::string last_finished;
   int active_workers = 0;
@@ -92,8 +92,8 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
       std::vector<CaseSpec> group;
       {
         std::lock_guard<std::mutex> lk(mu);
-        if (next_group >= todo.size()) break;
-        group = todo[next_group++];
+        if (next_group >= case_groups.size()) break;
+        group = case_groups[next_group++];
       }
       for (const CaseSpec& c : group) {
         {
@@ -131,9 +131,9 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
     cv.notify_all();
   };
 
-  const int nthreads = std::max(1, std::min<int>(options.threads, static_cast<int>(todo.size())));
+  const int nthreads = std::max(1, std::min<int>(options.threads, static_cast<int>(case_groups.size())));
   std::vector<std::thread> pool;
-  active_workers = todo.empty() ? 0 : nthreads;
+  active_workers = case_groups.empty() ? 0 : nthreads;
   for (int w = 0; w < active_workers; ++w) pool.emplace_back(worker, w);
 
   auto snapshot = [&]() {
