@@ -1257,9 +1257,10 @@ std::vector<ContactInfo> Engine::contacts() const {
   return out;
 }
 
-std::vector<WallContactInfo> Engine::wall_contacts() const {
-  std::vector<WallContactInfo> out;
-  const Impl& m = *impl_;
+// Calls f(face, grain, overlap) for every grain touching (overlap >= 0) an active wall face.
+// (Templated on the engine's private state so the type is deduced, not named.)
+template <class State, class F>
+void for_each_wall_overlap(const State& m, F&& f) {
   for (int w = 0; w < 6; ++w) {
     if (!m.wall_active[w]) continue;
     const int axis = w / 2;
@@ -1270,10 +1271,17 @@ std::vector<WallContactInfo> Engine::wall_contacts() const {
     for (std::size_t i = 0; i < m.p.size(); ++i) {
       const double gap = upper ? plane - pos[i] : pos[i] - plane;
       const double ov = m.p.radius[i] - gap;
-      if (ov < 0.0) continue;
-      out.push_back({m.p.id[i], i, w, ov, m.wall[w][i].fn});
+      if (ov >= 0.0) f(w, i, ov);
     }
   }
+}
+
+std::vector<WallContactInfo> Engine::wall_contacts() const {
+  std::vector<WallContactInfo> out;
+  const Impl& m = *impl_;
+  for_each_wall_overlap(m, [&](int w, std::size_t i, double ov) {
+    out.push_back({m.p.id[i], i, w, ov, m.wall[w][i].fn});
+  });
   return out;
 }
 
@@ -1355,22 +1363,12 @@ double Engine::elastic_energy_J() const {
     e += 0.5 * q.kn * ov * ov +
          0.5 * q.kn * inv_kstar * (q.hx * q.hx + q.hy * q.hy + q.hz * q.hz);
   });
-  for (int w = 0; w < 6; ++w) {
-    if (!m.wall_active[w]) continue;
-    const int axis = w / 2;
-    const bool upper = w & 1;
-    const Box& b = m.cfg.box;
-    const double plane = face_plane(b, w);
-    const double* pos = axis == 0 ? m.p.x.data() : axis == 1 ? m.p.y.data() : m.p.z.data();
-    for (std::size_t i = 0; i < m.p.size(); ++i) {
-      const double gap = upper ? plane - pos[i] : pos[i] - plane;
-      const double ov = m.p.radius[i] - gap;
-      if (ov <= 0.0) continue;
-      const double kn = contact::wall_normal_stiffness(m.p.radius[i], m.cfg.material.youngs_modulus_Pa);
-      const WallHist& h = m.wall[w][i];
-      e += 0.5 * kn * ov * ov + 0.5 * kn * inv_kstar * (h.hx * h.hx + h.hy * h.hy + h.hz * h.hz);
-    }
-  }
+  for_each_wall_overlap(m, [&](int w, std::size_t i, double ov) {
+    if (ov <= 0.0) return;
+    const double kn = contact::wall_normal_stiffness(m.p.radius[i], m.cfg.material.youngs_modulus_Pa);
+    const WallHist& h = m.wall[w][i];
+    e += 0.5 * kn * ov * ov + 0.5 * kn * inv_kstar * (h.hx * h.hx + h.hy * h.hy + h.hz * h.hz);
+  });
   return e;
 }
 
