@@ -399,3 +399,76 @@ TEST_F(Sampler, GoldenValues) {
 }
 
 }  // namespace
+
+namespace {
+
+// FNV-1a over the bytes of doubles: pins many outputs in one number.
+uint64_t fnv(const std::vector<double>& x, uint64_t h = 1469598103934665603ull) {
+  for (double d : x) {
+    uint64_t b;
+    std::memcpy(&b, &d, sizeof b);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (b >> (8 * k)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  }
+  return h;
+}
+
+// The fast transform over the sampler's code paths (1-D contiguous, broadcast inputs, strided
+// outputs, 2-D tile, bad elements in the middle), which must all give the same bits per id.
+TEST_F(Sampler, FastTransformPathsAgreeAndArePinned) {
+  const size_t n = 5000;  // not a multiple of any block or vector width
+  std::vector<double> us(n), d(n);
+  uint64_t x = 12345;
+  for (size_t i = 0; i < n; ++i) {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    us[i] = 0.05 + 2.0 * double(x >> 11) * 0x1p-53;
+    d[i] = 5e-5 + 1e-3 * double((x >> 3) & 0xffff) / 65536.0;
+  }
+  us[5] = NAN;
+  us[77] = -1;
+  d[99] = 0;
+  d[1000] = INFINITY;
+  us[2000] = 1e308;  // the speed may overflow: then a non-finite result, NaN and counted
+  const entrain_options o = opts(ENTRAIN_TRANSFORM_FAST);
+  const uint64_t id0 = 777;
+  std::vector<double> u(n), v(n), w(n);
+  size_t bad = 0;
+  entrain_batch b{n, 1, id0, 1, 0};
+  ASSERT_EQ(entrain_sample_launch(s_, 1, &o, 2026, 17, &b, {us.data(), 1, 0}, {d.data(), 1, 0},
+                                  {u.data(), 1, 0}, {v.data(), 1, 0}, {w.data(), 1, 0}, &bad, nullptr),
+            ENTRAIN_BAD_ELEMENTS);
+  for (size_t i : {5, 77, 99, 1000}) EXPECT_TRUE(std::isnan(u[i]) && std::isnan(v[i]) && std::isnan(w[i])) << i;
+  EXPECT_EQ(bad, size_t(std::count_if(u.begin(), u.end(), [](double y) { return std::isnan(y); })));
+  // Strided outputs and a 2-D tile of the same ids: the same bits.
+  std::vector<double> u3(3 * n), v2(2 * n), w1(n);
+  ASSERT_EQ(entrain_sample_launch(s_, 1, &o, 2026, 17, &b, {us.data(), 1, 0}, {d.data(), 1, 0},
+                                  {u3.data(), 3, 0}, {v2.data(), 2, 0}, {w1.data(), 1, 0}, &bad, nullptr),
+            ENTRAIN_BAD_ELEMENTS);
+  const size_t n0 = 40, n1 = n / n0;
+  std::vector<double> ut(n), vt(n), wt(n);
+  entrain_batch tile{n0, n1, id0, 1, int64_t(n0)};
+  ASSERT_EQ(entrain_sample_launch(s_, 1, &o, 2026, 17, &tile, {us.data(), 1, n0}, {d.data(), 1, n0},
+                                  {ut.data(), 1, n0}, {vt.data(), 1, n0}, {wt.data(), 1, n0}, &bad, nullptr),
+            ENTRAIN_BAD_ELEMENTS);
+  for (size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(std::memcmp(&u[i], &u3[3 * i], 8), 0) << i;
+    ASSERT_EQ(std::memcmp(&v[i], &v2[2 * i], 8), 0) << i;
+    ASSERT_EQ(std::memcmp(&w[i], &w1[i], 8), 0) << i;
+    ASSERT_EQ(std::memcmp(&u[i], &ut[i], 8), 0) << i;
+    ASSERT_EQ(std::memcmp(&w[i], &wt[i], 8), 0) << i;
+  }
+  // Broadcast inputs.
+  std::vector<double> ub(n), vb(n), wb(n);
+  const double u0 = 0.5, d0 = 2e-4;
+  ASSERT_EQ(entrain_sample_launch(s_, 1, &o, 2026, 18, &b, {&u0, 0, 0}, {&d0, 0, 0},
+                                  {ub.data(), 1, 0}, {vb.data(), 1, 0}, {wb.data(), 1, 0}, &bad, nullptr),
+            ENTRAIN_OK);
+  // Pinned when the fast variant was defined (see GoldenValues): a change means the variant's
+  // outputs changed for some element, which hosts see.
+  const uint64_t h = fnv(wb, fnv(vb, fnv(ub, fnv(w, fnv(v, fnv(u))))));
+  EXPECT_EQ(h, 0xfcac4c57418a2eb4ull) << std::hex << h;
+}
+
+}  // namespace
