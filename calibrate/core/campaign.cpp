@@ -105,6 +105,14 @@ std::vector<AccuracyPreset> make_presets() {
   standard.insert_height_d = 20.0;
   standard.threshold_rel_tol = 0.05;
 
+  // The accuracy study's recommendation (docs/accuracy.md): the standard preset with the
+  // reference's threshold window, the one knob whose change moves u*t above the noise, paid
+  // for with the quick time step, whose change the study did not resolve above the noise.
+  AccuracyPreset production = standard;
+  production.name = "production";
+  production.dt_fraction = 0.1;
+  production.threshold_window_s = 0.1;
+
   AccuracyPreset reference;
   reference.name = "reference";
   reference.dt_fraction = 0.02;
@@ -119,7 +127,7 @@ std::vector<AccuracyPreset> make_presets() {
   reference.frozen_depth_d = 0.0;
   reference.insert_height_d = 0.0;
   reference.threshold_rel_tol = 0.02;
-  return {quick, standard, reference};
+  return {quick, standard, production, reference};
 }
 
 const std::vector<AccuracyPreset>& presets() {
@@ -196,7 +204,9 @@ std::uint64_t fnv1a64(const std::string& s) {
 const AccuracyPreset& preset_by_name(const std::string& name) {
   for (const auto& p : presets())
     if (p.name == name) return p;
-  fail("/accuracy", "unknown preset \"" + name + "\" (allowed: quick, standard, reference)");
+  std::string allowed;
+  for (const auto& p : presets()) allowed += (allowed.empty() ? "" : ", ") + p.name;
+  fail("/accuracy", "unknown preset \"" + name + "\" (allowed: " + allowed + ")");
 }
 
 std::vector<std::string> preset_names() {
@@ -266,14 +276,14 @@ Campaign parse_campaign(const json& j) {
       c.u_star.values = get_list(u["absolute_m_s"], "/u_star/absolute_m_s", 0.0, 100.0, true, "m/s");
     }
   }
-  if (!j.contains("accuracy")) fail("/accuracy", "required: a preset name (quick, standard, reference) or {preset, overrides}");
+  if (!j.contains("accuracy")) fail("/accuracy", "required: a preset name (quick, standard, production, reference) or {preset, overrides}");
   if (j["accuracy"].is_string()) {
     c.accuracy = preset_by_name(j["accuracy"].get<std::string>());
   } else {
     const json& a = j["accuracy"];
     check_keys(a, "/accuracy", {"preset", "overrides"});
     if (!a.contains("preset") || !a["preset"].is_string())
-      fail("/accuracy/preset", "required: one of quick, standard, reference");
+      fail("/accuracy/preset", "required: one of quick, standard, production, reference");
     c.accuracy = preset_by_name(a["preset"].get<std::string>());
     if (a.contains("overrides")) apply_overrides(c.accuracy, a["overrides"], "/accuracy/overrides");
   }

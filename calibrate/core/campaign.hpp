@@ -19,7 +19,7 @@ class CampaignError : public std::invalid_argument {
 
 // One documented accuracy preset (issue 6): each field is one knob of what accuracy costs.
 struct AccuracyPreset {
-  std::string name;                 // quick | standard | reference
+  std::string name;                 // quick | standard | production | reference
   double dt_fraction = 0.05;        // dt / contact time t_c, (0, 0.2]
   double box_x_d = 40.0;            // box in diameters (seed Sec. 2.4: 40 x 20 x 60)
   double box_y_d = 20.0;

@@ -114,6 +114,8 @@ StudyDefinition default_definition(const StudyScale& scale) {
   d.configs.push_back({"quick", "preset", "quick preset", q});
   d.configs.push_back({"standard", "preset", "standard preset", s});
   d.configs.push_back({"reference", "preset", "reference preset", r});
+  d.configs.push_back({"production", "preset", "production preset",
+                       scaled(preset_by_name("production"), scale)});
   for (const Knob& k : knobs()) {
     for (const auto& [tag, from] : {std::pair<std::string, const AccuracyPreset*>{"quick", &q}, {"ref", &r}}) {
       AccuracyPreset v = s;

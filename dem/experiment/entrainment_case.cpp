@@ -220,18 +220,6 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   TimeStepRule rule;
   rule.fraction = s.dt_fraction;
   e.set_time_step(rule);
-  {
-    // A grain still on the bed (centre below H_bed + d) is pushed by drag no faster than the
-    // wind at its top, 1.5 d above H_bed. Cap dt so that such a grain moves at most half the
-    // neighbour skin per step: the strong winds of cohesive cases (2x a 50 G threshold) would
-    // otherwise move grains ~0.1 d per step, which the engine refuses as unresolved.
-    const double v_bound = wind_at(s, u_star).u_x(1.5 * d);
-    const double skin = e.config().skin_m > 0.0 ? e.config().skin_m : 0.1 * d;  // engine default
-    if (v_bound > 0.0 && e.dt_s() * v_bound > 0.5 * skin) {
-      rule.dt_s = 0.5 * skin / v_bound;
-      e.set_time_step(rule);
-    }
-  }
   if (eff.bonds) {
     // Bonds on every contact of the calm bed when the wind starts (docs/physics.md (part 2)).
     e.set_bond_strength(s.bond_strength_G * grain_mass(s) * kGravity);
@@ -249,6 +237,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   WindRun run;
   run.u_star_m_s = u_star;
   run.dt_s = e.dt_s();
+  run.dt_min_s = run.dt_s;
   run.h_bed_start_m = hb.value_m();
   run.grains_start = static_cast<std::int64_t>(e.size());
   std::unique_ptr<DeepGrains> deep;
@@ -259,8 +248,19 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   }
 
   const double t0 = e.time_s();
-  const double dt = e.dt_s();
-  const std::int64_t nsteps = static_cast<std::int64_t>(std::ceil(opt.duration_s / dt - 1e-9));
+  // The step adapts to the fastest grain (see WindRun::dt_s): a fixed bound from the wind speed
+  // would cost the strong winds of cohesive beds (2x a 50 G threshold) a step ~10x smaller
+  // than the contacts need, although no grain on the bed moves near the wind speed: a grain is
+  // removed one d above H_bed, long before drag (relaxation time ~0.1-1 s) brings it there.
+  // Drag adds at most ~1e-2 m/s per step, so the fastest grain's speed is a safe bound for the
+  // next step, and the engine still refuses any move beyond the skin.
+  const double dt_base = e.dt_s();
+  const double skin = e.config().skin_m > 0.0 ? e.config().skin_m : 0.1 * d;  // engine default
+  double dt = dt_base;
+  int level = 0;  // dt = dt_base / 2^level
+  const double duration = opt.duration_s;
+  const double report_dt = duration / 200.0;
+  double elapsed = 0.0, next_report = report_dt;
   std::unordered_map<std::uint64_t, double> path;
   std::unordered_map<std::uint64_t, int> broken;
   std::unordered_map<std::uint64_t, Trajectory> moving;  // trajectory buffers, from rest
@@ -269,18 +269,23 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   const bool record = s.trajectory_sample > 0;
   const double grain_volume = M_PI / 6.0 * d * d * d;
   std::vector<std::uint64_t> leaving;
-  const std::int64_t report_every = std::max<std::int64_t>(1, nsteps / 200);
 
-  for (std::int64_t k = 0; k < nsteps; ++k) {
+  // Same step count as ceil(duration / dt - 1e-9) while dt stays at dt_base.
+  for (std::int64_t k = 0; elapsed < duration - 1e-9 * dt; ++k) {
     e.step();
+    elapsed += dt;
+    run.max_step_displacement_m =
+        std::max(run.max_step_displacement_m, e.stats().max_displacement_per_step_m);
     const ParticleStore& p = e.particles();
     const double t = e.time_s() - t0;
     std::int64_t active = 0;
+    double v2max = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.frozen[i]) continue;
       ++active;
       const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
       if (v2 > 0.0) path[p.id[i]] += std::sqrt(v2) * dt;
+      v2max = std::max(v2max, v2);
     }
     run.cost.particle_steps += static_cast<double>(active);
     for (const BrokenBond& b : e.broken_bonds()) {
@@ -349,10 +354,26 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
     }
     run.cost.steps = k + 1;
     if (deep && (k + 1) % s.refreeze_every_steps == 0) deep->update(e, hb.value_m());
-    if (progress && ((k + 1) % report_every == 0 || k + 1 == nsteps))
-      progress({"wind u*=" + std::to_string(u_star), static_cast<double>(k + 1),
-                static_cast<double>(nsteps)});
+    if (progress && (elapsed >= next_report || elapsed >= duration - 1e-9 * dt)) {
+      progress({"wind u*=" + std::to_string(u_star), std::min(elapsed, duration), duration});
+      next_report += report_dt;
+    }
     if (opt.stop_at_first_takeoff && !run.events.empty()) break;
+    // Next step: halve while the fastest grain would cross > skin / 2 (the engine refuses
+    // > skin), double back (never above dt_base) while it would cross < skin / 4 at twice the step.
+    const double vmax = std::sqrt(v2max);
+    int want = level;
+    while (vmax * (dt_base / std::ldexp(1.0, want)) > 0.5 * skin && want < 40) ++want;
+    while (want > 0 && vmax * (dt_base / std::ldexp(1.0, want - 1)) < 0.25 * skin) --want;
+    if (want != level) {
+      level = want;
+      dt = dt_base / std::ldexp(1.0, level);
+      TimeStepRule r = rule;
+      if (level > 0) r.dt_s = dt;
+      e.set_time_step(r);
+      ++run.dt_changes;
+      run.dt_min_s = std::min(run.dt_min_s, dt);
+    }
   }
   run.duration_s = e.time_s() - t0;
   run.h_bed_end_m = hb.value_m();

@@ -116,9 +116,13 @@ struct RunCost {
 struct WindRun {
   double u_star_m_s = 0.0;
   double duration_s = 0.0;            ///< simulated time run
-  /// Time step used: spec.dt_fraction of the contact time, or smaller where the wind at 1.5 d
-  /// above H_bed would move a grain more than half the neighbour skin per step.
+  /// Base time step: spec.dt_fraction of the contact time. A step is halved (as often as
+  /// needed) while the fastest grain would cross more than half the neighbour skin in it, and
+  /// doubled back, never above dt_s, once it would cross less than a quarter.
   double dt_s = 0.0;
+  double dt_min_s = 0.0;              ///< smallest step taken
+  std::int64_t dt_changes = 0;        ///< how often the step was halved or doubled
+  double max_step_displacement_m = 0.0;  ///< largest move of one grain in one step
   std::vector<TakeoffEvent> events;
   double first_takeoff_s = -1.0;      ///< -1: none
   double h_bed_start_m = 0.0, h_bed_end_m = 0.0;

@@ -72,7 +72,7 @@ TEST(Campaign, ErrorsNameTheFieldAndTheRange) {
   j["accuracy"] = "fastest";
   e = error_of(j);
   EXPECT_NE(e.find("/accuracy"), std::string::npos) << e;
-  EXPECT_NE(e.find("quick, standard, reference"), std::string::npos) << e;
+  EXPECT_NE(e.find("quick, standard, production, reference"), std::string::npos) << e;
 
   j = minimal();
   j["accuracy"] = {{"preset", "standard"}, {"overrides", {{"dt_fraction", 0.5}}}};

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -62,20 +63,35 @@ TEST(Entrainment, CalmBedBelowThresholdLosesNoGrain) {
 // Strong winds cap the time step so that a grain driven at the wind speed of its top (1.5 d
 // above H_bed) moves at most half the neighbour skin (0.1 d) per step; moderate winds keep the
 // preset's fraction of the contact time.
-TEST(Entrainment, StrongWindCapsTheTimeStepToTheSkin) {
+TEST(Entrainment, TheTimeStepFollowsTheFastestGrainNotTheWind) {
   const CaseSpec s = small_case();
-  WindRunOptions o;
-  o.duration_s = 2e-5;
-  const WindRun calm = run_wind(s, small_bed(), 0.2, o);
   const double m = M_PI / 6.0 * s.density_kg_m3 * std::pow(s.diameter_m, 3);
   const double kn = M_PI * s.diameter_m * s.youngs_modulus_Pa / 4.0;
   const double tc = M_PI * std::sqrt(0.5 * m / kn);
-  EXPECT_NEAR(calm.dt_s, s.dt_fraction * tc, 1e-3 * s.dt_fraction * tc);
-  const double u_star = 8.0;
-  const WindRun strong = run_wind(s, small_bed(), u_star, o);
-  const double u_top = u_star / s.kappa * std::log(1.5 / s.z0_d);
-  EXPECT_LT(strong.dt_s, calm.dt_s);
-  EXPECT_NEAR(strong.dt_s * u_top, 0.5 * 0.1 * s.diameter_m, 1e-9 * s.diameter_m);
+  const double skin = 0.1 * s.diameter_m;
+  WindRunOptions o;
+  o.duration_s = 2e-5;
+  // A wind far beyond any bed's strength starts on a bed at rest: the step stays the contact
+  // step (the wind speed itself, ~65 m/s at 1.5 d, would allow only skin / 2 / 65 m/s).
+  const WindRun start = run_wind(s, small_bed(), 8.0, o);
+  EXPECT_NEAR(start.dt_s, s.dt_fraction * tc, 1e-3 * s.dt_fraction * tc);
+  EXPECT_EQ(start.dt_min_s, start.dt_s);
+  EXPECT_EQ(start.dt_changes, 0);
+  // Kept blowing, it strips the bed and throws grains fast: the step shrinks with the fastest
+  // grain, every move stays within the skin (half of it up to one step's acceleration), and
+  // the run completes.
+  o.duration_s = 0.01;
+  const WindRun strong = run_wind(s, small_bed(), 40.0, o);
+  double vmax = 0.0;
+  for (const TakeoffEvent& ev : strong.events) vmax = std::max(vmax, ev.speed_m_s);
+  std::printf("u* = 40 m/s: %zu take-offs, fastest %.3g m/s, dt %.3g .. %.3g s, %lld changes, max move %.3g skin\n",
+              strong.events.size(), vmax, strong.dt_min_s, strong.dt_s,
+              static_cast<long long>(strong.dt_changes), strong.max_step_displacement_m / skin);
+  EXPECT_GT(strong.events.size(), 0u);
+  EXPECT_LT(strong.dt_min_s, strong.dt_s);
+  EXPECT_GT(strong.dt_changes, 0);
+  EXPECT_LE(strong.max_step_displacement_m, 0.6 * skin);
+  EXPECT_NEAR(strong.duration_s, o.duration_s, strong.dt_s);
 }
 
 TEST(Entrainment, FarAboveThresholdGrainsLeaveAndEveryOneIsRecordedOnce) {

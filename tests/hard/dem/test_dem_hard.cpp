@@ -317,5 +317,25 @@ TEST(DemHard, PolydisperseBedSizeRatio3) {
   EXPECT_LT(e.max_speed_m_s(), 0.2);
 }
 
+// A wind run may take every grain off a bed: the emptied engine must go on stepping and
+// answering queries (it once looped forever sizing its cells from a zero cutoff).
+TEST(DemHard, EngineEmptiedOfAllGrainsStillSteps) {
+  Engine e = calm_bed(bed_box(4, 4, 8), 12, 7);
+  std::vector<std::uint64_t> ids(e.particles().id.begin(), e.particles().id.end());
+  const std::int64_t before = e.step_count();
+  e.remove_grains(ids);
+  EXPECT_EQ(e.size(), 0u);
+  EXPECT_EQ(e.contact_count(), 0u);
+  e.run(3);
+  EXPECT_EQ(e.step_count(), before + 3);
+  EXPECT_EQ(e.kinetic_energy_J(), 0.0);
+  GrainInit g;
+  g.radius_m = 0.5 * kD;
+  g.position_m = {2 * kD, 2 * kD, 4 * kD};
+  e.add_grain(g);  // and refills
+  e.run(3);
+  EXPECT_EQ(e.size(), 1u);
+}
+
 }  // namespace
 }  // namespace entrain::dem

@@ -70,7 +70,8 @@ TEST(HardExperiment, WindAtTenTimesTheThreshold) {
   expect_consistent(r.run, s.diameter_m);
   // Violent but faithful: the run completes (no grain outruns the skin), grains leave within
   // a fraction of the threshold's response time, the bed lowers by Eq. 11.
-  EXPECT_GT(r.run.events.size(), 50u);
+  // At least half a surface layer (about one grain per d^2 of bed area) leaves in 0.02 s.
+  EXPECT_GT(static_cast<double>(r.run.events.size()), 0.5 * s.box_x_d * s.box_y_d);
   EXPECT_LT(r.t_crit_s, 0.25 * m.threshold.t_crit_s);
   EXPECT_LT(r.run.h_bed_end_m, r.run.h_bed_start_m);
   // Take-off speeds are bounded by the wind speed at the take-off height.
