@@ -329,7 +329,8 @@ struct Engine::Impl {
     // clamped into the border cells, which stays correct).
     int nc[3];
     double inv_cell[3];
-    double side = cut;
+    // No grains left (a wind run can strip a bed): cut is 0, use one cell rather than loop.
+    double side = cut > 0.0 ? cut : std::max({L[0], L[1], L[2], 1.0});
     const double cap = std::max<double>(4096.0, 4.0 * static_cast<double>(n));
     for (;;) {
       double total = 1.0;
