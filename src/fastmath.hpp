@@ -132,4 +132,31 @@ inline void sincos_2pi(double u, double& s, double& c) {
   c = k == 0 ? ct : (k == 1 ? -st : (k == 2 ? -ct : st));
 }
 
+// The sampler's 32-bit uniform (x + 1/2) 2^-32 for a word x < 2^32 held in a 64-bit lane, equal
+// to (double(x) + 0.5) * 2^-32: 2^52 + x from the bits, minus 2^52 - 1/2, is exact. No integer
+// to double conversion, which AVX2 lacks for 64-bit lanes.
+inline double uniform32(uint64_t x) {
+  return (from_bits(0x4330000000000000ULL | x) - 4503599627370495.5) * 0x1p-32;
+}
+
+// sincos_2pi(uniform32(x)) from the word itself, bit for bit: with t = 4u = (x + 1/2) 2^-30 the
+// quadrant int(t) is x >> 30 and t - int(t) is ((x mod 2^30) + 1/2) 2^-30, both exact. Keeps
+// the loop in 64-bit lanes (no int lanes, which would halve the vector width of the rest).
+inline void sincos_2pi_word(uint64_t x, double& s, double& c) {
+  const uint64_t k = x >> 30;
+  const double f = (from_bits(0x4330000000000000ULL | (x & 0x3fffffffULL)) - 4503599627370495.5) * 0x1p-30;
+  const bool sw = f > 0.5;
+  const double g = sw ? 1.0 - f : f;
+  double sy, cy;
+  sincos_quarter_pi(g * kHalfPi, sy, cy);
+  const double st = sw ? cy : sy;
+  const double ct = sw ? sy : cy;
+  // k quarter turns: odd k swaps (s, c) -> (c, -s), k >= 2 negates both; the same negations
+  // as sincos_2pi's table.
+  const bool odd = (k & 1) != 0, half = (k & 2) != 0;
+  const double s1 = odd ? ct : st, c1 = odd ? -st : ct;
+  s = half ? -s1 : s1;
+  c = half ? -c1 : c1;
+}
+
 }  // namespace entrain::detail::fast

@@ -30,8 +30,6 @@ inline double u53(uint32_t lo, uint32_t hi) {
   const uint64_t x = (uint64_t(hi) << 21) ^ (uint64_t(lo) >> 11);
   return (double(x) + 0.5) * 0x1p-53;
 }
-// 32-bit uniform in (0, 1).
-inline double u32(uint32_t x) { return (double(x) + 0.5) * 0x1p-32; }
 
 constexpr double kHalfPi = 0.5 * kPi;
 
@@ -114,41 +112,73 @@ void launch_exact(const LaunchSetup& s, size_t n, const uint64_t* id, const doub
 #define ENTRAIN_CLONES
 #endif
 
-// One launch vector of the fast transform; shared by both fast kernels so they give the same bits.
+// The fast transform over one block (n <= kBlock) in short passes over L1-resident arrays.
+// Each pass is a small loop with 64-bit lanes only: the widest clone runs 8 elements per vector,
+// keeps its state in registers, and the out-of-order core overlaps several iterations of a
+// pass's long polynomial chains (one fused loop spilled, ran at half the width and stalled on
+// those chains: 14 ns against 10). The operations per element are those of the variant's
+// definition, in the same order, so every clone, pass split and compiler gives the same bits.
+struct FastScratch {
+  uint64_t w0[kBlock], w1[kBlock], w2[kBlock], w3[kBlock];  // one Philox block per element
+  double r1[kBlock], r2[kBlock];                            // Box-Muller radii
+  double z0[kBlock], z1[kBlock], z2[kBlock];                // normals, then V, alpha, beta
+  double ca[kBlock], sa[kBlock], cb[kBlock], sb[kBlock];    // cos and sin of alpha, beta
+};
+
 #if defined(__GNUC__)
-__attribute__((always_inline))
+#define ENTRAIN_INLINE __attribute__((always_inline)) inline
+#else
+#define ENTRAIN_INLINE inline
 #endif
-inline void fast_one(uint32_t seed, uint32_t purpose, uint32_t step, uint64_t id, double median,
-                     double sigma, double am, double as, double bm, double bs, double& u, double& v,
-                     double& w) {
-  const Words a = philox_words(seed, purpose, uint32_t(id), uint32_t(id >> 32), step, 0);
-  const double r1 = std::sqrt(-2.0 * fast::log(u32(a.v0)));
-  const double r2 = std::sqrt(-2.0 * fast::log(u32(a.v2)));
-  double s1, c1, s2, c2;
-  fast::sincos_2pi(u32(a.v1), s1, c1);
-  fast::sincos_2pi(u32(a.v3), s2, c2);
-  const double z0 = r1 * c1, z1 = r1 * s1, z2 = r2 * c2;
-  const double V = median * fast::exp(sigma * z0);
-  const double al = clamp(am * fast::exp(as * z1), 0.0, kHalfPi);
-  const double be = clamp(bm + bs * z2, -kHalfPi, kHalfPi);
-  double ca, sa, cb, sb;
-  fast::sincos_half_pi(al, sa, ca);
-  fast::sincos_half_pi(be, sb, cb);
-  const double inv = V / std::sqrt(cb * cb + ca * ca * (sb * sb));
-  u = ca * cb * inv;
-  v = ca * sb * inv;
-  w = sa * cb * inv;
+
+// Box-Muller: both normals of (w0, w1), one of (w2, w3).
+ENTRAIN_INLINE void fast_normals(size_t n, FastScratch& t) {
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) {
+    t.r1[j] = std::sqrt(-2.0 * fast::log(fast::uniform32(t.w0[j])));
+    t.r2[j] = std::sqrt(-2.0 * fast::log(fast::uniform32(t.w2[j])));
+  }
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) {
+    double s1, c1;
+    fast::sincos_2pi_word(t.w1[j], s1, c1);
+    t.z0[j] = t.r1[j] * c1;
+    t.z1[j] = t.r1[j] * s1;
+  }
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) {
+    double s2, c2;
+    fast::sincos_2pi_word(t.w3[j], s2, c2);
+    t.z2[j] = t.r2[j] * c2;
+  }
 }
 
-ENTRAIN_CLONES
-void launch_fast(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
-                 const double* sigma, double* u, double* v, double* w) {
+// Speed, angles and the vector: V = median e^(sigma z0), alpha = median_a e^(sigma_a z1),
+// beta = mean_b + std_b z2, then compose().
+ENTRAIN_INLINE void fast_compose(const LaunchSetup& s, size_t n, const double* median,
+                                 const double* sigma, FastScratch& t, double* u, double* v,
+                                 double* w) {
   const double am = s.p.alpha_median_rad, as = s.p.alpha_sigma_ln;
   const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
-  const uint32_t seed = s.seed, purpose = s.purpose, step = s.step;
 ENTRAIN_SIMD
-  for (size_t i = 0; i < n; ++i)
-    fast_one(seed, purpose, step, id[i], median[i], sigma[i], am, as, bm, bs, u[i], v[i], w[i]);
+  for (size_t j = 0; j < n; ++j) t.z0[j] = median[j] * fast::exp(sigma[j] * t.z0[j]);
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) {
+    t.z1[j] = clamp(am * fast::exp(as * t.z1[j]), 0.0, kHalfPi);
+    t.z2[j] = clamp(bm + bs * t.z2[j], -kHalfPi, kHalfPi);
+  }
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) fast::sincos_half_pi(t.z1[j], t.sa[j], t.ca[j]);
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) fast::sincos_half_pi(t.z2[j], t.sb[j], t.cb[j]);
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) {
+    const double ca = t.ca[j], sa = t.sa[j], cb = t.cb[j], sb = t.sb[j];
+    const double inv = t.z0[j] / std::sqrt(cb * cb + ca * ca * (sb * sb));
+    u[j] = ca * cb * inv;
+    v[j] = ca * sb * inv;
+    w[j] = sa * cb * inv;
+  }
 }
 
 // Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
@@ -159,36 +189,16 @@ inline bool finite3(double a, double b, double c) {
   return a >= -m && a <= m && b >= -m && b <= m && c >= -m && c <= m;
 }
 
-// The common production case in one pass: a 1-D batch, the scheme's speed law with constant
-// sigma_ln, the fast transform, contiguous outputs. Same operations as the blocked path
-// (checks, the median a + b u*, fast_one, NaN marking), so the same bits.
-ENTRAIN_CLONES
-size_t launch_fast_fused(const LaunchSetup& s, size_t n, uint64_t id_base, int64_t id_s0,
-                         const double* us, ptrdiff_t uss, const double* dd, ptrdiff_t ds,
-                         double* u, double* v, double* w) {
-  const double am = s.p.alpha_median_rad, as = s.p.alpha_sigma_ln;
-  const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
-  const double a = s.p.speed_median_a_m_s, b = s.p.speed_median_b, sg = s.p.speed_sigma_ln;
-  const uint32_t seed = s.seed, purpose = s.purpose, step = s.step;
-  const bool check = s.check;
-  size_t nb = 0;
-ENTRAIN_SIMD_SUM_NB
-  for (size_t i = 0; i < n; ++i) {
-    const double x = us[ptrdiff_t(i) * uss], dv = dd[ptrdiff_t(i) * ds];
-    const bool in_ok = in_u_star(x) && in_diameter(dv);
-    const double m = a + b * (in_ok ? x : 0.0);
-    const bool good = in_ok && m > 0.0 && m <= std::numeric_limits<double>::max();
-    const bool ok = !check || good;
-    double uu, vv, ww;
-    fast_one(seed, purpose, step, id_base + uint64_t(i) * uint64_t(id_s0), check && !good ? 1.0 : m,
-             sg, am, as, bm, bs, uu, vv, ww);
-    const bool bad = check && !(ok && finite3(uu, vv, ww));
-    u[i] = bad ? kNaN : uu;
-    v[i] = bad ? kNaN : vv;
-    w[i] = bad ? kNaN : ww;
-    nb += bad ? 1 : 0;
+// One input column of a 1-D block: broadcast, contiguous or strided, each a plain loop.
+ENTRAIN_INLINE void gather(const double* src, ptrdiff_t stride, size_t n, double* dst) {
+  if (stride == 0) {
+    const double x = src[0];
+    for (size_t j = 0; j < n; ++j) dst[j] = x;
+  } else if (stride == 1) {
+    for (size_t j = 0; j < n; ++j) dst[j] = src[j];
+  } else {
+    for (size_t j = 0; j < n; ++j) dst[j] = src[ptrdiff_t(j) * stride];
   }
-  return nb;
 }
 
 // Walks a batch in storage-independent order i = i0 + n0 * i1.
@@ -219,32 +229,29 @@ inline bool good_diameter(double x) { return std::isfinite(x) && x > 0.0; }
 }  // namespace
 
 
-// Cloned too: its gather, check and scatter loops vectorise with the kernel's width.
+// Cloned: the gather, check and scatter loops vectorise with the kernel's width, and the fast
+// passes are inlined into each clone.
 ENTRAIN_CLONES
 size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, entrain_view d,
                      entrain_out u, entrain_out v, entrain_out w) {
   const size_t total = wk.n0 * wk.n1;
   const bool simple = s.model == ENTRAIN_LAUNCH_SCHEME && s.p.speed_rule == 0;
-  if (simple && s.transform == ENTRAIN_TRANSFORM_FAST && wk.n1 == 1 && total >= 64 &&
-      u.stride0 == 1 && v.stride0 == 1 && w.stride0 == 1)
-    return launch_fast_fused(s, total, wk.id_base, wk.id_s0, u_star.data, u_star.stride0, d.data,
-                             d.stride0, u.data, v.data, w.data);
+  const bool flat = wk.n1 == 1;  // 1-D batch: element index = start + j, no cursor
+  const bool contiguous = flat && u.stride0 == 1 && v.stride0 == 1 && w.stride0 == 1;
   size_t bad = 0;
-  uint64_t ids[kBlock];
+  uint64_t ids[kBlock], ok[kBlock];
   double us[kBlock], dd[kBlock], med[kBlock], sig[kBlock], ou[kBlock], ov[kBlock], ow[kBlock];
-  unsigned char ok[kBlock];
+  FastScratch t;
+  static const PhiloxBlockFn philox_block = philox_block_for_cpu();
   const double a = s.p.speed_median_a_m_s, b = s.p.speed_median_b, sg = s.p.speed_sigma_ln;
   Cursor in(wk.n0), out(wk.n0);
   for (size_t start = 0; start < total; start += kBlock) {
     const size_t n = total - start < kBlock ? total - start : kBlock;
-    if (wk.n1 == 1) {  // 1-D batch: element index = start + j, no cursor
-      const uint64_t ib = wk.id_base + uint64_t(start) * uint64_t(wk.id_s0);
-      const ptrdiff_t o = ptrdiff_t(start);
-      for (size_t j = 0; j < n; ++j) {
-        ids[j] = ib + uint64_t(j) * uint64_t(wk.id_s0);
-        us[j] = u_star.data[(o + ptrdiff_t(j)) * u_star.stride0];
-        dd[j] = d.data[(o + ptrdiff_t(j)) * d.stride0];
-      }
+    if (flat) {
+      const uint64_t ib = wk.id_base + uint64_t(start) * uint64_t(wk.id_s0), is = uint64_t(wk.id_s0);
+      for (size_t j = 0; j < n; ++j) ids[j] = ib + uint64_t(j) * is;
+      gather(u_star.data + ptrdiff_t(start) * u_star.stride0, u_star.stride0, n, us);
+      gather(d.data + ptrdiff_t(start) * d.stride0, d.stride0, n, dd);
     } else {
       for (size_t j = 0; j < n; ++j, in.next()) {
         ids[j] = id_of(wk, in);
@@ -252,13 +259,18 @@ size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, 
         dd[j] = at(d, in);
       }
     }
+    // Large contiguous blocks are written in place; the rest go through ou/ov/ow.
+    const bool direct = contiguous && n >= 64;
+    double* const bu = direct ? u.data + start : ou;
+    double* const bv = direct ? v.data + start : ov;
+    double* const bw = direct ? w.data + start : ow;
     if (s.model == ENTRAIN_LAUNCH_ANDERSON_HAFF) {
       // Classic vertical launch at sqrt(2 g d): deterministic, no draws.
       for (size_t j = 0; j < n; ++j) {
         ok[j] = !s.check || (in_u_star(us[j]) && in_diameter(dd[j]));
-        ou[j] = 0.0;
-        ov[j] = 0.0;
-        ow[j] = std::sqrt(2.0 * s.gravity_m_s2 * dd[j]);
+        bu[j] = 0.0;
+        bv[j] = 0.0;
+        bw[j] = std::sqrt(2.0 * s.gravity_m_s2 * dd[j]);
       }
     } else {
       if (simple) {  // the common case, vectorised: median = a + b u*, constant sigma_ln
@@ -285,34 +297,39 @@ ENTRAIN_SIMD
         }
       }
       if (s.transform == ENTRAIN_TRANSFORM_FAST) {
-        // Pad to a multiple of 16 (the widest clone handles 16 per iteration) so that small
-        // batches run the vector loop, not the scalar
-        // remainder; the padding's results are discarded.
-        const size_t np = n < 4 ? n : (n + 15) & ~size_t(15);  // below 4 the scalar loop is cheaper
-        for (size_t j = n; j < np; ++j) {
-          ids[j] = 0;
-          med[j] = 1.0;
-          sig[j] = 0.0;
+        // Small blocks are padded to a multiple of 16 (the widest clone handles 8 or 16 per
+        // iteration) so that they run the vector loops, not the scalar remainders; the
+        // padding's results are discarded. Below 4 the scalar loop is cheaper.
+        size_t np = n;
+        if (!direct && n >= 4) {
+          np = (n + 15) & ~size_t(15);
+          for (size_t j = n; j < np; ++j) {
+            ids[j] = 0;
+            med[j] = 1.0;
+            sig[j] = 0.0;
+          }
         }
-        launch_fast(s, np, ids, med, sig, ou, ov, ow);
+        philox_block(s.seed, s.purpose, s.step, 0, np, ids, t.w0, t.w1, t.w2, t.w3);
+        fast_normals(np, t);
+        fast_compose(s, np, med, sig, t, bu, bv, bw);
       } else {
-        launch_exact(s, n, ids, med, sig, ou, ov, ow);
+        launch_exact(s, n, ids, med, sig, bu, bv, bw);
       }
     }
     if (s.check) {
       size_t nb = 0;
 ENTRAIN_SIMD_SUM_NB
       for (size_t j = 0; j < n; ++j) {
-        const bool b_ = !(ok[j] && finite3(ou[j], ov[j], ow[j]));
-        ou[j] = b_ ? kNaN : ou[j];
-        ov[j] = b_ ? kNaN : ov[j];
-        ow[j] = b_ ? kNaN : ow[j];
+        const bool b_ = !(ok[j] && finite3(bu[j], bv[j], bw[j]));
+        bu[j] = b_ ? kNaN : bu[j];
+        bv[j] = b_ ? kNaN : bv[j];
+        bw[j] = b_ ? kNaN : bw[j];
         nb += b_ ? 1 : 0;
       }
       bad += nb;
     }
-    if (u.stride0 == 1 && v.stride0 == 1 && w.stride0 == 1 && wk.n1 == 1) {
-      // Contiguous 1-D output: plain copies.
+    if (direct) continue;
+    if (contiguous) {
       const ptrdiff_t o = ptrdiff_t(start);
       for (size_t j = 0; j < n; ++j) {
         u.data[o + ptrdiff_t(j)] = ou[j];

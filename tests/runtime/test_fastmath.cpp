@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <vector>
 
 #include "src/fastmath.hpp"
 #include "src/philox.hpp"
@@ -42,6 +44,64 @@ TEST(Philox, KnownAnswer) {
   EXPECT_EQ(r.v[3], 0x9b00dbd8u);
   const entrain::detail::Words w = entrain::detail::philox_words(0, 0, 0, 0, 0, 0);
   EXPECT_EQ(w.v0, 0x6627e8d5u);
+}
+
+// Every form of the batch Philox this CPU runs equals philox_words, over tails of every length.
+TEST(Philox, BlockFormsEqualPlainWords) {
+  std::vector<entrain::detail::PhiloxBlockFn> forms = {entrain::detail::philox_block_generic,
+                                                       entrain::detail::philox_block_for_cpu()};
+#ifdef ENTRAIN_PHILOX_X86
+  if (__builtin_cpu_supports("avx512f")) forms.push_back(entrain::detail::philox_block_avx512);
+  if (__builtin_cpu_supports("avx2")) forms.push_back(entrain::detail::philox_block_avx2);
+#endif
+  const size_t n = 203;
+  std::vector<uint64_t> id(n), w0(n), w1(n), w2(n), w3(n);
+  uint64_t x = 99;
+  for (size_t j = 0; j < n; ++j) {
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    id[j] = x;
+  }
+  for (auto f : forms) {
+    for (size_t len : {size_t(0), size_t(1), size_t(7), size_t(8), size_t(9), n}) {
+      std::fill(w0.begin(), w0.end(), ~0ull);
+      f(0x9abcdef0u, 17u, 5u, 3u, len, id.data(), w0.data(), w1.data(), w2.data(), w3.data());
+      for (size_t j = 0; j < n; ++j) {
+        if (j >= len) {
+          ASSERT_EQ(w0[j], ~0ull) << "wrote past n";
+          continue;
+        }
+        const entrain::detail::Words r = entrain::detail::philox_words(
+            0x9abcdef0u, 17u, uint32_t(id[j]), uint32_t(id[j] >> 32), 5u, 3u);
+        ASSERT_EQ(w0[j], r.v0) << j;
+        ASSERT_EQ(w1[j], r.v1) << j;
+        ASSERT_EQ(w2[j], r.v2) << j;
+        ASSERT_EQ(w3[j], r.v3) << j;
+      }
+    }
+  }
+}
+
+// The sampler's word forms give the bits of the double forms they replace.
+TEST(FastMath, WordFormsEqualDoubleForms) {
+  auto bits = [](double d) {
+    uint64_t b;
+    std::memcpy(&b, &d, sizeof b);
+    return b;
+  };
+  for (uint64_t i = 0; i < 300000; ++i) {
+    // Both ends of the range, the quadrant edges and a spread in between.
+    const uint64_t x = i < 100 ? i : (i < 200 ? 0xffffffffull - (i - 100)
+                                     : (i < 1000 ? (uint64_t(i % 4) << 30) + (i % 7) - 3
+                                                 : (i * 2654435761ull) & 0xffffffffull));
+    const uint64_t w = x & 0xffffffffull;
+    const double u = (double(uint32_t(w)) + 0.5) * 0x1p-32;
+    ASSERT_EQ(bits(fm::uniform32(w)), bits(u)) << w;
+    double s1, c1, s2, c2;
+    fm::sincos_2pi_word(w, s1, c1);
+    fm::sincos_2pi(u, s2, c2);
+    ASSERT_EQ(bits(s1), bits(s2)) << w;
+    ASSERT_EQ(bits(c1), bits(c2)) << w;
+  }
 }
 
 TEST(FastMath, LogOnUniformRange) {
