@@ -30,6 +30,22 @@ if(ENTRAIN_NATIVE_ARCH)
 endif()
 # sqrt is never called on negative values in the kernels: let it inline without the errno path.
 target_compile_options(entrain_dem PRIVATE -fno-math-errno)
+# The pair kernels: no contraction into FMA, so that the scalar kernel (engine.cpp) and the
+# vectorised pass in every ISA perform the same correctly rounded operations (bit-identical
+# forces). The pass is compiled once per ISA and chosen at run time (core/pair_pass.cpp);
+# -fno-trapping-math only lets the vectoriser evaluate both sides of a select (values unchanged).
+set(ENTRAIN_PAIR_PASS_FLAGS -ffp-contract=off -fno-trapping-math)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/engine.cpp
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/pair_pass_baseline.cpp
+  PROPERTIES COMPILE_OPTIONS "${ENTRAIN_PAIR_PASS_FLAGS}")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64|i.86")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/pair_pass_avx2.cpp
+    PROPERTIES COMPILE_OPTIONS "${ENTRAIN_PAIR_PASS_FLAGS};-mavx2")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/pair_pass_avx512.cpp
+    PROPERTIES COMPILE_OPTIONS
+    "${ENTRAIN_PAIR_PASS_FLAGS};-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mprefer-vector-width=512")
+endif()
 
 # Commands: one main file per command in app/ (entrain-dem, entrain-experiment, ...).
 file(GLOB ENTRAIN_DEM_APPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_main.cpp)

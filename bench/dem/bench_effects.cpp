@@ -23,7 +23,8 @@ class Breeze : public ExternalForce {  // a uniform drag-like force: the cost of
   }
 };
 
-std::unique_ptr<Engine> lattice(const Effects& fx, int threads) {
+std::unique_ptr<Engine> lattice(const Effects& fx, int threads,
+                                PairKernel kernel = PairKernel::automatic) {
   EngineConfig c;
   const double a = 0.999 * kD;
   c.box.lo = {0, 0, 0};
@@ -33,6 +34,7 @@ std::unique_ptr<Engine> lattice(const Effects& fx, int threads) {
   c.bond_strength_N = 1.0;
   c.threads = threads;
   auto e = std::make_unique<Engine>(c);
+  e->set_pair_kernel(kernel);
   for (int k = 0; k < kN; ++k)
     for (int j = 0; j < kN; ++j)
       for (int i = 0; i < kN; ++i)
@@ -43,8 +45,10 @@ std::unique_ptr<Engine> lattice(const Effects& fx, int threads) {
   return e;
 }
 
-void run_set(benchmark::State& st, Effects fx, int threads) {
-  auto e = lattice(fx, threads);
+void run_set(benchmark::State& st, Effects fx, int threads,
+             PairKernel kernel = PairKernel::automatic) {
+  auto e = lattice(fx, threads, kernel);
+  st.SetLabel(e->pair_kernel_name());
   for (auto _ : st) e->step();
   const double ps = static_cast<double>(st.iterations()) * static_cast<double>(e->size());
   st.SetItemsProcessed(static_cast<std::int64_t>(ps));
@@ -69,6 +73,11 @@ void BM_friction_rotation(benchmark::State& s) { run_set(s, set(false, true, tru
 void BM_friction_rotation_gravity(benchmark::State& s) { run_set(s, set(true, true, true, false, false), 1); }
 void BM_all_with_bonds(benchmark::State& s) { run_set(s, set(true, true, true, true, false), 1); }
 void BM_all_with_hook(benchmark::State& s) { run_set(s, set(true, true, true, false, true), 1); }
+// The reference scalar kernel on the full friction + rotation path, for the speed-up of the
+// vectorised pass measured side by side.
+void BM_friction_rotation_gravity_scalar(benchmark::State& s) {
+  run_set(s, set(true, true, true, false, false), 1, PairKernel::scalar);
+}
 void BM_friction_rotation_gravity_2threads(benchmark::State& s) { run_set(s, set(true, true, true, false, false), 2); }
 
 }  // namespace
@@ -79,6 +88,7 @@ BENCHMARK(BM_friction_rotation)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_friction_rotation_gravity)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_all_with_bonds)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_all_with_hook)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+BENCHMARK(BM_friction_rotation_gravity_scalar)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_friction_rotation_gravity_2threads)->Unit(benchmark::kMicrosecond)->MinTime(0.5)->UseRealTime();
 
 BENCHMARK_MAIN();

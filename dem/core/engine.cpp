@@ -20,6 +20,7 @@
 #include "dem/contact/bond.hpp"
 #include "dem/contact/normal.hpp"
 #include "dem/contact/tangential.hpp"
+#include "dem/core/pair_pass.hpp"
 #include "dem/core/state_io.hpp"
 
 namespace entrain::dem {
@@ -41,7 +42,60 @@ struct alignas(64) Pair {
   double kn = 0.0;                      ///< normal stiffness, N/m
   double sq = 0.0;                      ///< sqrt(m_eff k_n), kg/s
 };
-static_assert(sizeof(Pair) == 64, "Pair should fill one cache line");
+static_assert(sizeof(Pair) == 64, "Pair should stay a 64-byte record (state file layout)");
+
+/// The half list as structure of arrays, so that the vectorised pair pass loads a block of pairs
+/// with contiguous vector loads. Pair (above) is the record used by the rebuild, the queries and
+/// the state file.
+struct PairList {
+  std::vector<std::int32_t> i, j;
+  std::vector<std::uint32_t> flags;
+  std::vector<double> hx, hy, hz;  ///< tangential spring displacement, m
+  std::vector<double> fn;          ///< signed normal force of the last evaluation, N
+  std::vector<double> kn;          ///< normal stiffness, N/m
+  std::vector<double> sq;          ///< sqrt(m_eff k_n), kg/s
+
+  std::size_t size() const { return i.size(); }
+  Pair get(std::size_t k) const {
+    Pair q;
+    q.i = i[k];
+    q.j = j[k];
+    q.flags = flags[k];
+    q.hx = hx[k];
+    q.hy = hy[k];
+    q.hz = hz[k];
+    q.fn = fn[k];
+    q.kn = kn[k];
+    q.sq = sq[k];
+    return q;
+  }
+  void assign(const std::vector<Pair>& v) {
+    const std::size_t n = v.size();
+    i.resize(n);
+    j.resize(n);
+    flags.resize(n);
+    for (auto* a : {&hx, &hy, &hz, &fn, &kn, &sq}) a->resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      i[k] = v[k].i;
+      j[k] = v[k].j;
+      flags[k] = v[k].flags;
+      hx[k] = v[k].hx;
+      hy[k] = v[k].hy;
+      hz[k] = v[k].hz;
+      fn[k] = v[k].fn;
+      kn[k] = v[k].kn;
+      sq[k] = v[k].sq;
+    }
+  }
+  std::vector<Pair> records() const {
+    std::vector<Pair> v(size());
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = get(k);
+    return v;
+  }
+  void clear_history() {
+    for (auto* a : {&hx, &hy, &hz, &fn}) std::fill(a->begin(), a->end(), 0.0);
+  }
+};
 
 /// Wall history per grain (only for faces with Boundary::wall).
 struct WallHist {
@@ -54,6 +108,7 @@ struct ThreadBuf {
   std::int32_t lo = 0, hi = 0;
   std::size_t pair_begin = 0, pair_end = 0;
   std::vector<BrokenBond> broken;
+  std::vector<double> scratch;  ///< the vectorised pass's per-block results
 };
 
 inline double wrap_delta(double d, double L, double halfL) {
@@ -80,7 +135,7 @@ struct Engine::Impl {
   std::uint64_t next_id = 1;
   std::unordered_map<std::uint64_t, std::size_t> index;
 
-  std::vector<Pair> pairs;
+  PairList pairs;
   std::vector<double> xr, yr, zr;  ///< positions at the last rebuild
   std::vector<WallHist> wall[6];   ///< per face, sized N when that face is a wall
   bool wall_active[6] = {false, false, false, false, false, false};
@@ -103,6 +158,15 @@ struct Engine::Impl {
   std::vector<std::shared_ptr<ExternalForce>> externals;
   std::vector<std::shared_ptr<StepObserver>> observers;
   std::vector<ThreadBuf> tbuf;
+  PairKernel kernel = PairKernel::automatic;
+  detail::PairIsa isa() const {
+    switch (kernel) {
+      case PairKernel::baseline: return detail::PairIsa::baseline;
+      case PairKernel::avx2: return detail::PairIsa::avx2;
+      case PairKernel::avx512: return detail::PairIsa::avx512;
+      default: return detail::best_pair_isa();
+    }
+  }
 
   explicit Impl(const EngineConfig& c) : cfg(c) {
     validate_config(cfg);
@@ -201,7 +265,8 @@ struct Engine::Impl {
       if (to[i] >= 0) to[i] = k++;
     // Bonds of removed grains are broken (separation).
     if (cfg.effects.bonds) {
-      for (const Pair& q : pairs) {
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const Pair q = pairs.get(k);
         if (!(q.flags & kBonded)) continue;
         const std::int64_t a = list_index(q.i), b = list_index(q.j);
         if (a < 0 || b < 0) continue;
@@ -376,7 +441,8 @@ struct Engine::Impl {
     std::vector<Old> old;
     old.reserve(pairs.size());
     const bool bonds_on = cfg.effects.bonds;
-    for (const Pair& q : pairs) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const Pair q = pairs.get(k);
       const bool state = (q.flags & kBonded) || q.hx != 0.0 || q.hy != 0.0 || q.hz != 0.0 ||
                          q.fn != 0.0;
       if (!state) continue;
@@ -513,7 +579,7 @@ struct Engine::Impl {
         broken.push_back(bb);
       }
     }
-    pairs.swap(fresh);
+    pairs.assign(fresh);
     xr = p.x;
     yr = p.y;
     zr = p.z;
@@ -537,8 +603,8 @@ struct Engine::Impl {
       tb.pair_end = np * (t + 1) / T;
       std::int32_t lo = std::numeric_limits<std::int32_t>::max(), hi = 0;
       for (std::size_t k = tb.pair_begin; k < tb.pair_end; ++k) {
-        lo = std::min(lo, pairs[k].i);
-        hi = std::max(hi, pairs[k].j + 1);
+        lo = std::min(lo, pairs.i[k]);
+        hi = std::max(hi, pairs.j[k] + 1);
       }
       if (lo > hi) lo = hi = 0;
       tb.lo = lo;
@@ -599,7 +665,7 @@ struct Engine::Impl {
     const double* __restrict A = pk_a.data();
     const double* __restrict B = pk_b.data();
     double* __restrict F = o.f - 8 * static_cast<std::ptrdiff_t>(o.off);
-    Pair* __restrict P = pairs.data();
+    PairList& P = pairs;
     // The list is sorted by i: grain i's force and torque are summed in registers over its run
     // of pairs and written once (halves the read-modify-write traffic of the scatter).
     std::int32_t cur = -1;
@@ -616,8 +682,12 @@ struct Engine::Impl {
       ax = ay = az = bx = by = bz = 0.0;
     };
     for (std::size_t k = kb; k < ke; ++k) {
-      Pair& q = P[k];
-      const std::int32_t i = q.i, j = q.j;
+      struct {
+        std::uint32_t& flags;
+        double &hx, &hy, &hz, &fn;
+        const double kn, sq;
+      } q{P.flags[k], P.hx[k], P.hy[k], P.hz[k], P.fn[k], P.kn[k], P.sq[k]};
+      const std::int32_t i = P.i[k], j = P.j[k];
       if (i != cur) {
         flush();
         cur = i;
@@ -727,6 +797,111 @@ struct Engine::Impl {
     flush();
   }
 
+  /// Pairs per block of the vectorised pass: the block's results (9 doubles a pair) stay in L1.
+  static constexpr std::size_t kBlock = 128;
+
+  /// The same as pair_kernel<ROT, FRIC, false>, in two passes per block of pairs: the
+  /// vectorised per-pair pass (pair_pass.hpp), then the scatter to grains in list order with
+  /// grain i's run summed in registers, exactly as pair_kernel sums (bit-identical results).
+  template <bool ROT, bool FRIC>
+  void pair_kernel_simd(std::size_t kb, std::size_t ke, const KernelOut& o, detail::PairPassFn pass,
+                        double* scratch) {
+    const Box& b = cfg.box;
+    const bool perx = b.x_lo == Boundary::periodic, pery = b.y_lo == Boundary::periodic;
+    const Material& m = cfg.material;
+    detail::PairPassArgs a;
+    a.A = pk_a.data();
+    a.B = pk_b.data();
+    a.Lx = b.hi.x - b.lo.x;
+    a.Ly = b.hi.y - b.lo.y;
+    a.hLx = perx ? 0.5 * a.Lx : std::numeric_limits<double>::infinity();
+    a.hLy = pery ? 0.5 * a.Ly : std::numeric_limits<double>::infinity();
+    a.two_bn = 2.0 * m.damping_normal;
+    a.inv_kstar = 1.0 / m.stiffness_ratio;
+    a.two_bs_sqrt = 2.0 * m.damping_tangential * std::sqrt(a.inv_kstar);
+    a.mu = m.friction;
+    a.dt = dt;
+    double* const out[9] = {scratch,          scratch + kBlock,     scratch + 2 * kBlock,
+                            scratch + 3 * kBlock, scratch + 4 * kBlock, scratch + 5 * kBlock,
+                            scratch + 6 * kBlock, scratch + 7 * kBlock, scratch + 8 * kBlock};
+    a.fx = out[0];
+    a.fy = out[1];
+    a.fz = out[2];
+    a.tix = out[3];
+    a.tiy = out[4];
+    a.tiz = out[5];
+    a.tjx = out[6];
+    a.tjy = out[7];
+    a.tjz = out[8];
+    const std::int32_t* __restrict I = pairs.i.data();
+    const std::int32_t* __restrict J = pairs.j.data();
+    double* __restrict F = o.f - 8 * static_cast<std::ptrdiff_t>(o.off);
+    std::int32_t cur = -1;
+    double ax = 0.0, ay = 0.0, az = 0.0, bx = 0.0, by = 0.0, bz = 0.0;
+    for (std::size_t k0 = kb; k0 < ke; k0 += kBlock) {
+      const std::size_t nb = std::min(kBlock, ke - k0);
+      a.I = I + k0;
+      a.J = J + k0;
+      a.HX = pairs.hx.data() + k0;
+      a.HY = pairs.hy.data() + k0;
+      a.HZ = pairs.hz.data() + k0;
+      a.FN = pairs.fn.data() + k0;
+      a.KN = pairs.kn.data() + k0;
+      a.SQ = pairs.sq.data() + k0;
+      a.n = nb;
+      pass(a);
+      const double* __restrict Fx = out[0];
+      const double* __restrict Fy = out[1];
+      const double* __restrict Fz = out[2];
+      const double* __restrict Tix = out[3];
+      const double* __restrict Tiy = out[4];
+      const double* __restrict Tiz = out[5];
+      const double* __restrict Tjx = out[6];
+      const double* __restrict Tjy = out[7];
+      const double* __restrict Tjz = out[8];
+      for (std::size_t u = 0; u < nb; ++u) {
+        const std::int32_t i = I[k0 + u], j = J[k0 + u];
+        if (i != cur) {
+          if (cur >= 0) {
+            double* __restrict fc = F + 8 * static_cast<std::ptrdiff_t>(cur);
+            fc[0] += ax;
+            fc[1] += ay;
+            fc[2] += az;
+            fc[3] += bx;
+            fc[4] += by;
+            fc[5] += bz;
+            ax = ay = az = bx = by = bz = 0.0;
+          }
+          cur = i;
+        }
+        double* __restrict fj = F + 8 * static_cast<std::ptrdiff_t>(j);
+        ax += Fx[u];
+        ay += Fy[u];
+        az += Fz[u];
+        fj[0] -= Fx[u];
+        fj[1] -= Fy[u];
+        fj[2] -= Fz[u];
+        if (ROT && FRIC) {
+          bx += Tix[u];
+          by += Tiy[u];
+          bz += Tiz[u];
+          fj[3] += Tjx[u];
+          fj[4] += Tjy[u];
+          fj[5] += Tjz[u];
+        }
+      }
+    }
+    if (cur >= 0) {
+      double* __restrict fc = F + 8 * static_cast<std::ptrdiff_t>(cur);
+      fc[0] += ax;
+      fc[1] += ay;
+      fc[2] += az;
+      fc[3] += bx;
+      fc[4] += by;
+      fc[5] += bz;
+    }
+  }
+
   template <bool ROT, bool FRIC>
   void wall_kernel(int w) {
     // Face w: axis w/2, lower (even) or upper (odd). nw points from the grain to the wall.
@@ -793,6 +968,9 @@ struct Engine::Impl {
   void contact_forces() {
     const std::size_t n = p.size();
     const int T = static_cast<int>(tbuf.size());
+    // Bonded scenes (a different scene class) keep the scalar kernel.
+    const detail::PairPassFn pass =
+        BOND || kernel == PairKernel::scalar ? nullptr : detail::pair_pass(isa(), ROT, FRIC);
     pack();
 #pragma omp parallel num_threads(T) if (T > 1)
     {
@@ -805,7 +983,12 @@ struct Engine::Impl {
       std::fill(tb.f.begin(), tb.f.end(), 0.0);
       tb.broken.clear();
       KernelOut o{tb.f.data(), tb.lo, &tb.broken};
-      pair_kernel<ROT, FRIC, BOND>(tb.pair_begin, tb.pair_end, o);
+      if (pass) {
+        tb.scratch.resize(9 * kBlock);
+        pair_kernel_simd<ROT, FRIC>(tb.pair_begin, tb.pair_end, o, pass, tb.scratch.data());
+      } else {
+        pair_kernel<ROT, FRIC, BOND>(tb.pair_begin, tb.pair_end, o);
+      }
 #pragma omp barrier
       // Reduce: each grain sums the buffers of the threads whose range covers it, in thread
       // order (deterministic for a given thread count).
@@ -1044,7 +1227,8 @@ struct Engine::Impl {
   // ---- queries -----------------------------------------------------------------------------
   template <class F>
   void for_each_listed_pair(F&& f) const {
-    for (const Pair& q : pairs) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const Pair q = pairs.get(k);
       const std::int64_t a = list_index(q.i), b = list_index(q.j);
       if (a < 0 || b < 0) continue;
       f(q, static_cast<std::size_t>(a), static_cast<std::size_t>(b));
@@ -1148,7 +1332,8 @@ double Engine::relax_overlaps(double max_fraction, int max_iterations) {
     m.rebuild(false);
     worst = 0.0;
     std::vector<double> dx(p.size(), 0.0), dy(p.size(), 0.0), dz(p.size(), 0.0);
-    for (const Pair& q : m.pairs) {
+    for (std::size_t k = 0; k < m.pairs.size(); ++k) {
+      const Pair q = m.pairs.get(k);
       double n3[3];
       const double ov = m.pair_gap_overlap(q.i, q.j, n3);
       const double dmin = 2.0 * std::min(p.radius[q.i], p.radius[q.j]);
@@ -1175,7 +1360,7 @@ double Engine::relax_overlaps(double max_fraction, int max_iterations) {
       p.z[i] += 0.5 * dz[i];
     }
   }
-  for (Pair& q : m.pairs) q.hx = q.hy = q.hz = q.fn = 0.0;
+  m.pairs.clear_history();
   m.invalidate();
   return worst;
 }
@@ -1218,7 +1403,7 @@ void Engine::set_effects(const Effects& e) {
   if (!e.rotation)
     for (auto* v : {&m.p.wx, &m.p.wy, &m.p.wz}) std::fill(v->begin(), v->end(), 0.0);
   if (bonds_off)
-    for (Pair& q : m.pairs) q.flags &= ~kBonded;
+    for (auto& f : m.pairs.flags) f &= ~kBonded;
   m.forces_valid = false;
 }
 
@@ -1306,11 +1491,12 @@ std::size_t Engine::form_bonds(const std::function<bool(std::uint64_t, std::uint
   if (m.dt_dirty) m.update_dt();
   m.ensure_list();
   std::size_t made = 0;
-  for (Pair& q : m.pairs) {
-    if (q.flags & kBonded) continue;
-    if (m.pair_gap_overlap(q.i, q.j, nullptr) < 0.0) continue;
-    if (!choose(m.p.id[q.i], m.p.id[q.j])) continue;
-    q.flags |= kBonded;
+  for (std::size_t k = 0; k < m.pairs.size(); ++k) {
+    const std::int32_t a = m.pairs.i[k], b = m.pairs.j[k];
+    if (m.pairs.flags[k] & kBonded) continue;
+    if (m.pair_gap_overlap(a, b, nullptr) < 0.0) continue;
+    if (!choose(m.p.id[a], m.p.id[b])) continue;
+    m.pairs.flags[k] |= kBonded;
     ++made;
   }
   return made;
@@ -1404,6 +1590,28 @@ double Engine::max_speed_m_s() const {
 
 const EngineStats& Engine::stats() const { return impl_->stats; }
 
+bool Engine::set_pair_kernel(PairKernel k) {
+  switch (k) {
+    case PairKernel::baseline:
+    case PairKernel::avx2:
+    case PairKernel::avx512: {
+      const auto isa = k == PairKernel::baseline ? detail::PairIsa::baseline
+                       : k == PairKernel::avx2   ? detail::PairIsa::avx2
+                                                 : detail::PairIsa::avx512;
+      if (!detail::pair_pass(isa, false, false)) return false;
+      break;
+    }
+    default: break;
+  }
+  impl_->kernel = k;
+  return true;
+}
+
+std::string Engine::pair_kernel_name() const {
+  if (impl_->cfg.effects.bonds || impl_->kernel == PairKernel::scalar) return "scalar";
+  return detail::pair_isa_name(impl_->isa());
+}
+
 // ---- state file ------------------------------------------------------------------------------
 
 namespace {
@@ -1433,7 +1641,7 @@ void Engine::save_state(const std::string& path) const {
                         &p.tx, &p.ty, &p.tz, &m.xr, &m.yr, &m.zr})
     w.vec(*v);
   w.vec(p.frozen);
-  w.vec(m.pairs);
+  w.vec(m.pairs.records());
   for (int k = 0; k < 6; ++k) w.vec(m.wall[k]);
   w.vec(m.remap);
   w.pod(m.list_n);
@@ -1482,7 +1690,11 @@ Engine Engine::load_state(const std::string& path) {
                   &p.tz, &m.xr, &m.yr, &m.zr})
     r.vec(*v);
   r.vec(p.frozen);
-  r.vec(m.pairs);
+  {
+    std::vector<Pair> recs;
+    r.vec(recs);
+    m.pairs.assign(recs);
+  }
   for (int k = 0; k < 6; ++k) r.vec(m.wall[k]);
   r.vec(m.remap);
   r.pod(m.list_n);
@@ -1500,8 +1712,8 @@ Engine Engine::load_state(const std::string& path) {
   const std::size_t n = p.id.size();
   for (const auto* v : {&p.radius, &p.mass, &p.x, &p.tz, &m.zr})
     if (v->size() != n) throw RuntimeError(path + ": corrupt state file (array sizes differ)");
-  for (const Pair& q : m.pairs)
-    if (q.i < 0 || q.j < 0 || static_cast<std::size_t>(std::max(q.i, q.j)) >= std::max(n, m.list_n))
+  for (std::size_t k = 0; k < m.pairs.size(); ++k)
+    if (const Pair q = m.pairs.get(k); q.i < 0 || q.j < 0 || static_cast<std::size_t>(std::max(q.i, q.j)) >= std::max(n, m.list_n))
       throw RuntimeError(path + ": corrupt state file (pair index out of range)");
   for (int k = 0; k < 6; ++k)
     if (m.wall_active[k] && m.wall[k].size() != n)

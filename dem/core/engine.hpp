@@ -116,6 +116,15 @@ struct EngineStats {
   double max_displacement_per_step_m = 0.0;  ///< of the last step
 };
 
+/// Implementation of the grain-grain pair kernel (all give bit-identical results).
+enum class PairKernel {
+  automatic,  ///< the widest vectorised pass this CPU supports (the default)
+  scalar,     ///< the reference scalar kernel (always used with bonds on)
+  baseline,   ///< vectorised pass, baseline x86-64 (SSE2)
+  avx2,
+  avx512
+};
+
 class Engine {
  public:
   /// Validates cfg (ConfigError naming the field).
@@ -200,6 +209,11 @@ class Engine {
   Vec3 momentum_kg_m_s() const;
   double max_speed_m_s() const;
   const EngineStats& stats() const;
+  /// For tests and benchmarks: choose the pair kernel. Returns false (and changes nothing) when
+  /// this CPU lacks the requested ISA. Not saved in state files.
+  bool set_pair_kernel(PairKernel k);
+  /// "scalar", "baseline", "avx2" or "avx512": what the next force evaluation uses.
+  std::string pair_kernel_name() const;
 
   // ---- state ---------------------------------------------------------------------------------
   /// Binary state file (config, grains, pair list with history, bonds, time): a run resumed from

@@ -1,0 +1,11 @@
+// The pair pass compiled for the baseline ISA (flags in dem/CMakeLists.txt); body in pair_pass_body.hpp.
+#include "dem/core/pair_pass.hpp"
+
+namespace entrain::dem::detail {
+namespace {
+#include "dem/core/pair_pass_body.hpp"
+}  // namespace
+
+PairPassFn pair_pass_baseline(int code) { return pass_table(code); }
+
+}  // namespace entrain::dem::detail
