@@ -17,7 +17,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >"$build.configure.log" 2>&1 \
   || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" --target entrain-study
 study="$build/calibrate/study/entrain-study"
-configs="quick,standard,dt-quick,box-quick,window-quick,frozen-quick,bed-quick,tol-quick"
+configs="quick,standard,production,dt-quick,box-quick,window-quick,frozen-quick,bed-quick,tol-quick"
 if [ "$which" = all ]; then
   configs="$configs,dt-ref,box-ref,window-ref,frozen-ref,bed-ref,tol-ref"
 fi

@@ -205,6 +205,23 @@ TEST(Campaign, PresetsAreOrderedByCost) {
   EXPECT_EQ(r.repeats, 5);
 }
 
+// docs/accuracy.md: the study's recommendation, one knob from each neighbour.
+TEST(Campaign, ProductionIsStandardWithTheReferenceWindowAndTheQuickStep) {
+  const auto& q = preset_by_name("quick");
+  const auto& s = preset_by_name("standard");
+  const auto& p = preset_by_name("production");
+  const auto& r = preset_by_name("reference");
+  EXPECT_EQ(p.threshold_window_s, r.threshold_window_s);
+  EXPECT_EQ(p.dt_fraction, q.dt_fraction);
+  nlohmann::json a = preset_to_json(p), b = preset_to_json(s);
+  for (const char* k : {"preset", "threshold_window_s", "dt_fraction"}) {
+    a.erase(k);
+    b.erase(k);
+  }
+  EXPECT_EQ(a, b);  // everything else is the standard's
+  EXPECT_EQ(load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/jia-wang-table2.json").accuracy.name, "production");
+}
+
 TEST(Campaign, ShippedCampaignFilesParse) {
   const Campaign t2 = load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/jia-wang-table2.json");
   ASSERT_EQ(t2.materials.size(), 2u);
