@@ -127,50 +127,108 @@ struct FastScratch {
 
 #if defined(__GNUC__)
 #define ENTRAIN_INLINE __attribute__((always_inline)) inline
+// Inlined into the kernel of each instruction set, whose target the lambda does not inherit.
+#define ENTRAIN_LAMBDA_INLINE __attribute__((always_inline))
 #else
 #define ENTRAIN_INLINE inline
+#define ENTRAIN_LAMBDA_INLINE
 #endif
 
-// Box-Muller: both normals of (w0, w1), one of (w2, w3).
-ENTRAIN_INLINE void fast_normals(size_t n, FastScratch& t) {
+// Packs of 64-byte vectors exist only inside inlined code (see fastmath.hpp): no ABI applies.
+#ifdef ENTRAIN_FAST_PACKS
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+// Lane types of a pass body: one double (the loop the compiler vectorises) or a pack of K x 8.
+struct Scalar {
+  using T = double;
+  using U = uint64_t;
+  static ENTRAIN_INLINE T ld(const double* p) { return *p; }
+  static ENTRAIN_INLINE U ldu(const uint64_t* p) { return *p; }
+  static ENTRAIN_INLINE void st(double* p, const T& x) { *p = x; }
+};
+#ifdef ENTRAIN_FAST_PACKS
+template <int K>
+struct Packed {
+  using T = fast::Pack<K>;
+  using U = fast::PackU<K>;
+  static ENTRAIN_INLINE T ld(const double* p) { return T::load(p); }
+  static ENTRAIN_INLINE U ldu(const uint64_t* p) { return U::load(p); }
+  static ENTRAIN_INLINE void st(double* p, const T& x) { x.store(p); }
+};
+#endif
+
+// Runs body(lanes, j) over [0, n): packs of K x 8 first (K > 0, GCC), the rest one by one in a
+// vectorised loop. Both forms are the same operations, so the split point changes no bits.
+template <int K, class F>
+ENTRAIN_INLINE void each(size_t n, F&& body) {
+  size_t j0 = 0;
+#ifdef ENTRAIN_FAST_PACKS
+  if constexpr (K > 0)
+    for (; j0 + 8 * K <= n; j0 += 8 * K) body(Packed<K>{}, j0);
+#endif
 ENTRAIN_SIMD
-  for (size_t j = 0; j < n; ++j) {
-    t.r1[j] = std::sqrt(-2.0 * fast::log(fast::uniform32(t.w0[j])));
-    t.r2[j] = std::sqrt(-2.0 * fast::log(fast::uniform32(t.w2[j])));
-  }
-ENTRAIN_SIMD
-  for (size_t j = 0; j < n; ++j) {
-    double s1, c1;
-    fast::sincos_2pi_word(t.w1[j], s1, c1);
-    t.z0[j] = t.r1[j] * c1;
-    t.z1[j] = t.r1[j] * s1;
-  }
-ENTRAIN_SIMD
-  for (size_t j = 0; j < n; ++j) {
-    double s2, c2;
-    fast::sincos_2pi_word(t.w3[j], s2, c2);
-    t.z2[j] = t.r2[j] * c2;
-  }
+  for (size_t j = j0; j < n; ++j) body(Scalar{}, j);
 }
 
-// Speed, angles and the vector: V = median e^(sigma z0), alpha = median_a e^(sigma_a z1),
-// beta = mean_b + std_b z2, then compose().
-ENTRAIN_INLINE void fast_compose(const LaunchSetup& s, size_t n, const double* median,
-                                 const double* sigma, FastScratch& t, double* u, double* v,
-                                 double* w) {
-  const double am = s.p.alpha_median_rad, as = s.p.alpha_sigma_ln;
-  const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
-ENTRAIN_SIMD
-  for (size_t j = 0; j < n; ++j) t.z0[j] = median[j] * fast::exp(sigma[j] * t.z0[j]);
+// The fast transform of one block after its Philox words are in t.w0..w3.
+template <int K>
+ENTRAIN_INLINE void fast_passes(const LaunchSetup& s, size_t n, const double* median,
+                                const double* sigma, FastScratch& t, double* u, double* v,
+                                double* w) {
+  // Box-Muller: both normals of (w0, w1), one of (w2, w3).
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    D::st(t.r1 + j, -2.0 * fast::log_t(fast::uniform32_t(D::ldu(t.w0 + j))));
+    D::st(t.r2 + j, -2.0 * fast::log_t(fast::uniform32_t(D::ldu(t.w2 + j))));
+  });
 ENTRAIN_SIMD
   for (size_t j = 0; j < n; ++j) {
-    t.z1[j] = clamp(am * fast::exp(as * t.z1[j]), 0.0, kHalfPi);
-    t.z2[j] = clamp(bm + bs * t.z2[j], -kHalfPi, kHalfPi);
+    t.r1[j] = std::sqrt(t.r1[j]);
+    t.r2[j] = std::sqrt(t.r2[j]);
   }
-ENTRAIN_SIMD
-  for (size_t j = 0; j < n; ++j) fast::sincos_half_pi(t.z1[j], t.sa[j], t.ca[j]);
-ENTRAIN_SIMD
-  for (size_t j = 0; j < n; ++j) fast::sincos_half_pi(t.z2[j], t.sb[j], t.cb[j]);
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    typename D::T s1, c1;
+    fast::sincos_2pi_word_t(D::ldu(t.w1 + j), s1, c1);
+    const typename D::T r1 = D::ld(t.r1 + j);
+    D::st(t.z0 + j, r1 * c1);
+    D::st(t.z1 + j, r1 * s1);
+  });
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    typename D::T s2, c2;
+    fast::sincos_2pi_word_t(D::ldu(t.w3 + j), s2, c2);
+    D::st(t.z2 + j, D::ld(t.r2 + j) * c2);
+  });
+  // Speed, angles and the vector: V = median e^(sigma z0), alpha = median_a e^(sigma_a z1),
+  // beta = mean_b + std_b z2 (alpha and beta clamped to [0, pi/2] and [-pi/2, pi/2]), then
+  // compose()'s formula.
+  const double am = s.p.alpha_median_rad, as = s.p.alpha_sigma_ln;
+  const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    using T = typename D::T;
+    D::st(t.z0 + j, D::ld(median + j) * fast::exp_t(D::ld(sigma + j) * D::ld(t.z0 + j)));
+    const T al = am * fast::exp_t(as * D::ld(t.z1 + j));
+    D::st(t.z1 + j, fast::select(al < 0.0, T(0.0), fast::select(al > kHalfPi, T(kHalfPi), al)));
+    const T be = bm + bs * D::ld(t.z2 + j);
+    D::st(t.z2 + j, fast::select(be < -kHalfPi, T(-kHalfPi), fast::select(be > kHalfPi, T(kHalfPi), be)));
+  });
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    typename D::T sa, ca;
+    fast::sincos_half_pi_t(D::ld(t.z1 + j), sa, ca);
+    D::st(t.sa + j, sa);
+    D::st(t.ca + j, ca);
+  });
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    typename D::T sb, cb;
+    fast::sincos_half_pi_t(D::ld(t.z2 + j), sb, cb);
+    D::st(t.sb + j, sb);
+    D::st(t.cb + j, cb);
+  });
 ENTRAIN_SIMD
   for (size_t j = 0; j < n; ++j) {
     const double ca = t.ca[j], sa = t.sa[j], cb = t.cb[j], sb = t.sb[j];
@@ -179,6 +237,42 @@ ENTRAIN_SIMD
     v[j] = ca * sb * inv;
     w[j] = sa * cb * inv;
   }
+}
+
+// One block of the fast transform: Philox words, then the passes. One form per instruction
+// set, chosen once per process (fast_kernel_for_cpu); all give the same bits.
+using FastKernel = void (*)(const LaunchSetup& s, size_t n, const uint64_t* id,
+                            const double* median, const double* sigma, FastScratch& t, double* u,
+                            double* v, double* w);
+
+void fast_kernel_generic(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
+                         const double* sigma, FastScratch& t, double* u, double* v, double* w) {
+  philox_block_generic(s.seed, s.purpose, s.step, 0, n, id, t.w0, t.w1, t.w2, t.w3);
+  fast_passes<0>(s, n, median, sigma, t, u, v, w);
+}
+#ifdef ENTRAIN_PHILOX_X86
+// Packs of 4 x 8 on AVX-512 (32 registers); on AVX2 a V8d is already two registers.
+__attribute__((target("avx512f"))) void fast_kernel_avx512(
+    const LaunchSetup& s, size_t n, const uint64_t* id, const double* median, const double* sigma,
+    FastScratch& t, double* u, double* v, double* w) {
+  philox_block_avx512(s.seed, s.purpose, s.step, 0, n, id, t.w0, t.w1, t.w2, t.w3);
+  fast_passes<4>(s, n, median, sigma, t, u, v, w);
+}
+__attribute__((target("avx2"))) void fast_kernel_avx2(
+    const LaunchSetup& s, size_t n, const uint64_t* id, const double* median, const double* sigma,
+    FastScratch& t, double* u, double* v, double* w) {
+  philox_block_avx2(s.seed, s.purpose, s.step, 0, n, id, t.w0, t.w1, t.w2, t.w3);
+  fast_passes<1>(s, n, median, sigma, t, u, v, w);
+}
+#endif
+
+FastKernel fast_kernel_for_cpu() {
+#ifdef ENTRAIN_PHILOX_X86
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return fast_kernel_avx512;
+  if (__builtin_cpu_supports("avx2")) return fast_kernel_avx2;
+#endif
+  return fast_kernel_generic;
 }
 
 // Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
@@ -242,7 +336,7 @@ size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, 
   uint64_t ids[kBlock], ok[kBlock];
   double us[kBlock], dd[kBlock], med[kBlock], sig[kBlock], ou[kBlock], ov[kBlock], ow[kBlock];
   FastScratch t;
-  static const PhiloxBlockFn philox_block = philox_block_for_cpu();
+  static const FastKernel fast_kernel = fast_kernel_for_cpu();
   const double a = s.p.speed_median_a_m_s, b = s.p.speed_median_b, sg = s.p.speed_sigma_ln;
   Cursor in(wk.n0), out(wk.n0);
   for (size_t start = 0; start < total; start += kBlock) {
@@ -309,9 +403,7 @@ ENTRAIN_SIMD
             sig[j] = 0.0;
           }
         }
-        philox_block(s.seed, s.purpose, s.step, 0, np, ids, t.w0, t.w1, t.w2, t.w3);
-        fast_normals(np, t);
-        fast_compose(s, np, med, sig, t, bu, bv, bw);
+        fast_kernel(s, np, ids, med, sig, t, bu, bv, bw);
       } else {
         launch_exact(s, n, ids, med, sig, bu, bv, bw);
       }
