@@ -325,7 +325,9 @@ struct Engine::Impl {
       worst = std::min(worst, 0.5 * p.mass[i] / k);
       if (any_wall) worst = std::min(worst, p.mass[i] / k);
     }
-    t_c = p.size() ? contact::kPi * std::sqrt(worst) : 0.0;
+    // An emptied engine keeps its last contact time, so time still advances by the last step
+    // (a wind run that strips the whole bed runs to its end instead of standing at dt = 0).
+    if (p.size()) t_c = contact::kPi * std::sqrt(worst);
     const TimeStepRule& r = cfg.time_step;
     if (r.dt_s > 0.0) {
       if (!r.force && t_c > 0.0 && r.dt_s > TimeStepRule::max_fraction * t_c * (1.0 + 1e-12)) {

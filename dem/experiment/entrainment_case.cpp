@@ -254,7 +254,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   // removed one d above H_bed, long before drag (relaxation time ~0.1-1 s) brings it there.
   // Drag adds at most ~1e-2 m/s per step, so the fastest grain's speed is a safe bound for the
   // next step, and the engine still refuses any move beyond the skin.
-  const double dt_base = e.dt_s();
+  double dt_base = e.dt_s();  // the contact rule's step; follows the grains in the box
   const double skin = e.config().skin_m > 0.0 ? e.config().skin_m : 0.1 * d;  // engine default
   double dt = dt_base;
   int level = 0;  // dt = dt_base / 2^level
@@ -272,8 +272,13 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
 
   // Same step count as ceil(duration / dt - 1e-9) while dt stays at dt_base.
   for (std::int64_t k = 0; elapsed < duration - 1e-9 * dt; ++k) {
+    // The engine's own step: parked grains coming back (DeepGrains) or removed ones change the
+    // contact rule's bound, so time is read from the engine, never summed from a stale dt.
+    dt = e.dt_s();
+    if (!(dt > 0.0)) break;  // an engine that never held a grain has no step: nothing to blow
+    if (level == 0) dt_base = dt;
     e.step();
-    elapsed += dt;
+    elapsed = e.time_s() - t0;
     run.max_step_displacement_m =
         std::max(run.max_step_displacement_m, e.stats().max_displacement_per_step_m);
     const ParticleStore& p = e.particles();

@@ -323,11 +323,15 @@ TEST(DemHard, EngineEmptiedOfAllGrainsStillSteps) {
   Engine e = calm_bed(bed_box(4, 4, 8), 12, 7);
   std::vector<std::uint64_t> ids(e.particles().id.begin(), e.particles().id.end());
   const std::int64_t before = e.step_count();
+  const double dt = e.dt_s(), t = e.time_s();
   e.remove_grains(ids);
   EXPECT_EQ(e.size(), 0u);
   EXPECT_EQ(e.contact_count(), 0u);
   e.run(3);
   EXPECT_EQ(e.step_count(), before + 3);
+  // Time goes on by the last step (a wind run that strips the bed must reach its end).
+  EXPECT_EQ(e.dt_s(), dt);
+  EXPECT_NEAR(e.time_s(), t + 3 * dt, 1e-12 * t);
   EXPECT_EQ(e.kinetic_energy_J(), 0.0);
   GrainInit g;
   g.radius_m = 0.5 * kD;
