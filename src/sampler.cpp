@@ -134,6 +134,14 @@ struct FastScratch {
 #define ENTRAIN_LAMBDA_INLINE
 #endif
 
+// Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
+inline bool in_u_star(double x) { return x >= 0.0 && x <= std::numeric_limits<double>::max(); }
+inline bool in_diameter(double x) { return x > 0.0 && x <= std::numeric_limits<double>::max(); }
+inline bool finite3(double a, double b, double c) {
+  const double m = std::numeric_limits<double>::max();
+  return a >= -m && a <= m && b >= -m && b <= m && c >= -m && c <= m;
+}
+
 // Packs of 64-byte vectors exist only inside inlined code (see fastmath.hpp): no ABI applies.
 #ifdef ENTRAIN_FAST_PACKS
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -173,9 +181,9 @@ ENTRAIN_SIMD
 
 // The fast transform of one block after its Philox words are in t.w0..w3.
 template <int K>
-ENTRAIN_INLINE void fast_passes(const LaunchSetup& s, size_t n, const double* median,
-                                const double* sigma, FastScratch& t, double* u, double* v,
-                                double* w) {
+ENTRAIN_INLINE size_t fast_passes(const LaunchSetup& s, size_t n, const double* median,
+                                  const double* sigma, const uint64_t* ok, FastScratch& t,
+                                  double* u, double* v, double* w) {
   // Box-Muller: both normals of (w0, w1), one of (w2, w3).
   each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
     using D = decltype(L);
@@ -229,40 +237,49 @@ ENTRAIN_SIMD
     D::st(t.sb + j, sb);
     D::st(t.cb + j, cb);
   });
-ENTRAIN_SIMD
+  // The vector, with the checks of sample_launch folded in (one pass fewer over the outputs):
+  // an element whose input was bad (ok = 0) or whose result is not finite is NaN and counted.
+  const bool check = s.check;
+  size_t nb = 0;
+ENTRAIN_SIMD_SUM_NB
   for (size_t j = 0; j < n; ++j) {
     const double ca = t.ca[j], sa = t.sa[j], cb = t.cb[j], sb = t.sb[j];
     const double inv = t.z0[j] / std::sqrt(cb * cb + ca * ca * (sb * sb));
-    u[j] = ca * cb * inv;
-    v[j] = ca * sb * inv;
-    w[j] = sa * cb * inv;
+    const double uu = ca * cb * inv, vv = ca * sb * inv, ww = sa * cb * inv;
+    const bool bad = check && !(ok[j] && finite3(uu, vv, ww));
+    u[j] = bad ? kNaN : uu;
+    v[j] = bad ? kNaN : vv;
+    w[j] = bad ? kNaN : ww;
+    nb += bad ? 1 : 0;
   }
+  return nb;
 }
 
 // One block of the fast transform: Philox words, then the passes. One form per instruction
 // set, chosen once per process (fast_kernel_for_cpu); all give the same bits.
-using FastKernel = void (*)(const LaunchSetup& s, size_t n, const uint64_t* id,
-                            const double* median, const double* sigma, FastScratch& t, double* u,
-                            double* v, double* w);
+using FastKernel = size_t (*)(const LaunchSetup& s, size_t n, const uint64_t* id,
+                              const double* median, const double* sigma, const uint64_t* ok,
+                              FastScratch& t, double* u, double* v, double* w);
 
-void fast_kernel_generic(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
-                         const double* sigma, FastScratch& t, double* u, double* v, double* w) {
+size_t fast_kernel_generic(const LaunchSetup& s, size_t n, const uint64_t* id,
+                           const double* median, const double* sigma, const uint64_t* ok,
+                           FastScratch& t, double* u, double* v, double* w) {
   philox_block_generic(s.seed, s.purpose, s.step, 0, n, id, t.w0, t.w1, t.w2, t.w3);
-  fast_passes<0>(s, n, median, sigma, t, u, v, w);
+  return fast_passes<0>(s, n, median, sigma, ok, t, u, v, w);
 }
 #ifdef ENTRAIN_PHILOX_X86
 // Packs of 4 x 8 on AVX-512 (32 registers); on AVX2 a V8d is already two registers.
-__attribute__((target("avx512f"))) void fast_kernel_avx512(
+__attribute__((target("avx512f"))) size_t fast_kernel_avx512(
     const LaunchSetup& s, size_t n, const uint64_t* id, const double* median, const double* sigma,
-    FastScratch& t, double* u, double* v, double* w) {
+    const uint64_t* ok, FastScratch& t, double* u, double* v, double* w) {
   philox_block_avx512(s.seed, s.purpose, s.step, 0, n, id, t.w0, t.w1, t.w2, t.w3);
-  fast_passes<4>(s, n, median, sigma, t, u, v, w);
+  return fast_passes<4>(s, n, median, sigma, ok, t, u, v, w);
 }
-__attribute__((target("avx2"))) void fast_kernel_avx2(
+__attribute__((target("avx2"))) size_t fast_kernel_avx2(
     const LaunchSetup& s, size_t n, const uint64_t* id, const double* median, const double* sigma,
-    FastScratch& t, double* u, double* v, double* w) {
+    const uint64_t* ok, FastScratch& t, double* u, double* v, double* w) {
   philox_block_avx2(s.seed, s.purpose, s.step, 0, n, id, t.w0, t.w1, t.w2, t.w3);
-  fast_passes<1>(s, n, median, sigma, t, u, v, w);
+  return fast_passes<1>(s, n, median, sigma, ok, t, u, v, w);
 }
 #endif
 
@@ -273,14 +290,6 @@ FastKernel fast_kernel_for_cpu() {
   if (__builtin_cpu_supports("avx2")) return fast_kernel_avx2;
 #endif
   return fast_kernel_generic;
-}
-
-// Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
-inline bool in_u_star(double x) { return x >= 0.0 && x <= std::numeric_limits<double>::max(); }
-inline bool in_diameter(double x) { return x > 0.0 && x <= std::numeric_limits<double>::max(); }
-inline bool finite3(double a, double b, double c) {
-  const double m = std::numeric_limits<double>::max();
-  return a >= -m && a <= m && b >= -m && b <= m && c >= -m && c <= m;
 }
 
 // One input column of a 1-D block: broadcast, contiguous or strided, each a plain loop.
@@ -401,14 +410,16 @@ ENTRAIN_SIMD
             ids[j] = 0;
             med[j] = 1.0;
             sig[j] = 0.0;
+            ok[j] = 1;  // finite results: never counted
           }
         }
-        fast_kernel(s, np, ids, med, sig, t, bu, bv, bw);
+        bad += fast_kernel(s, np, ids, med, sig, ok, t, bu, bv, bw);
       } else {
         launch_exact(s, n, ids, med, sig, bu, bv, bw);
       }
     }
-    if (s.check) {
+    const bool checked = s.model != ENTRAIN_LAUNCH_ANDERSON_HAFF && s.transform == ENTRAIN_TRANSFORM_FAST;
+    if (s.check && !checked) {  // the fast kernel checks its own outputs
       size_t nb = 0;
 ENTRAIN_SIMD_SUM_NB
       for (size_t j = 0; j < n; ++j) {
