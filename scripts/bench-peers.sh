@@ -5,6 +5,8 @@
 #   scripts/bench-peers.sh [BUILD_DIR]
 #   env: NSETTLE (80000) NSTEPS (20000) REPEATS (3) THREADS ("1 2": entrain thread counts)
 #        PEERS (/work/shared/peers) OUT (bench-peers-out)
+#        WAIT_POLICY (unset: libgomp's default, spin briefly then sleep; "passive" sleeps at once,
+#        which costs a futex wake-up per parallel region: 2 threads ran at 1.2x instead of 1.5x)
 #
 # Each code runs NSETTLE deposition steps, then NSTEPS timed steps; throughput = N * S / T
 # particle-steps/s of the timed phase ("Loop time of T ... for S steps with N atoms" for the
@@ -66,7 +68,7 @@ run_one() {  # name, repeat
               RATES[$name]+="$(peer_rate "$log") "
               CPURATES[$name]+="$(lammps_cpu_rate "$log") " ;;
     entrain-*) local t="${name#entrain-}"; t="${t%t}"
-              OMP_WAIT_POLICY=passive "$DEM" "$SCENE" --threads "$t" --steps $((NSETTLE + NSTEPS)) \
+              env ${WAIT_POLICY:+OMP_WAIT_POLICY=$WAIT_POLICY} "$DEM" "$SCENE" --threads "$t" --steps $((NSETTLE + NSTEPS)) \
                  --timed-steps "$NSTEPS" --out "$OUT/entrain-$t" --quiet > "$log" 2>&1
               RATES[$name]+="$(grep '^timed phase:' "$log" | awk '{print $(NF-1)}') "
               CPURATES[$name]+="$(grep -h '^timed phase' "$log" | awk '/^timed phase:/ {ps = $3 * $6} /^timed phase cpu:/ {c = $4} END {print ps / c}') " ;;

@@ -180,7 +180,7 @@ int default_threads(const MpiSession& mpi) {
 
 // Cost model from measured cases: per (material, d) the bed build, and per (material, d,
 // cohesion) the threshold search and the rate runs per u* level; a target case takes the
-// nearest measured diameter and cohesion of its material. Wall time on P cores: the beds are
+// nearest measured diameter of its material, its cost interpolated linearly in cohesion. Wall time on P cores: the beds are
 // the scheduling units (a worker runs all cases of one bed), so the time is at least the total
 // over P and at least the longest bed.
 int estimate_campaign(const ResultStore& sample, const Campaign& target, int cores) {
@@ -236,21 +236,36 @@ int estimate_campaign(const ResultStore& sample, const Campaign& target, int cor
     for (const auto& [k, a] : phase) if (std::get<0>(k) == mat) ds.push_back(std::get<1>(k));
     const double d = nearest(c.diameter_m, ds);
     for (const auto& [k, a] : phase) if (std::get<0>(k) == mat && std::get<1>(k) == d) cs.push_back(std::get<2>(k));
-    const double coh = nearest(std::max(c.cohesion_G, 1e-3), cs);
-    const auto& ph = phase[{mat, d, coh}];
+    // Cohesion: linear between the measured levels that bracket it (0 G is a level like any
+    // other), the nearest level outside them.
+    std::sort(cs.begin(), cs.end());
+    double coh_lo = cs.front(), coh_hi = cs.front(), wt = 0.0;
+    for (double h : cs) {
+      if (h <= c.cohesion_G) coh_lo = coh_hi = h;
+      else { coh_hi = h; break; }
+    }
+    if (c.cohesion_G < cs.front()) coh_lo = coh_hi = cs.front();
+    if (coh_hi > coh_lo) wt = (c.cohesion_G - coh_lo) / (coh_hi - coh_lo);
+    const auto& pl = phase[{mat, d, coh_lo}];
+    const auto& ph_hi = phase[{mat, d, coh_hi}];
+    const double thr_s = (1.0 - wt) * pl.first.mean() + wt * ph_hi.first.mean();
+    const double rate_s = (1.0 - wt) * pl.second.mean() + wt * ph_hi.second.mean();
+    char used[96];
+    if (wt > 0.0) std::snprintf(used, sizeof used, "%g-%g", coh_lo, coh_hi);
+    else std::snprintf(used, sizeof used, "%g", coh_lo);
     // Same box, grains and windows in seconds: the cost scales with the steps, 1/dt, and
     // dt ~ t_c = pi d sqrt(rho_p / (3 E)) (Eq. 4 with k_n = pi d E / 4).
     const double scale = (d / c.diameter_m) * std::sqrt(sample_density[mat] / c.material.density_kg_m3);
     const double b = (bed.count({mat, d}) ? bed[{mat, d}].mean() : 0.0) * scale;
     const bool first_of_bed = !bed_cost.count(c.bed_key);
-    const double thr = ph.first.mean() * scale, rates = ph.second.mean() * nu * scale;
+    const double thr = thr_s * scale, rates = rate_s * nu * scale;
     const double cost = (first_of_bed ? b : 0.0) + thr + rates;
     bed_cost[c.bed_key] += cost;
     total += cost;
     ++ncases;
     if (c.repeat == 0)
-      std::printf("| %s | %g | %g | %s, %g, %g | %.3f | %.1f | %.1f | %.1f | %.1f |\n", c.material.name.c_str(), c.diameter_m * 1e6,
-                  c.cohesion_G, mat.c_str(), d * 1e6, coh, scale, b, thr, rates, cost);
+      std::printf("| %s | %g | %g | %s, %g, %s | %.3f | %.1f | %.1f | %.1f | %.1f |\n", c.material.name.c_str(), c.diameter_m * 1e6,
+                  c.cohesion_G, mat.c_str(), d * 1e6, used, scale, b, thr, rates, cost);
   }
   for (const auto& [k, v] : bed_cost) longest = std::max(longest, v);
   const double wall = std::max(total / cores, longest);
