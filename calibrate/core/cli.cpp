@@ -180,9 +180,9 @@ int default_threads(const MpiSession& mpi) {
 
 // Cost model from measured cases: per (material, d) the bed build, and per (material, d,
 // cohesion) the threshold search and the rate runs per u* level; a target case takes the
-// nearest measured diameter of its material, its cost interpolated linearly in cohesion. Wall time on P cores: the beds are
-// the scheduling units (a worker runs all cases of one bed), so the time is at least the total
-// over P and at least the longest bed.
+// nearest measured diameter of its material, its cost interpolated linearly in cohesion.
+// Wall time on P cores: the beds are the scheduling units (a worker runs all cases of one
+// bed), so the time is at least the total over P and at least the longest bed.
 int estimate_campaign(const ResultStore& sample, const Campaign& target, int cores) {
   const auto results = sample.load_all();
   if (results.empty()) {
