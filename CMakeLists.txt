@@ -28,7 +28,11 @@ endif()
 
 # Warning flags every entrain target links; the build is kept warning-free with them.
 add_library(entrain_warnings INTERFACE)
-target_compile_options(entrain_warnings INTERFACE -Wall -Wextra)
+target_compile_options(entrain_warnings INTERFACE -Wall -Wextra
+  # GCC notes that passing 64-byte aligned values (the pair entries, the sampler's vector
+  # packs) changed ABI in GCC 4.6; they never cross a library boundary, only std::sort and
+  # inlined code see them.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
 
 if(ENTRAIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -116,6 +116,23 @@ if(NOT EXISTS ${WORK}/merged/report/summary.md)
 endif()
 run_ok(status ${SYNTH} status --out ${WORK}/merged)
 
+# 6b. estimate: a target cohesion between two measured levels is interpolated between them; a
+# measured level (0 G included) uses its own sample.
+string(REPLACE "\"cohesions_G\": [0, 5]" "\"cohesions_G\": [0, 2.5, 5]" TARGET_CAMPAIGN "${CAMPAIGN}")
+file(WRITE ${WORK}/target.json "${TARGET_CAMPAIGN}")
+execute_process(COMMAND ${SYNTH} estimate --out ${WORK}/merged --target ${WORK}/target.json --cores 2
+                RESULT_VARIABLE rc OUTPUT_VARIABLE est ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "estimate: exit ${rc}\n${est}\n${err}")
+endif()
+foreach(row "| sand | 200 | 0 | sand, 200, 0 |" "| sand | 200 | 2.5 | sand, 200, 0-5 |"
+            "| sand | 200 | 5 | sand, 200, 5 |")
+  string(FIND "${est}" "${row}" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "estimate: no row '${row}' in\n${est}")
+  endif()
+endforeach()
+
 # 7. mpirun -n 2
 if(WITH_MPI)
   # OpenMPI itself leaks at MPI_Finalize (libmpi, libopen-pal); LeakSanitizer would fail the
