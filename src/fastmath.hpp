@@ -36,9 +36,8 @@ ENTRAIN_FM_INLINE double select(bool m, double a, double b) { return m ? a : b; 
 #if defined(__GNUC__) && !defined(__clang__)
 #define ENTRAIN_FAST_PACKS 1
 // The packs live only inside always-inlined code, so the ABI of passing 64-byte vectors
-// (which GCC notes when AVX-512 is not enabled for the file) never applies.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
+// (which GCC notes when AVX-512 is not enabled for the file; -Wno-psabi on entrain_warnings)
+// never applies.
 typedef double V8d __attribute__((vector_size(64)));
 typedef uint64_t V8u __attribute__((vector_size(64)));
 typedef int64_t V8m __attribute__((vector_size(64)));  // comparison results: 0 or -1 per lane
@@ -168,7 +167,6 @@ ENTRAIN_FM_INLINE PackM<K> operator!=(const PackU<K>& a, uint64_t b) {
   return r;
 }
 #undef ENTRAIN_PACK_LOOP
-#pragma GCC diagnostic pop
 #endif
 
 constexpr double kLn2Hi = 6.93147180369123816490e-01;  // fdlibm split of ln 2

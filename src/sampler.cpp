@@ -142,11 +142,6 @@ inline bool finite3(double a, double b, double c) {
   return a >= -m && a <= m && b >= -m && b <= m && c >= -m && c <= m;
 }
 
-// Packs of 64-byte vectors exist only inside inlined code (see fastmath.hpp): no ABI applies.
-#ifdef ENTRAIN_FAST_PACKS
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
-
 // Lane types of a pass body: one double (the loop the compiler vectorises) or a pack of K x 8.
 struct Scalar {
   using T = double;
@@ -367,6 +362,7 @@ size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, 
     double* const bu = direct ? u.data + start : ou;
     double* const bv = direct ? v.data + start : ov;
     double* const bw = direct ? w.data + start : ow;
+    bool self_checked = false;  // the fast kernel checks (and counts) its own outputs
     if (s.model == ENTRAIN_LAUNCH_ANDERSON_HAFF) {
       // Classic vertical launch at sqrt(2 g d): deterministic, no draws.
       for (size_t j = 0; j < n; ++j) {
@@ -414,12 +410,12 @@ ENTRAIN_SIMD
           }
         }
         bad += fast_kernel(s, np, ids, med, sig, ok, t, bu, bv, bw);
+        self_checked = true;
       } else {
         launch_exact(s, n, ids, med, sig, bu, bv, bw);
       }
     }
-    const bool checked = s.model != ENTRAIN_LAUNCH_ANDERSON_HAFF && s.transform == ENTRAIN_TRANSFORM_FAST;
-    if (s.check && !checked) {  // the fast kernel checks its own outputs
+    if (s.check && !self_checked) {
       size_t nb = 0;
 ENTRAIN_SIMD_SUM_NB
       for (size_t j = 0; j < n; ++j) {

@@ -239,13 +239,10 @@ int estimate_campaign(const ResultStore& sample, const Campaign& target, int cor
     // Cohesion: linear between the measured levels that bracket it (0 G is a level like any
     // other), the nearest level outside them.
     std::sort(cs.begin(), cs.end());
-    double coh_lo = cs.front(), coh_hi = cs.front(), wt = 0.0;
-    for (double h : cs) {
-      if (h <= c.cohesion_G) coh_lo = coh_hi = h;
-      else { coh_hi = h; break; }
-    }
-    if (c.cohesion_G < cs.front()) coh_lo = coh_hi = cs.front();
-    if (coh_hi > coh_lo) wt = (c.cohesion_G - coh_lo) / (coh_hi - coh_lo);
+    const auto above = std::upper_bound(cs.begin(), cs.end(), c.cohesion_G);
+    const double coh_lo = above == cs.begin() ? cs.front() : *(above - 1);
+    const double coh_hi = above == cs.begin() || above == cs.end() ? coh_lo : *above;
+    const double wt = coh_hi > coh_lo ? (c.cohesion_G - coh_lo) / (coh_hi - coh_lo) : 0.0;
     const auto& pl = phase[{mat, d, coh_lo}];
     const auto& ph_hi = phase[{mat, d, coh_hi}];
     const double thr_s = (1.0 - wt) * pl.first.mean() + wt * ph_hi.first.mean();
