@@ -78,6 +78,14 @@ void BM_all_with_hook(benchmark::State& s) { run_set(s, set(true, true, true, fa
 void BM_friction_rotation_gravity_scalar(benchmark::State& s) {
   run_set(s, set(true, true, true, false, false), 1, PairKernel::scalar);
 }
+// The vectorised pass at each instruction set, side by side: which one wins depends on the CPU
+// (wide gathers and AVX-512 clocks differ between models).
+void BM_friction_rotation_gravity_baseline(benchmark::State& s) {
+  run_set(s, set(true, true, true, false, false), 1, PairKernel::baseline);
+}
+void BM_friction_rotation_gravity_avx2(benchmark::State& s) {
+  run_set(s, set(true, true, true, false, false), 1, PairKernel::avx2);
+}
 void BM_friction_rotation_gravity_2threads(benchmark::State& s) { run_set(s, set(true, true, true, false, false), 2); }
 
 }  // namespace
@@ -89,6 +97,8 @@ BENCHMARK(BM_friction_rotation_gravity)->Unit(benchmark::kMicrosecond)->MinTime(
 BENCHMARK(BM_all_with_bonds)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_all_with_hook)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_friction_rotation_gravity_scalar)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+BENCHMARK(BM_friction_rotation_gravity_baseline)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+BENCHMARK(BM_friction_rotation_gravity_avx2)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_friction_rotation_gravity_2threads)->Unit(benchmark::kMicrosecond)->MinTime(0.5)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -82,6 +82,7 @@ Summary summarize(const Engine& e) {
   s.bonds = e.config().effects.bonds ? e.bond_count() : 0;
   s.broken_bonds = e.broken_bonds().size();
   s.neighbour_rebuilds = e.stats().neighbour_rebuilds;
+  s.pairs_listed = e.stats().pairs_listed;
   return s;
 }
 
@@ -97,7 +98,8 @@ nlohmann::json to_json(const Summary& s) {
           {"contacts", s.contacts},
           {"bonds", s.bonds},
           {"broken_bonds", s.broken_bonds},
-          {"neighbour_rebuilds", s.neighbour_rebuilds}};
+          {"neighbour_rebuilds", s.neighbour_rebuilds},
+          {"pairs_listed", s.pairs_listed}};
 }
 
 SummaryCsv::SummaryCsv(const std::string& path) : f_(path), path_(path) {

@@ -33,6 +33,7 @@ struct Summary {
   std::size_t bonds = 0;
   std::size_t broken_bonds = 0;
   std::int64_t neighbour_rebuilds = 0;
+  std::size_t pairs_listed = 0;  ///< half neighbour list size after the last rebuild
 };
 
 Summary summarize(const Engine& e);
