@@ -76,8 +76,16 @@ class DemRunner final : public CaseRunner {
     r.bed_from_cache = bed.from_cache;
     if (!bed.from_cache) r.bed_particle_steps = bed.stats.particle_steps;
 
+    // The search starts from what this bed already told (docs/calibration.md, "Threshold
+    // search"): the thresholds of its weaker- and stronger-bonded cases run before this one.
+    // A first step of 1 + 2 tol brackets a good guess with two probes and one bisection.
     ex::ThresholdSearch ts;
     ts.relative_tolerance = p.threshold_rel_tol;
+    ts.initial_growth = std::min(ts.growth, 1.0 + 2.0 * p.threshold_rel_tol);
+    std::vector<ex::KnownThreshold> known;
+    for (const auto& b : c.same_bed_thresholds) known.push_back({b.cohesion_G, b.u_star_t_m_s});
+    ts.u_star_guess_m_s = ex::threshold_guess_m_s(s, known);
+    r.threshold_guess_m_s = ts.u_star_guess_m_s;
     tp = clk::now();
     try {
       const ex::ThresholdResult t = ex::find_threshold(s, bed, ts, sub(f_bed, f_thr, "threshold"));

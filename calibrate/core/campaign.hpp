@@ -80,6 +80,15 @@ struct CaseSpec {
   int repeat = 0;
   std::uint64_t bed_seed = 0;  // depends on (campaign seed, material, d, repeat) only
   std::uint64_t run_seed = 0;  // depends on the case id too
+  // Filled by execute(), not by the campaign: the thresholds found on this bed by the cases
+  // before this one in its bed group (cohesion_G, u*t in m/s), finished now or in an earlier
+  // run of the campaign. The DEM runner starts its threshold search from them
+  // (docs/calibration.md, "Threshold search"); a resumed campaign gives it the same list.
+  struct BedThreshold {
+    double cohesion_G = 0.0;
+    double u_star_t_m_s = 0.0;
+  };
+  std::vector<BedThreshold> same_bed_thresholds;
 };
 
 Campaign parse_campaign(const nlohmann::json& j);

@@ -66,36 +66,58 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
   sum.total = cases.size();
 
   const std::set<std::string> finished = store.finished();
-  std::vector<std::vector<CaseSpec>> case_groups;
+  // A group lists its bed's cases in campaign order; the finished ones stay in it (marked), so
+  // that the cases after them get the thresholds they found (CaseSpec::same_bed_thresholds).
+  struct GroupCase {
+    CaseSpec spec;
+    bool finished = false;
+  };
+  std::vector<std::vector<GroupCase>> case_groups;
+  std::size_t remaining = 0;
   for (auto& g : group_by_bed(cases)) {
-    std::vector<CaseSpec> left;
+    std::vector<GroupCase> group;
+    bool any_left = false;
     for (const CaseSpec& c : g) {
-      if (finished.count(c.id))
+      const bool done = finished.count(c.id) > 0;
+      if (done)
         ++sum.already_done;
       else
-        left.push_back(c);
+        ++remaining, any_left = true;
+      group.push_back({c, done});
     }
-    if (!left.empty()) case_groups.push_back(std::move(left));
+    if (any_left) case_groups.push_back(std::move(group));
   }
+  auto add_threshold = [](std::vector<CaseSpec::BedThreshold>& to, const CaseResult& r) {
+    if (r.threshold_found) to.push_back({r.cohesion_G, r.u_star_t_m_s});
+  };
 
   std::mutex mu;
   std::condition_variable cv;
   std::size_t next_group = 0;
-  std::size_t remaining = 0;
-  for (const auto& g : case_groups) remaining += g.size();
   std::map<int, std::pair<std::string, std::pair<std::string, double>>> running;  // worker -> (id, (stage, f))
   std::string last_finished;
   int active_workers = 0;
 
   auto worker = [&](int wid) {
     for (;;) {
-      std::vector<CaseSpec> group;
+      std::vector<GroupCase> group;
       {
         std::lock_guard<std::mutex> lk(mu);
         if (next_group >= case_groups.size()) break;
         group = case_groups[next_group++];
       }
-      for (const CaseSpec& c : group) {
+      std::vector<CaseSpec::BedThreshold> bed_thresholds;
+      for (GroupCase& gc : group) {
+        if (gc.finished) {
+          try {
+            add_threshold(bed_thresholds, store.load(gc.spec.id));
+          } catch (const std::exception&) {
+            // finished() vouched for the file; if it went since, the search starts unaided.
+          }
+          continue;
+        }
+        CaseSpec c = gc.spec;
+        c.same_bed_thresholds = bed_thresholds;
         {
           std::lock_guard<std::mutex> lk(mu);
           running[wid] = {c.id, {"start", 0.0}};
@@ -108,6 +130,7 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
           });
           if (r.id != c.id) throw std::runtime_error("runner returned case \"" + r.id + "\"");
           store.save(r);
+          add_threshold(bed_thresholds, r);
         } catch (const std::exception& e) {
           error = e.what();
         }

@@ -57,6 +57,7 @@ json to_json(const CaseResult& r) {
                              {"bracket_lo_m_s", r.bracket_lo_m_s},
                              {"bracket_hi_m_s", r.bracket_hi_m_s},
                              {"t_crit_s", r.t_crit_s},
+                             {"guess_m_s", r.threshold_guess_m_s},
                              {"note", r.threshold_note}}},
               {"bed", {{"porosity", r.porosity}, {"h_bed_m", r.h_bed_m}, {"grains", r.grains},
                        {"from_cache", r.bed_from_cache}}},
@@ -97,6 +98,7 @@ CaseResult case_result_from_json(const json& j) {
   r.bracket_hi_m_s = field<double>(th, "bracket_hi_m_s", wi + " threshold");
   r.t_crit_s = field<double>(th, "t_crit_s", wi + " threshold");
   r.threshold_note = field<std::string>(th, "note", wi + " threshold");
+  r.threshold_guess_m_s = th.value("guess_m_s", 0.0);
   const json bed = field<json>(j, "bed", wi);
   r.porosity = field<double>(bed, "porosity", wi + " bed");
   r.h_bed_m = field<double>(bed, "h_bed_m", wi + " bed");

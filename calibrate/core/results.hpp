@@ -46,6 +46,7 @@ struct CaseResult {
   double u_star_t_m_s = 0.0;
   double bracket_lo_m_s = 0.0, bracket_hi_m_s = 0.0;
   double t_crit_s = -1.0;
+  double threshold_guess_m_s = 0.0;  // where the search started (0: not recorded)
   std::string threshold_note;  // why no threshold, when not found
   // bed
   double porosity = 0.0;

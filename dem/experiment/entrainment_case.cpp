@@ -202,6 +202,42 @@ double shao_lu_threshold_m_s(const CaseSpec& s) {
   return 0.111 * std::sqrt((s.density_kg_m3 - rf) / rf * kGravity * d + gamma / (rf * d));
 }
 
+double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>& known) {
+  std::vector<KnownThreshold> k;
+  for (const KnownThreshold& t : known)
+    if (std::isfinite(t.u_star_t_m_s) && t.u_star_t_m_s > 0.0 && std::isfinite(t.bond_strength_G) &&
+        t.bond_strength_G >= 0.0 && t.bond_strength_G != s.bond_strength_G)
+      k.push_back(t);
+  const double c = s.bond_strength_G;
+  auto sl2 = [&](double g) {
+    CaseSpec t = s;
+    t.bond_strength_G = g;
+    const double u = shao_lu_threshold_m_s(t);
+    return u * u;
+  };
+  if (k.empty()) return shao_lu_threshold_m_s(s);
+  // Nearest two in F_Phi (ties: the weaker bond first, so the order of `known` does not matter).
+  std::sort(k.begin(), k.end(), [c](const KnownThreshold& a, const KnownThreshold& b) {
+    const double da = std::fabs(a.bond_strength_G - c), db = std::fabs(b.bond_strength_G - c);
+    return da != db ? da < db : a.bond_strength_G < b.bond_strength_G;
+  });
+  double u2;
+  const KnownThreshold& a = k[0];
+  if (k.size() == 1 || k[1].bond_strength_G == a.bond_strength_G) {
+    u2 = a.u_star_t_m_s * a.u_star_t_m_s + sl2(c) - sl2(a.bond_strength_G);
+  } else {
+    const KnownThreshold& b = k[1];
+    const double slope = (b.u_star_t_m_s * b.u_star_t_m_s - a.u_star_t_m_s * a.u_star_t_m_s) /
+                         (b.bond_strength_G - a.bond_strength_G);
+    u2 = a.u_star_t_m_s * a.u_star_t_m_s + slope * (c - a.bond_strength_G);
+  }
+  double floor_u = 0.0;
+  for (const KnownThreshold& t : k)
+    if (t.bond_strength_G < c) floor_u = std::max(floor_u, t.u_star_t_m_s);
+  const double u = u2 > 0.0 ? std::sqrt(u2) : 0.0;
+  return std::max(u, floor_u) > 0.0 ? std::max(u, floor_u) : shao_lu_threshold_m_s(s);
+}
+
 WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
                  const WindRunOptions& opt, const ProgressFn& progress) {
   validate_case_spec(s);
@@ -404,6 +440,9 @@ ThresholdResult find_threshold(const CaseSpec& s, const PreparedBed& bed,
                       std::to_string(q.max_probes));
   if (!(q.u_star_guess_m_s >= 0.0))
     throw ConfigError("threshold.u_star_guess_m_s must be >= 0");
+  if (q.initial_growth != 0.0 && !(q.initial_growth > 1.0 && q.initial_growth <= q.growth))
+    throw ConfigError("threshold.initial_growth must be 0 or in (1, growth = " +
+                      std::to_string(q.growth) + "], got " + std::to_string(q.initial_growth));
   ThresholdResult r;
   r.window_s = s.threshold_window_s;
   WindRunOptions o;
@@ -429,6 +468,13 @@ ThresholdResult find_threshold(const CaseSpec& s, const PreparedBed& bed,
   };
   double u = q.u_star_guess_m_s > 0.0 ? q.u_star_guess_m_s : shao_lu_threshold_m_s(s);
   double lo = -1.0, hi = -1.0, t_hi = -1.0;
+  // Bracketing factor: initial_growth, squared after each probe, capped at growth.
+  double g = q.initial_growth > 0.0 ? q.initial_growth : q.growth;
+  auto next_g = [&] {
+    const double f = g;
+    g = std::min(q.growth, g * g);
+    return f;
+  };
   ThresholdProbe p0 = probe(u);
   if (p0.entrained) {
     hi = u;
@@ -436,7 +482,7 @@ ThresholdResult find_threshold(const CaseSpec& s, const PreparedBed& bed,
     while (lo < 0.0) {
       if (static_cast<int>(r.probes.size()) >= q.max_probes)
         throw RuntimeError("threshold: no u* without take-off found down to " + std::to_string(hi));
-      const ThresholdProbe p = probe(hi / q.growth);
+      const ThresholdProbe p = probe(hi / next_g());
       if (p.entrained) {
         hi = p.u_star_m_s;
         t_hi = p.first_takeoff_s;
@@ -450,7 +496,7 @@ ThresholdResult find_threshold(const CaseSpec& s, const PreparedBed& bed,
       if (static_cast<int>(r.probes.size()) >= q.max_probes)
         throw RuntimeError("threshold: no take-off within " + std::to_string(s.threshold_window_s) +
                            " s up to u* = " + std::to_string(lo) + " m/s");
-      const ThresholdProbe p = probe(lo * q.growth);
+      const ThresholdProbe p = probe(lo * next_g());
       if (p.entrained) {
         hi = p.u_star_m_s;
         t_hi = p.first_takeoff_s;

@@ -146,6 +146,11 @@ struct ThresholdSearch {
   /// Initial guess; 0 = Shao & Lu (Eq. 12, A_N = 0.111) with gamma = F_Phi / d.
   double u_star_guess_m_s = 0.0;
   double growth = 1.5;              ///< bracketing factor, (1, 10]
+  /// First bracketing factor; each further step squares it, up to growth. 0 = growth from the
+  /// start (a fixed factor). A small first step pays off when the guess is good: a guess within
+  /// 10% is bracketed by two probes, not by a factor-1.5 bracket that then needs three
+  /// bisections (docs/calibration.md, "Threshold search").
+  double initial_growth = 0.0;
   double relative_tolerance = 0.02; ///< stop when (hi - lo) <= tol * hi, (0, 1)
   int max_probes = 24;
 };
@@ -195,6 +200,20 @@ struct RateResult {
 /// spec.rate_transient_s after the first take-off and ends at the end of the run.
 RateResult measure_rate(const CaseSpec& s, const PreparedBed& bed, double u_star_m_s,
                         const ProgressFn& progress = {});
+
+/// A threshold already measured on the same bed at another bond strength.
+struct KnownThreshold {
+  double bond_strength_G = 0.0;
+  double u_star_t_m_s = 0.0;
+};
+
+/// Starting guess for find_threshold on a bed whose thresholds at other bond strengths are
+/// known (docs/calibration.md, "Threshold search"), from the form of Eq. 12, u*t^2 linear in
+/// F_Phi: none known -> Shao & Lu; one -> that value plus Shao & Lu's change of u*t^2 between the
+/// two bond strengths; two or more -> the straight line of u*t^2 through the two known
+/// points nearest in F_Phi. Entries with a non-positive or non-finite u*t are ignored; the
+/// result is at least the largest known u*t at a weaker bond (thresholds grow with cohesion).
+double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>& known);
 
 /// Shao & Lu (2000) threshold, Eq. 12 square-root form, A_N = 0.111, gamma = F_Phi / d.
 double shao_lu_threshold_m_s(const CaseSpec& s);

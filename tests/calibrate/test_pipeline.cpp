@@ -13,6 +13,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 
 using namespace entrain::cal;
 using nlohmann::json;
@@ -107,6 +109,50 @@ TEST(Execute, RunsEveryCaseOnceAndResumes) {
   EXPECT_EQ(b.done, 1u);
   EXPECT_EQ(runner.calls.load(), 1);
   EXPECT_EQ(s.finished().size(), cases.size());
+  fs::remove_all(dir);
+}
+
+TEST(Execute, EachCaseGetsTheThresholdsFoundEarlierOnItsBed) {
+  const std::string dir = fresh_dir("bedthr");
+  const Campaign c = tiny_campaign(1);  // 2 beds x cohesions {0, 5}
+  const ResultStore s = ResultStore::open_or_create(dir, c);
+  const auto cases = enumerate_cases(c);
+  ASSERT_EQ(cases.size(), 4u);
+  ASSERT_EQ(cases[0].bed_key, cases[1].bed_key);
+  // Records what each case was told, then runs the synthetic model.
+  class Recorder final : public CaseRunner {
+   public:
+    std::string name() const override { return inner.name(); }
+    CaseResult run(const CaseSpec& sp, const Campaign& cp, const CaseProgressFn& pr) override {
+      {
+        std::lock_guard<std::mutex> lk(mu);
+        told[sp.id] = sp.same_bed_thresholds;
+      }
+      return inner.run(sp, cp, pr);
+    }
+    entrain::cal::testing::SyntheticTestRunner inner;
+    std::mutex mu;
+    std::map<std::string, std::vector<CaseSpec::BedThreshold>> told;
+  } rec;
+  rec.inner.fail_id = cases[1].id;  // the 5 G case of bed 0 fails the first time
+  ExecOptions o;
+  o.threads = 2;
+  execute(c, cases, s, rec, o);
+  const CaseResult r0 = s.load(cases[0].id);
+  EXPECT_TRUE(rec.told.at(cases[0].id).empty());  // first on its bed: nothing known
+  ASSERT_EQ(rec.told.at(cases[1].id).size(), 1u);
+  EXPECT_EQ(rec.told.at(cases[1].id)[0].cohesion_G, 0.0);
+  EXPECT_EQ(rec.told.at(cases[1].id)[0].u_star_t_m_s, r0.u_star_t_m_s);
+  ASSERT_EQ(rec.told.at(cases[3].id).size(), 1u);  // the other bed's own 0 G threshold
+  EXPECT_EQ(rec.told.at(cases[3].id)[0].u_star_t_m_s, s.load(cases[2].id).u_star_t_m_s);
+  // Resumed: the 0 G case is not rerun, but its stored threshold still reaches the 5 G case,
+  // bit for bit (so a resumed campaign searches exactly as an uninterrupted one).
+  rec.inner.fail_id.clear();
+  rec.told.clear();
+  execute(c, cases, s, rec, o);
+  EXPECT_EQ(rec.told.count(cases[0].id), 0u);
+  ASSERT_EQ(rec.told.at(cases[1].id).size(), 1u);
+  EXPECT_EQ(rec.told.at(cases[1].id)[0].u_star_t_m_s, r0.u_star_t_m_s);
   fs::remove_all(dir);
 }
 

@@ -178,7 +178,7 @@ TEST(Entrainment, FrozenDeepGrainsKeepCountsAndCutCost) {
   EXPECT_GT(w.events.size(), 0u);
 }
 
-TEST(Entrainment, ThresholdIsBracketedAndBisected) {
+TEST(Entrainment, ThresholdIsBracketedAndBisected) {  // also: the widening bracket
   CaseSpec s = small_case();
   s.threshold_window_s = 0.01;
   s.frozen_depth_d = 3.0;
@@ -203,6 +203,62 @@ TEST(Entrainment, ThresholdIsBracketedAndBisected) {
     }
   }
   EXPECT_TRUE(saw_upper);
+  // A widening bracket (ThresholdSearch::initial_growth) on the same bed.
+  // Start at the threshold just found, with a first step of 1 + 2 tol: the same answer to within
+  // the tolerance, in fewer probes (a guess within 20% is bracketed in two, then bisected once).
+  q.u_star_guess_m_s = t.upper_m_s;
+  q.initial_growth = 1.2;
+  const ThresholdResult w = find_threshold(s, small_bed(), q);
+  EXPECT_TRUE(w.converged);
+  EXPECT_LT(w.probes.size(), t.probes.size());
+  EXPECT_LE(w.probes.size(), 3u);
+  EXPECT_LE(w.lower_m_s, t.upper_m_s);
+  EXPECT_GE(w.upper_m_s, t.lower_m_s);
+  // The steps between bracketing probes grow: 1.2, then 1.44, then capped at growth.
+  q.u_star_guess_m_s = 0.6 * t.lower_m_s;
+  const ThresholdResult far = find_threshold(s, small_bed(), q);
+  ASSERT_GE(far.probes.size(), 3u);
+  EXPECT_NEAR(far.probes[1].u_star_m_s / far.probes[0].u_star_m_s, 1.2, 1e-12);
+  EXPECT_NEAR(far.probes[2].u_star_m_s / far.probes[1].u_star_m_s, 1.44, 1e-12);
+  if (far.probes.size() >= 4 && !far.probes[2].entrained) {
+    EXPECT_NEAR(far.probes[3].u_star_m_s / far.probes[2].u_star_m_s, 1.5, 1e-12);
+  }
+  q.initial_growth = 2.0;  // above growth
+  try {
+    find_threshold(s, small_bed(), q);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("threshold.initial_growth"), std::string::npos);
+  }
+}
+
+TEST(Entrainment, ThresholdGuessFromTheSameBedFollowsEq12sForm) {
+  CaseSpec s;  // sand 200 um
+  auto sl = [&](double g) {
+    CaseSpec t = s;
+    t.bond_strength_G = g;
+    return shao_lu_threshold_m_s(t);
+  };
+  s.bond_strength_G = 10.0;
+  // Nothing known: Shao & Lu.
+  EXPECT_DOUBLE_EQ(threshold_guess_m_s(s, {}), sl(10.0));
+  // One known: its u*t^2 plus Shao & Lu's change of u*t^2.
+  const double u0 = 0.2;
+  EXPECT_NEAR(threshold_guess_m_s(s, {{0.0, u0}}), std::sqrt(u0 * u0 + sl(10) * sl(10) - sl(0) * sl(0)), 1e-12);
+  // Two known: the straight line of u*t^2 in F_Phi through them, in either order; a third,
+  // farther point does not change it; bad entries are ignored.
+  s.bond_strength_G = 50.0;
+  const double u10 = 2.0;
+  const double line = std::sqrt(u0 * u0 + (u10 * u10 - u0 * u0) / 10.0 * 50.0);
+  EXPECT_NEAR(threshold_guess_m_s(s, {{0.0, u0}, {10.0, u10}}), line, 1e-12);
+  EXPECT_NEAR(threshold_guess_m_s(s, {{10.0, u10}, {0.0, u0}, {-1.0, 3.0}, {5.0, -1.0}}), line, 1e-12);
+  // The two nearest: 60 G and 10 G, u*t^2 = 9 and 4, so 8 at 50 G.
+  EXPECT_NEAR(threshold_guess_m_s(s, {{10.0, u10}, {0.0, u0}, {60.0, 3.0}}), std::sqrt(8.0), 1e-12);
+  // A line that falls (noisy points) never guesses below a threshold at a weaker bond.
+  EXPECT_DOUBLE_EQ(threshold_guess_m_s(s, {{0.0, 1.0}, {10.0, 0.5}}), 1.0);
+  // Interpolation between a weaker and a stronger bond.
+  s.bond_strength_G = 5.0;
+  EXPECT_NEAR(threshold_guess_m_s(s, {{0.0, u0}, {10.0, u10}}), std::sqrt(0.5 * (u0 * u0 + u10 * u10)), 1e-12);
 }
 
 TEST(Entrainment, SpecValidationNamesTheField) {
