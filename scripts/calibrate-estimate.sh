@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Measures the cost of a few real cases of a preset and projects the wall time of a campaign
-# (docs/perf/calibrate.md). The sample is one bed per listed diameter at the target's lowest and
-# highest cohesion; the projection scales to the other diameters and materials by the number of
-# time steps (dt ~ d sqrt(rho_p)).
+# (docs/perf/calibrate.md). The sample is one bed per listed diameter at every cohesion level of
+# the target (a level's cost depends on the levels before it on the bed: the threshold search
+# starts from their thresholds, docs/calibration.md); the projection scales to the other
+# diameters and materials by the number of time steps (dt ~ d sqrt(rho_p)).
 # Usage: scripts/calibrate-estimate.sh [TARGET_CAMPAIGN] [CORES] [SAMPLE_DIAMETERS_UM]
 #   e.g. scripts/calibrate-estimate.sh campaigns/jia-wang-table2.json 2 200
 set -euo pipefail
@@ -19,15 +20,13 @@ fi
 preset=$(sed -n 's/.*"accuracy": *"\([a-z]*\)".*/\1/p' "$target" | head -1)
 preset="${preset:-standard}"
 cohesions=$(sed -n 's/.*"cohesions_G": *\[\([^]]*\)\].*/\1/p' "$target" | head -1)
-lo=$(echo "$cohesions" | tr -d ' ' | cut -d, -f1)
-hi=$(echo "$cohesions" | tr -d ' ' | awk -F, '{print $NF}')
 ustar=$(sed -n 's/.*"u_star": *\({[^}]*}\).*/\1/p' "$target" | head -1)
 sample="out/estimate-$preset"
 mkdir -p out
 cat > "out/estimate-$preset.json" <<JSON
 {"format": "entrain-campaign", "version": 1, "name": "estimate-$preset",
  "description": "Cost sample of preset $preset for $target",
- "materials": ["sand"], "diameters_um": [$diams], "cohesions_G": [$lo, $hi],
+ "materials": ["sand"], "diameters_um": [$diams], "cohesions_G": [$(echo "$cohesions" | tr -d ' ')],
  "u_star": $ustar, "repeats": 1, "seed": 2026, "accuracy": "$preset",
  "fit": {"bootstrap_replicates": 100}}
 JSON

@@ -78,13 +78,18 @@ class DemRunner final : public CaseRunner {
 
     // The search starts from what this bed already told (docs/calibration.md, "Threshold
     // search"): the thresholds of its weaker- and stronger-bonded cases run before this one.
-    // A first step of 1 + 2 tol brackets a good guess with two probes and one bisection.
+    // A first step of 1 + 2 tol brackets a good guess with two probes and one bisection, and
+    // costs up to three probes more on a poor one, so it is taken only where the guess is good:
+    // a line through two thresholds of this bed, or Shao & Lu without cohesion. Shao & Lu's
+    // cohesion term (the one-point rule) falls short of the DEM's bonded beds by 3-4x.
     ex::ThresholdSearch ts;
     ts.relative_tolerance = p.threshold_rel_tol;
-    ts.initial_growth = std::min(ts.growth, 1.0 + 2.0 * p.threshold_rel_tol);
     std::vector<ex::KnownThreshold> known;
     for (const auto& b : c.same_bed_thresholds) known.push_back({b.cohesion_G, b.u_star_t_m_s});
-    ts.u_star_guess_m_s = ex::threshold_guess_m_s(s, known);
+    int points = 0;
+    ts.u_star_guess_m_s = ex::threshold_guess_m_s(s, known, &points);
+    const bool good_guess = points >= 2 || (points == 0 && s.bond_strength_G == 0.0);
+    if (good_guess) ts.initial_growth = std::min(ts.growth, 1.0 + 2.0 * p.threshold_rel_tol);
     r.threshold_guess_m_s = ts.u_star_guess_m_s;
     tp = clk::now();
     try {

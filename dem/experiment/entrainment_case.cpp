@@ -202,7 +202,8 @@ double shao_lu_threshold_m_s(const CaseSpec& s) {
   return 0.111 * std::sqrt((s.density_kg_m3 - rf) / rf * kGravity * d + gamma / (rf * d));
 }
 
-double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>& known) {
+double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>& known,
+                           int* points_used) {
   std::vector<KnownThreshold> k;
   for (const KnownThreshold& t : known)
     if (std::isfinite(t.u_star_t_m_s) && t.u_star_t_m_s > 0.0 && std::isfinite(t.bond_strength_G) &&
@@ -215,6 +216,7 @@ double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>&
     const double u = shao_lu_threshold_m_s(t);
     return u * u;
   };
+  if (points_used) *points_used = static_cast<int>(std::min<std::size_t>(k.size(), 2));
   if (k.empty()) return shao_lu_threshold_m_s(s);
   // Nearest two in F_Phi (ties: the weaker bond first, so the order of `known` does not matter).
   std::sort(k.begin(), k.end(), [c](const KnownThreshold& a, const KnownThreshold& b) {
@@ -224,6 +226,7 @@ double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>&
   double u2;
   const KnownThreshold& a = k[0];
   if (k.size() == 1 || k[1].bond_strength_G == a.bond_strength_G) {
+    if (points_used) *points_used = 1;
     u2 = a.u_star_t_m_s * a.u_star_t_m_s + sl2(c) - sl2(a.bond_strength_G);
   } else {
     const KnownThreshold& b = k[1];

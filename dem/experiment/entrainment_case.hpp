@@ -213,7 +213,9 @@ struct KnownThreshold {
 /// two bond strengths; two or more -> the straight line of u*t^2 through the two known
 /// points nearest in F_Phi. Entries with a non-positive or non-finite u*t are ignored; the
 /// result is at least the largest known u*t at a weaker bond (thresholds grow with cohesion).
-double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>& known);
+/// points_used (if given) gets how many known thresholds the guess rests on: 0, 1 or 2.
+double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>& known,
+                           int* points_used = nullptr);
 
 /// Shao & Lu (2000) threshold, Eq. 12 square-root form, A_N = 0.111, gamma = F_Phi / d.
 double shao_lu_threshold_m_s(const CaseSpec& s);

@@ -241,7 +241,13 @@ TEST(Entrainment, ThresholdGuessFromTheSameBedFollowsEq12sForm) {
   };
   s.bond_strength_G = 10.0;
   // Nothing known: Shao & Lu.
-  EXPECT_DOUBLE_EQ(threshold_guess_m_s(s, {}), sl(10.0));
+  int points = -1;
+  EXPECT_DOUBLE_EQ(threshold_guess_m_s(s, {}, &points), sl(10.0));
+  EXPECT_EQ(points, 0);
+  threshold_guess_m_s(s, {{0.0, 0.2}, {0.0, 0.3}}, &points);  // one bond strength twice
+  EXPECT_EQ(points, 1);
+  threshold_guess_m_s(s, {{0.0, 0.2}, {5.0, 0.3}, {50.0, 0.9}}, &points);
+  EXPECT_EQ(points, 2);
   // One known: its u*t^2 plus Shao & Lu's change of u*t^2.
   const double u0 = 0.2;
   EXPECT_NEAR(threshold_guess_m_s(s, {{0.0, u0}}), std::sqrt(u0 * u0 + sl(10) * sl(10) - sl(0) * sl(0)), 1e-12);
