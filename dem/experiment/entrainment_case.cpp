@@ -216,24 +216,27 @@ double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>&
     const double u = shao_lu_threshold_m_s(t);
     return u * u;
   };
-  if (points_used) *points_used = static_cast<int>(std::min<std::size_t>(k.size(), 2));
+  if (points_used) *points_used = 0;
   if (k.empty()) return shao_lu_threshold_m_s(s);
-  // Nearest two in F_Phi (ties: the weaker bond first, so the order of `known` does not matter).
+  // Nearest two bond strengths in F_Phi (ties: the weaker bond first, so the order of `known`
+  // does not matter).
   std::sort(k.begin(), k.end(), [c](const KnownThreshold& a, const KnownThreshold& b) {
     const double da = std::fabs(a.bond_strength_G - c), db = std::fabs(b.bond_strength_G - c);
     return da != db ? da < db : a.bond_strength_G < b.bond_strength_G;
   });
-  double u2;
   const KnownThreshold& a = k[0];
-  if (k.size() == 1 || k[1].bond_strength_G == a.bond_strength_G) {
-    if (points_used) *points_used = 1;
-    u2 = a.u_star_t_m_s * a.u_star_t_m_s + sl2(c) - sl2(a.bond_strength_G);
-  } else {
-    const KnownThreshold& b = k[1];
-    const double slope = (b.u_star_t_m_s * b.u_star_t_m_s - a.u_star_t_m_s * a.u_star_t_m_s) /
-                         (b.bond_strength_G - a.bond_strength_G);
-    u2 = a.u_star_t_m_s * a.u_star_t_m_s + slope * (c - a.bond_strength_G);
-  }
+  const KnownThreshold* b = nullptr;
+  for (const KnownThreshold& t : k)
+    if (t.bond_strength_G != a.bond_strength_G) {
+      b = &t;
+      break;
+    }
+  if (points_used) *points_used = b ? 2 : 1;
+  const double a2 = a.u_star_t_m_s * a.u_star_t_m_s;
+  const double u2 =
+      b ? a2 + (b->u_star_t_m_s * b->u_star_t_m_s - a2) / (b->bond_strength_G - a.bond_strength_G) *
+                   (c - a.bond_strength_G)
+        : a2 + sl2(c) - sl2(a.bond_strength_G);
   double floor_u = 0.0;
   for (const KnownThreshold& t : k)
     if (t.bond_strength_G < c) floor_u = std::max(floor_u, t.u_star_t_m_s);

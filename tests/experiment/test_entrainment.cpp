@@ -248,6 +248,10 @@ TEST(Entrainment, ThresholdGuessFromTheSameBedFollowsEq12sForm) {
   EXPECT_EQ(points, 1);
   threshold_guess_m_s(s, {{0.0, 0.2}, {5.0, 0.3}, {50.0, 0.9}}, &points);
   EXPECT_EQ(points, 2);
+  // A bond strength given twice: the line goes on to the next one (u*t^2 = 0.04 at 0 G, 1 at 50 G).
+  EXPECT_NEAR(threshold_guess_m_s(s, {{0.0, 0.2}, {0.0, 0.2}, {50.0, 1.0}}, &points),
+              std::sqrt(0.04 + (1.0 - 0.04) / 50.0 * 10.0), 1e-12);
+  EXPECT_EQ(points, 2);
   // One known: its u*t^2 plus Shao & Lu's change of u*t^2.
   const double u0 = 0.2;
   EXPECT_NEAR(threshold_guess_m_s(s, {{0.0, u0}}), std::sqrt(u0 * u0 + sl(10) * sl(10) - sl(0) * sl(0)), 1e-12);
