@@ -79,10 +79,12 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
     bool any_left = false;
     for (const CaseSpec& c : g) {
       const bool done = finished.count(c.id) > 0;
-      if (done)
+      if (done) {
         ++sum.already_done;
-      else
-        ++remaining, any_left = true;
+      } else {
+        ++remaining;
+        any_left = true;
+      }
       group.push_back({c, done});
     }
     if (any_left) case_groups.push_back(std::move(group));
