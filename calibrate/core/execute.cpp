@@ -109,7 +109,7 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
         group = case_groups[next_group++];
       }
       std::vector<CaseSpec::BedThreshold> bed_thresholds;
-      for (GroupCase& gc : group) {
+      for (const GroupCase& gc : group) {
         if (gc.finished) {
           try {
             add_threshold(bed_thresholds, store.load(gc.spec.id));

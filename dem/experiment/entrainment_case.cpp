@@ -240,8 +240,8 @@ double threshold_guess_m_s(const CaseSpec& s, const std::vector<KnownThreshold>&
   double floor_u = 0.0;
   for (const KnownThreshold& t : k)
     if (t.bond_strength_G < c) floor_u = std::max(floor_u, t.u_star_t_m_s);
-  const double u = u2 > 0.0 ? std::sqrt(u2) : 0.0;
-  return std::max(u, floor_u) > 0.0 ? std::max(u, floor_u) : shao_lu_threshold_m_s(s);
+  const double u = std::max(u2 > 0.0 ? std::sqrt(u2) : 0.0, floor_u);
+  return u > 0.0 ? u : shao_lu_threshold_m_s(s);  // a line falling through zero, nothing weaker
 }
 
 WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
