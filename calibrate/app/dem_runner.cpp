@@ -101,6 +101,7 @@ class DemRunner final : public CaseRunner {
       r.t_crit_s = t.t_crit_s;
       r.threshold_particle_steps = t.cost.particle_steps;
       r.threshold_probes = static_cast<int>(t.probes.size());
+      for (const ex::ThresholdProbe& pr : t.probes) r.threshold_probes_at_rest += pr.ended_at_rest;
       if (!t.converged) r.threshold_note = "bracket did not reach the tolerance within the probe limit";
     } catch (const dem::RuntimeError& e) {
       r.threshold_found = false;

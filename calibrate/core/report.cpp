@@ -454,7 +454,7 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
        << " | " << g(mx) << " | " << g(tc) << " | " << g(0.111 * fit::shao_lu_regressor(d, density[mat], coh, rho_f, grav)) << " |\n";
   }
   double wall = 0, ps = 0, bw = 0, tw = 0, rw = 0, bp = 0, tp = 0, rp = 0, cpu = 0, bc = 0, tc = 0, rc = 0;
-  int probes = 0, built = 0;
+  int probes = 0, at_rest = 0, built = 0;
   for (const auto& r : results) {
     wall += r.wall_s;
     ps += r.particle_steps;
@@ -465,6 +465,7 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
     tp += r.threshold_particle_steps;
     rp += r.rates_particle_steps;
     probes += r.threshold_probes;
+    at_rest += r.threshold_probes_at_rest;
     cpu += r.cpu_s;
     bc += r.bed_cpu_s;
     tc += r.threshold_cpu_s;
@@ -478,7 +479,7 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
      << " s per case; wall exceeds it when the machine is shared).\n\n"
      << "| phase | wall (s) | CPU (s) | CPU share | particle-steps |\n|---|---|---|---|---|\n"
      << "| bed build (" << built << " built, the others from the cache) | " << g(bw, 4) << " | " << g(bc, 4) << " | " << g(cpu > 0 ? 100 * bc / cpu : NAN, 3) << "% | " << g(bp, 4) << " |\n"
-     << "| threshold search (" << probes << " probes) | " << g(tw, 4) << " | " << g(tc, 4) << " | " << g(cpu > 0 ? 100 * tc / cpu : NAN, 3) << "% | " << g(tp, 4) << " |\n"
+     << "| threshold search (" << probes << " probes, " << at_rest << " ended at rest) | " << g(tw, 4) << " | " << g(tc, 4) << " | " << g(cpu > 0 ? 100 * tc / cpu : NAN, 3) << "% | " << g(tp, 4) << " |\n"
      << "| rate runs | " << g(rw, 4) << " | " << g(rc, 4) << " | " << g(cpu > 0 ? 100 * rc / cpu : NAN, 3) << "% | " << g(rp, 4) << " |\n\n";
   md << "## Figures\n\n";
   for (const auto& f : w.summary.figures) md << "- `" << f << ".png` (data: `" << f << "*.csv`, script: `" << f << ".gp`)\n";

@@ -75,6 +75,7 @@ json to_json(const CaseResult& r) {
                         {"threshold_particle_steps", r.threshold_particle_steps},
                         {"rates_particle_steps", r.rates_particle_steps},
                         {"threshold_probes", r.threshold_probes},
+                        {"threshold_probes_at_rest", r.threshold_probes_at_rest},
                         {"runner", r.runner}}}};
 }
 
@@ -142,6 +143,7 @@ CaseResult case_result_from_json(const json& j) {
   r.threshold_particle_steps = cost.value("threshold_particle_steps", 0.0);
   r.rates_particle_steps = cost.value("rates_particle_steps", 0.0);
   r.threshold_probes = cost.value("threshold_probes", 0);
+  r.threshold_probes_at_rest = cost.value("threshold_probes_at_rest", 0);
   return r;
 }
 

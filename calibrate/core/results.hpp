@@ -66,6 +66,7 @@ struct CaseResult {
   double cpu_s = 0.0, bed_cpu_s = 0.0, threshold_cpu_s = 0.0, rates_cpu_s = 0.0;
   double bed_particle_steps = 0.0, threshold_particle_steps = 0.0, rates_particle_steps = 0.0;
   int threshold_probes = 0;
+  int threshold_probes_at_rest = 0;  ///< probes ended early, the bed at rest (no take-off)
   std::string runner;
 };
 

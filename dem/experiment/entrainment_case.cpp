@@ -251,6 +251,12 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
     throw ConfigError("u_star_m_s must be finite and >= 0, got " + std::to_string(u_star));
   if (!(opt.duration_s > 0.0) || !std::isfinite(opt.duration_s))
     throw ConfigError("duration_s must be finite and > 0, got " + std::to_string(opt.duration_s));
+  if (opt.stop_at_rest && !(opt.rest_speed_v_ref > 0.0 && opt.rest_speed_v_ref <= 1e-2))
+    throw ConfigError("rest_speed_v_ref must be in (0, 0.01], got " +
+                      std::to_string(opt.rest_speed_v_ref));
+  if (opt.stop_at_rest && !(opt.rest_hold_t_ref >= 0.1 && opt.rest_hold_t_ref <= 100.0))
+    throw ConfigError("rest_hold_t_ref must be in [0.1, 100], got " +
+                      std::to_string(opt.rest_hold_t_ref));
   const auto wall0 = std::chrono::steady_clock::now();
   const double d = s.diameter_m;
 
@@ -311,6 +317,10 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   const bool record = s.trajectory_sample > 0;
   const double grain_volume = M_PI / 6.0 * d * d * d;
   std::vector<std::uint64_t> leaving;
+  // At rest (WindRunOptions::stop_at_rest), speeds compared as squares.
+  const double v_still2 = std::pow(opt.rest_speed_v_ref * v_ref, 2);
+  const double rest_hold_s = opt.rest_hold_t_ref * std::sqrt(d / kGravity);
+  double rest_since = -1.0, rest_max2[2] = {0.0, 0.0};
 
   // Same step count as ceil(duration / dt - 1e-9) while dt stays at dt_base.
   for (std::int64_t k = 0; elapsed < duration - 1e-9 * dt; ++k) {
@@ -406,6 +416,29 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
       next_report += report_dt;
     }
     if (opt.stop_at_first_takeoff && !run.events.empty()) break;
+    if (opt.stop_at_rest) {
+      // At rest for the hold: all below the rest speed, and the fastest no faster in the hold's
+      // second half than in its first (a grain starting to roll out, or rocking ever wider,
+      // speeds up; a settling bed decays, a lone roller keeps its speed).
+      if (!(v2max < v_still2)) {
+        rest_since = -1.0;
+      } else if (rest_since < 0.0) {
+        rest_since = t;
+        rest_max2[0] = rest_max2[1] = v2max;
+      } else {
+        double& half = rest_max2[t - rest_since < 0.5 * rest_hold_s ? 0 : 1];
+        half = std::max(half, v2max);
+        if (t - rest_since >= rest_hold_s) {
+          if (rest_max2[1] <= 1.0201 * rest_max2[0]) {  // within 1% in speed
+            run.ended_at_rest = true;
+            run.at_rest_from_s = rest_since;
+            break;
+          }
+          rest_since = t;  // something speeds up: hold again from here
+          rest_max2[0] = rest_max2[1] = v2max;
+        }
+      }
+    }
     // Next step: halve while the fastest grain would cross > skin / 2 (the engine refuses
     // > skin), double back (never above dt_base) while it would cross < skin / 4 at twice the step.
     const double vmax = std::sqrt(v2max);
@@ -454,6 +487,7 @@ ThresholdResult find_threshold(const CaseSpec& s, const PreparedBed& bed,
   WindRunOptions o;
   o.duration_s = s.threshold_window_s;
   o.stop_at_first_takeoff = true;
+  o.stop_at_rest = q.stop_at_rest;
   auto probe = [&](double u) {
     ProgressFn inner;
     if (progress) {
@@ -468,7 +502,8 @@ ThresholdResult find_threshold(const CaseSpec& s, const PreparedBed& bed,
     r.cost.steps += w.cost.steps;
     r.cost.particle_steps += w.cost.particle_steps;
     r.cost.wall_s += w.cost.wall_s;
-    ThresholdProbe pr{u, w.first_takeoff_s >= 0.0, w.first_takeoff_s};
+    ThresholdProbe pr{u, w.first_takeoff_s >= 0.0, w.first_takeoff_s, w.ended_at_rest,
+                      w.duration_s};
     r.probes.push_back(pr);
     return pr;
   };

@@ -131,11 +131,26 @@ struct WindRun {
   std::int64_t parked_end = 0;         ///< grains below the support, out of the engine (exact)
   RunCost cost;
   std::vector<Trajectory> trajectories;  ///< up to spec.trajectory_sample, rest to take-off
+  /// The run ended before duration_s because the bed came to rest (WindRunOptions::stop_at_rest);
+  /// at_rest_from_s is when the rest that ended it began (-1: not at rest).
+  bool ended_at_rest = false;
+  double at_rest_from_s = -1.0;
 };
 
 struct WindRunOptions {
   double duration_s = 0.05;
   bool stop_at_first_takeoff = false;
+  /// End the run once the bed is at rest: for rest_hold_t_ref sqrt(d / g) on end, every unfrozen
+  /// grain slower than rest_speed_v_ref sqrt(g d), and the fastest no faster (within 1%) in
+  /// the hold's second half than in its first, so nothing speeds up. The wind is steady and the
+  /// drag depends on the grains' positions and velocities only, so such a bed stays as it is:
+  /// the run's outcome stands for the whole duration (docs/physics.md (part 2), "A probe that
+  /// comes to rest"). A settling bed decays to the round-off floor (~1e-12 sqrt(g d)); a lone
+  /// grain rolling on the frictionless floor of an unfrozen bed keeps ~1e-4 sqrt(g d) and lifts
+  /// nothing. Spin is not counted: rotation that moves a grain shows in its velocity.
+  bool stop_at_rest = false;
+  double rest_speed_v_ref = 1e-4;   ///< (0, 1e-2]
+  double rest_hold_t_ref = 1.0;     ///< [0.1, 100]
 };
 
 /// Runs the wind at u* on the prepared bed (loaded afresh) for duration_s.
@@ -153,12 +168,18 @@ struct ThresholdSearch {
   double initial_growth = 0.0;
   double relative_tolerance = 0.02; ///< stop when (hi - lo) <= tol * hi, (0, 1)
   int max_probes = 24;
+  /// A probe whose bed comes to rest ends there without take-off (WindRunOptions::stop_at_rest):
+  /// the same outcome as the whole window, at a fraction of its cost for probes below the
+  /// threshold. Off: every probe below the threshold runs the whole window.
+  bool stop_at_rest = true;
 };
 
 struct ThresholdProbe {
   double u_star_m_s = 0.0;
   bool entrained = false;
   double first_takeoff_s = -1.0;
+  bool ended_at_rest = false;    ///< no take-off: the bed came to rest before the window's end
+  double simulated_s = 0.0;      ///< time the probe ran
 };
 
 struct ThresholdResult {

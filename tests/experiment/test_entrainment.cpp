@@ -60,6 +60,46 @@ TEST(Entrainment, CalmBedBelowThresholdLosesNoGrain) {
   EXPECT_NEAR(w.duration_s, 0.04, 2e-6);
 }
 
+// A bed that comes to rest under the steady wind ends its run there (WindRunOptions::
+// stop_at_rest): the same outcome as the whole run (no take-off, no grain lost), in fewer steps.
+// A bed that keeps moving never ends at rest.
+TEST(Entrainment, ARunWhoseBedComesToRestEndsThereWithTheSameOutcome) {
+  const CaseSpec s = small_case();
+  WindRunOptions o;
+  o.duration_s = 0.05;
+  const WindRun full = run_wind(s, small_bed(), 0.2, o);
+  o.stop_at_rest = true;
+  const WindRun rest = run_wind(s, small_bed(), 0.2, o);
+  EXPECT_TRUE(full.events.empty());
+  EXPECT_FALSE(full.ended_at_rest);
+  ASSERT_TRUE(rest.ended_at_rest);
+  EXPECT_TRUE(rest.events.empty());
+  EXPECT_EQ(rest.grains_end, full.grains_end);
+  EXPECT_DOUBLE_EQ(rest.h_bed_end_m, full.h_bed_end_m);
+  // It rested for the hold, one sqrt(d / g), before it ended, and ended early.
+  const double hold = std::sqrt(s.diameter_m / 9.8);
+  EXPECT_GT(rest.at_rest_from_s, 0.0);
+  EXPECT_GE(rest.duration_s - rest.at_rest_from_s, hold - 2.0 * rest.dt_s);
+  EXPECT_LT(rest.duration_s, 0.8 * full.duration_s);
+  EXPECT_LT(rest.cost.steps, full.cost.steps);
+  // Far above the threshold the bed never rests.
+  o.duration_s = 0.005;
+  const WindRun strong = run_wind(s, small_bed(), kStrongWind, o);
+  EXPECT_FALSE(strong.ended_at_rest);
+  EXPECT_NEAR(strong.duration_s, 0.005, 2e-6);
+  // Bad options name the field and the range.
+  o.rest_speed_v_ref = 0.0;
+  try {
+    run_wind(s, small_bed(), 0.2, o);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rest_speed_v_ref must be in (0, 0.01]"), std::string::npos);
+  }
+  o.rest_speed_v_ref = 1e-4;
+  o.rest_hold_t_ref = 0.01;
+  EXPECT_THROW(run_wind(s, small_bed(), 0.2, o), ConfigError);
+}
+
 // Strong winds cap the time step so that a grain driven at the wind speed of its top (1.5 d
 // above H_bed) moves at most half the neighbour skin (0.1 d) per step; moderate winds keep the
 // preset's fraction of the contact time.

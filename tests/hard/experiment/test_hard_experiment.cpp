@@ -88,10 +88,23 @@ TEST(HardExperiment, WindExactlyAtTheThresholdBracket) {
   o.duration_s = s.threshold_window_s;
   o.stop_at_first_takeoff = true;
   // Bit-for-bit reproducible: the lower end never entrains in the window, the upper end
-  // entrains at exactly t_crit.
+  // entrains at exactly t_crit. The search's probes below the threshold end once the bed is at
+  // rest (ThresholdSearch::stop_at_rest); the lower end run here over the whole window without
+  // that shortcut confirms the outcome at the probe nearest the threshold.
+  std::size_t at_rest = 0;
+  for (const ThresholdProbe& p : m.threshold.probes) {
+    if (p.ended_at_rest) {
+      EXPECT_FALSE(p.entrained);
+      EXPECT_LT(p.simulated_s, s.threshold_window_s);
+      ++at_rest;
+    }
+  }
+  EXPECT_GE(at_rest, 1u);
   const WindRun lo = run_wind(s, m.bed, m.threshold.lower_m_s, o);
+  EXPECT_FALSE(lo.ended_at_rest);
   EXPECT_TRUE(lo.events.empty());
   EXPECT_EQ(lo.grains_end, lo.grains_start);
+  EXPECT_NEAR(lo.duration_s, s.threshold_window_s, 2e-6);
   const WindRun hi = run_wind(s, m.bed, m.threshold.upper_m_s, o);
   ASSERT_EQ(hi.events.empty(), false);
   EXPECT_DOUBLE_EQ(hi.first_takeoff_s, m.threshold.t_crit_s);
