@@ -43,13 +43,17 @@ TEST(Store, SavesAtomicallyAndRefusesAnotherCampaign) {
   const ResultStore s = ResultStore::open_or_create(dir, c);
   entrain::cal::testing::SyntheticTestRunner runner;
   const auto cases = enumerate_cases(c);
-  const CaseResult r = runner.run(cases[0], c, {});
+  CaseResult r = runner.run(cases[0], c, {});
+  r.threshold_probes = 5;
+  r.threshold_probes_at_rest = 2;
   s.save(r);
   EXPECT_TRUE(fs::exists(s.case_path(r.id)));
   const CaseResult back = s.load(r.id);
   EXPECT_EQ(back.rates.size(), r.rates.size());
   EXPECT_EQ(back.rates[1].takeoffs[3].speed_m_s, r.rates[1].takeoffs[3].speed_m_s);  // exact round trip
   EXPECT_EQ(back.u_star_t_m_s, r.u_star_t_m_s);
+  EXPECT_EQ(back.threshold_probes, 5);
+  EXPECT_EQ(back.threshold_probes_at_rest, 2);
   // A leftover temporary file (a write killed before its rename) is not a finished case.
   std::ofstream(fs::path(dir) / "cases" / ".tmp-x.json-1-1") << "{\"trunc";
   // A garbage file is reported, not counted.
@@ -279,6 +283,7 @@ TEST(Report, WritesCsvFiguresAndSummary) {
   EXPECT_NE(text.find("Table 3: sand"), std::string::npos);
   EXPECT_NE(text.find("0.111"), std::string::npos);  // the seed's value beside the fit
   EXPECT_NE(text.find("0.62"), std::string::npos);
+  EXPECT_NE(text.find(" ended at rest) |"), std::string::npos);  // the cost table's probe count
   const bool gnuplot = std::system((gnuplot_program() + " --version > /dev/null 2>&1").c_str()) == 0;
   if (gnuplot) {
     EXPECT_EQ(r.png_written, r.figures.size());
