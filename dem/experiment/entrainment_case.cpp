@@ -8,6 +8,8 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "dem/core/error.hpp"
 #include "dem/experiment/aero_drag.hpp"
@@ -120,6 +122,34 @@ class DeepGrains {
   double depth_, support_;
   std::vector<GrainInit> parked_;
   std::int64_t frozen_ = 0;
+};
+
+// Path length of each grain since the wind started (TakeoffEvent::path_length_m), kept by engine
+// slot: the engine reorders its grains only when it rebuilds its lists or adds or removes grains,
+// so ids are matched to slots only then, not once per grain and step through a hash map.
+class PathLengths {
+ public:
+  // Slot-aligned lengths for the engine's current order.
+  double* sync(const ParticleStore& p) {
+    const std::size_t n = p.size();
+    if (n == ids_.size() && std::equal(ids_.begin(), ids_.end(), p.id.begin())) return len_.data();
+    std::vector<std::pair<std::uint64_t, double>> old;
+    old.reserve(ids_.size());
+    for (std::size_t k = 0; k < ids_.size(); ++k)
+      if (len_[k] != 0.0) old.emplace_back(ids_[k], len_[k]);
+    std::sort(old.begin(), old.end());
+    ids_.assign(p.id.begin(), p.id.end());
+    len_.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto it = std::lower_bound(old.begin(), old.end(), std::make_pair(ids_[i], -1.0));
+      if (it != old.end() && it->first == ids_[i]) len_[i] = it->second;
+    }
+    return len_.data();
+  }
+
+ private:
+  std::vector<std::uint64_t> ids_;
+  std::vector<double> len_;
 };
 
 }  // namespace
@@ -309,7 +339,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   const double duration = opt.duration_s;
   const double report_dt = duration / 200.0;
   double elapsed = 0.0, next_report = report_dt;
-  std::unordered_map<std::uint64_t, double> path;
+  PathLengths path;
   std::unordered_map<std::uint64_t, int> broken;
   std::unordered_map<std::uint64_t, Trajectory> moving;  // trajectory buffers, from rest
   const double v_ref = std::sqrt(kGravity * d);
@@ -337,11 +367,12 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
     const double t = e.time_s() - t0;
     std::int64_t active = 0;
     double v2max = 0.0;
+    double* const len = path.sync(p);
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.frozen[i]) continue;
       ++active;
       const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-      if (v2 > 0.0) path[p.id[i]] += std::sqrt(v2) * dt;
+      if (v2 > 0.0) len[i] += std::sqrt(v2) * dt;
       v2max = std::max(v2max, v2);
     }
     run.cost.particle_steps += static_cast<double>(active);
@@ -384,8 +415,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
       ev.beta_deg = takeoff_beta_deg(ev.velocity_m_s);
       const auto bi = broken.find(ev.grain_id);
       ev.bonds_broken = bi == broken.end() ? 0 : bi->second;
-      const auto pi = path.find(ev.grain_id);
-      ev.path_length_m = pi == path.end() ? 0.0 : pi->second;
+      ev.path_length_m = len[i];
       ev.h_bed_m = hb.value_m();
       if (record) {
         auto it = moving.find(ev.grain_id);
@@ -404,7 +434,6 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
       e.clear_broken_bonds();  // bonds cut by the removal are not broken "on the way"
       for (auto id : leaving) {
         hb.remove_volume(grain_volume);  // Eq. 11
-        path.erase(id);
         broken.erase(id);
       }
       drag->set_h_bed(hb.value_m());
