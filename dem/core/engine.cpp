@@ -510,63 +510,86 @@ struct Engine::Impl {
       members.resize(n);
       std::iota(members.begin(), members.end(), 0);
     }
+    // Grains are visited in index order, so the stateful old pairs of grain i are the run of
+    // `old` from the cursor on (keys i << 32 | j), and each grain's pairs form one segment of
+    // `fresh`, sorted by j on its own: the same half list, ordered by (i, j), as one global sort.
+    // Sorted grains (members[m] == m) skip whole cells below i; the stencil is recomputed only
+    // when the cell changes (grains are in cell order).
+    std::size_t oc = 0;  // first old pair with key >= i << 32
+    int stencil_of = -1;
     for (std::size_t i = 0; i < n; ++i) {
       const int c = cell_sorted[i];
-      const int cx = c % nc[0], cy = (c / nc[0]) % nc[1], cz = c / (nc[0] * nc[1]);
-      nb.clear();
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int z = cz + dz;
-        if (z < 0 || z >= nc[2]) continue;
-        for (int dy = -1; dy <= 1; ++dy) {
-          int y = cy + dy;
-          if (y < 0 || y >= nc[1]) {
-            if (!per[1]) continue;
-            y = (y + nc[1]) % nc[1];
-          }
-          for (int dx = -1; dx <= 1; ++dx) {
-            int x = cx + dx;
-            if (x < 0 || x >= nc[0]) {
-              if (!per[0]) continue;
-              x = (x + nc[0]) % nc[0];
+      if (c != stencil_of) {
+        stencil_of = c;
+        const int cx = c % nc[0], cy = (c / nc[0]) % nc[1], cz = c / (nc[0] * nc[1]);
+        nb.clear();
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int z = cz + dz;
+          if (z < 0 || z >= nc[2]) continue;
+          for (int dy = -1; dy <= 1; ++dy) {
+            int y = cy + dy;
+            if (y < 0 || y >= nc[1]) {
+              if (!per[1]) continue;
+              y = (y + nc[1]) % nc[1];
             }
-            nb.push_back((z * nc[1] + y) * nc[0] + x);
+            for (int dx = -1; dx <= 1; ++dx) {
+              int x = cx + dx;
+              if (x < 0 || x >= nc[0]) {
+                if (!per[0]) continue;
+                x = (x + nc[0]) % nc[0];
+              }
+              nb.push_back((z * nc[1] + y) * nc[0] + x);
+            }
           }
         }
+        std::sort(nb.begin(), nb.end());
+        nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
       }
-      std::sort(nb.begin(), nb.end());
-      nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+      const std::int32_t si = static_cast<std::int32_t>(i);
+      const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i], mi = p.mass[i];
+      const std::size_t seg = fresh.size();
       for (int cc : nb) {
-        for (std::int32_t m = count[cc]; m < count[cc + 1]; ++m) {
+        std::int32_t m0 = count[cc];
+        const std::int32_t m1 = count[cc + 1];
+        if (sort) {
+          if (m1 <= si + 1) continue;
+          m0 = std::max(m0, si + 1);
+        }
+        for (std::int32_t m = m0; m < m1; ++m) {
           const std::int32_t j = members[m];
-          if (j <= static_cast<std::int32_t>(i)) continue;
-          double dx = X[j] - X[i], dy = Y[j] - Y[i], dz = Z[j] - Z[i];
+          if (j <= si) continue;
+          double dx = X[j] - xi, dy = Y[j] - yi, dz = Z[j] - zi;
           if (per[0]) dx = wrap_delta(dx, L[0], halfL[0]);
           if (per[1]) dy = wrap_delta(dy, L[1], halfL[1]);
-          const double rc = R[i] + R[j] + skin;
+          const double rc = ri + R[j] + skin;
           if (dx * dx + dy * dy + dz * dz >= rc * rc) continue;
           Pair q;
-          q.i = static_cast<std::int32_t>(i);
+          q.i = si;
           q.j = j;
-          q.kn = contact::pair_normal_stiffness(R[i], R[j], E);
-          q.sq = std::sqrt(contact::effective_mass(p.mass[i], p.mass[j]) * q.kn);
-          const std::uint64_t key = (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j);
-          auto it = std::lower_bound(old.begin(), old.end(), key,
-                                     [](const Old& u, std::uint64_t k) { return u.key < k; });
-          if (it != old.end() && it->key == key) {
-            q.hx = it->q.hx;
-            q.hy = it->q.hy;
-            q.hz = it->q.hz;
-            q.fn = it->q.fn;
-            q.flags = bonds_on ? it->q.flags : 0u;
-            used[it - old.begin()] = 1;
-          }
+          q.kn = contact::pair_normal_stiffness(ri, R[j], E);
+          q.sq = std::sqrt(contact::effective_mass(mi, p.mass[j]) * q.kn);
           fresh.push_back(q);
         }
       }
+      std::sort(fresh.begin() + static_cast<std::ptrdiff_t>(seg), fresh.end(),
+                [](const Pair& u, const Pair& v) { return u.j < v.j; });
+      const std::uint64_t key_i = static_cast<std::uint64_t>(i) << 32;
+      while (oc < old.size() && old[oc].key < key_i) ++oc;
+      std::size_t o = oc;
+      for (std::size_t k = seg; k < fresh.size() && o < old.size(); ++k) {
+        Pair& q = fresh[k];
+        const std::uint64_t key = key_i | static_cast<std::uint32_t>(q.j);
+        while (o < old.size() && old[o].key < key) ++o;  // both runs ascend in j
+        if (o < old.size() && old[o].key == key) {
+          q.hx = old[o].q.hx;
+          q.hy = old[o].q.hy;
+          q.hz = old[o].q.hz;
+          q.fn = old[o].q.fn;
+          q.flags = bonds_on ? old[o].q.flags : 0u;
+          used[o] = 1;
+        }
+      }
     }
-    // Half list sorted by i then j: deterministic order independent of the stencil.
-    std::sort(fresh.begin(), fresh.end(),
-              [](const Pair& u, const Pair& v) { return u.i != v.i ? u.i < v.i : u.j < v.j; });
     if (bonds_on) {
       for (std::size_t k = 0; k < old.size(); ++k) {
         if (used[k] || !(old[k].q.flags & kBonded)) continue;
