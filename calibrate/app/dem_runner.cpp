@@ -36,6 +36,7 @@ ex::CaseSpec experiment_spec(const CaseSpec& c, const AccuracyPreset& p) {
   s.threshold_window_s = p.threshold_window_s;
   s.rate_duration_s = p.rate_duration_s;
   s.rate_transient_s = p.rate_transient_s;
+  s.rate_max_erosion_d = p.rate_max_erosion_d;
   s.frozen_depth_d = p.frozen_depth_d;
   s.threads = 1;  // parallelism is over cases (one worker thread each)
   return s;
@@ -130,6 +131,7 @@ class DemRunner final : public CaseRunner {
       rr.window_start_s = q.window_start_s;
       rr.window_end_s = q.window_end_s;
       rr.steady = q.steady;
+      rr.ended_eroded = q.ended_eroded;
       rr.t_first_s = q.t_crit_s;
       for (const auto& e : q.run.events) rr.takeoffs.push_back({e.speed_m_s, e.alpha_deg, e.beta_deg, e.time_s});
       r.rates_particle_steps += q.run.cost.particle_steps;

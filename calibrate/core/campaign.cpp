@@ -137,8 +137,8 @@ const std::vector<AccuracyPreset>& presets() {
 
 void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   check_keys(o, ptr, {"dt_fraction", "box_x_d", "box_y_d", "box_z_d", "grains_per_d2",
-                      "threshold_window_s", "rate_duration_s", "rate_transient_s", "repeats",
-                      "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol"});
+                      "threshold_window_s", "rate_duration_s", "rate_transient_s", "rate_max_erosion_d",
+                      "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol"});
   if (o.contains("dt_fraction")) p.dt_fraction = get_num(o["dt_fraction"], ptr + "/dt_fraction", 0.0, 0.2, true);
   if (o.contains("box_x_d")) p.box_x_d = get_num(o["box_x_d"], ptr + "/box_x_d", 3.0, 1000.0, false, "d");
   if (o.contains("box_y_d")) p.box_y_d = get_num(o["box_y_d"], ptr + "/box_y_d", 3.0, 1000.0, false, "d");
@@ -147,6 +147,11 @@ void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   if (o.contains("threshold_window_s")) p.threshold_window_s = get_num(o["threshold_window_s"], ptr + "/threshold_window_s", 0.0, 100.0, true, "s");
   if (o.contains("rate_duration_s")) p.rate_duration_s = get_num(o["rate_duration_s"], ptr + "/rate_duration_s", 0.0, 100.0, true, "s");
   if (o.contains("rate_transient_s")) p.rate_transient_s = get_num(o["rate_transient_s"], ptr + "/rate_transient_s", 0.0, 100.0, false, "s");
+  if (o.contains("rate_max_erosion_d")) {
+    p.rate_max_erosion_d = get_num(o["rate_max_erosion_d"], ptr + "/rate_max_erosion_d", 0.0, 1000.0, false, "d");
+    if (p.rate_max_erosion_d > 0.0 && p.rate_max_erosion_d < 0.25)
+      fail(ptr + "/rate_max_erosion_d", "must be 0 (never) or in [0.25, 1000] d, got " + short_num(p.rate_max_erosion_d));
+  }
   if (o.contains("h0_d")) p.h0_d = get_num(o["h0_d"], ptr + "/h0_d", 1.0, 1000.0, true, "d");
   if (o.contains("repeats")) p.repeats = static_cast<int>(get_int(o["repeats"], ptr + "/repeats", 1, 1000));
   if (o.contains("frozen_depth_d")) p.frozen_depth_d = get_num(o["frozen_depth_d"], ptr + "/frozen_depth_d", 0.0, 100.0, false, "d");
@@ -225,6 +230,7 @@ nlohmann::json preset_to_json(const AccuracyPreset& p) {
               {"threshold_window_s", p.threshold_window_s},
               {"rate_duration_s", p.rate_duration_s},
               {"rate_transient_s", p.rate_transient_s},
+              {"rate_max_erosion_d", p.rate_max_erosion_d},
               {"repeats", p.repeats},
               {"frozen_depth_d", p.frozen_depth_d},
               {"insert_height_d", p.insert_height_d},

@@ -266,7 +266,8 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
       for (const auto& q : r.rates)
         rows.push_back(r.material + "," + g(r.diameter_m * 1e6, 6) + "," + g(r.cohesion_G, 6) + "," + std::to_string(r.repeat) +
                        "," + g(q.u_star_m_s, 6) + "," + g(q.rate_per_m2_s, 6) + "," + g(q.rate_sigma_per_m2_s, 6) + "," +
-                       std::to_string(q.count_in_window) + "," + (q.steady ? "1" : "0"));
+                       std::to_string(q.count_in_window) + "," + (q.steady ? "1" : "0") + "," +
+                       (q.ended_eroded ? "1" : "0") + "," + g(q.window_end_s - q.window_start_s, 6));
     for (const auto& [k, gr] : groups) {
       if (gr.ut.empty()) continue;
       const auto& [mat, d, coh] = k;
@@ -282,7 +283,7 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
         curve.push_back(mat + "," + g(d * 1e6, 6) + "," + g(coh, 6) + "," + g(u, 6) + "," + g(ne, 6));
       }
     }
-    w.csv("fig6_rate_vs_ustar.csv", "material,diameter_um,cohesion_G,repeat,u_star_m_s,rate_per_m2_s,rate_sigma_per_m2_s,count_in_window,steady", rows);
+    w.csv("fig6_rate_vs_ustar.csv", "material,diameter_um,cohesion_G,repeat,u_star_m_s,rate_per_m2_s,rate_sigma_per_m2_s,count_in_window,steady,ended_eroded,window_s", rows);
     w.csv("fig6_eq13_curves.csv", "material,diameter_um,cohesion_G,u_star_m_s,rate_eq13_per_m2_s", curve);
     std::string p = "set title 'Entrainment rate vs u* (Fig. 6); lines: Eq. 13 with the fitted xi and the mean u*_t'\n"
                     "set xlabel 'u* (m/s)'\nset ylabel 'N_e (m^{-2} s^{-1})'\nplot ";
@@ -454,8 +455,12 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
        << " | " << g(mx) << " | " << g(tc) << " | " << g(0.111 * fit::shao_lu_regressor(d, density[mat], coh, rho_f, grav)) << " |\n";
   }
   double wall = 0, ps = 0, bw = 0, tw = 0, rw = 0, bp = 0, tp = 0, rp = 0, cpu = 0, bc = 0, tc = 0, rc = 0;
-  int probes = 0, at_rest = 0, built = 0;
+  int probes = 0, at_rest = 0, built = 0, rate_runs = 0, eroded = 0;
   for (const auto& r : results) {
+    for (const auto& q : r.rates) {
+      ++rate_runs;
+      eroded += q.ended_eroded;
+    }
     wall += r.wall_s;
     ps += r.particle_steps;
     bw += r.bed_wall_s;
@@ -480,7 +485,7 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
      << "| phase | wall (s) | CPU (s) | CPU share | particle-steps |\n|---|---|---|---|---|\n"
      << "| bed build (" << built << " built, the others from the cache) | " << g(bw, 4) << " | " << g(bc, 4) << " | " << g(cpu > 0 ? 100 * bc / cpu : NAN, 3) << "% | " << g(bp, 4) << " |\n"
      << "| threshold search (" << probes << " probes, " << at_rest << " ended at rest) | " << g(tw, 4) << " | " << g(tc, 4) << " | " << g(cpu > 0 ? 100 * tc / cpu : NAN, 3) << "% | " << g(tp, 4) << " |\n"
-     << "| rate runs | " << g(rw, 4) << " | " << g(rc, 4) << " | " << g(cpu > 0 ? 100 * rc / cpu : NAN, 3) << "% | " << g(rp, 4) << " |\n\n";
+     << "| rate runs (" << rate_runs << ", " << eroded << " ended with the bed eroded) | " << g(rw, 4) << " | " << g(rc, 4) << " | " << g(cpu > 0 ? 100 * rc / cpu : NAN, 3) << "% | " << g(rp, 4) << " |\n\n";
   md << "## Figures\n\n";
   for (const auto& f : w.summary.figures) md << "- `" << f << ".png` (data: `" << f << "*.csv`, script: `" << f << ".gp`)\n";
   for (const auto& wn : w.summary.warnings) md << "\n> warning: " << wn << "\n";

@@ -40,6 +40,7 @@ json to_json(const CaseResult& r) {
                      {"window_start_s", q.window_start_s},
                      {"window_end_s", q.window_end_s},
                      {"steady", q.steady},
+                     {"ended_eroded", q.ended_eroded},
                      {"t_first_s", q.t_first_s},
                      {"takeoffs", {{"speed_m_s", sp}, {"alpha_deg", al}, {"beta_deg", be}, {"time_s", ti}}}});
   }
@@ -117,6 +118,8 @@ CaseResult case_result_from_json(const json& j) {
     x.window_start_s = field<double>(q, "window_start_s", wr);
     x.window_end_s = field<double>(q, "window_end_s", wr);
     x.steady = field<bool>(q, "steady", wr);
+    // Absent in stores written before the erosion end (2026-12-16): those runs never ended so.
+    x.ended_eroded = q.contains("ended_eroded") ? field<bool>(q, "ended_eroded", wr) : false;
     x.t_first_s = field<double>(q, "t_first_s", wr);
     const json t = field<json>(q, "takeoffs", wr);
     const auto sp = field<std::vector<double>>(t, "speed_m_s", wr + " takeoffs");

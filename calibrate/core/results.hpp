@@ -27,6 +27,7 @@ struct RateRecord {
   std::int64_t count_in_window = 0;
   double window_start_s = 0.0, window_end_s = 0.0;
   bool steady = false;
+  bool ended_eroded = false;  // the bed came down by rate_max_erosion_d: run and window ended there
   double t_first_s = -1.0;  // first take-off at this u* (Fig. 4); -1 if none
   std::vector<TakeoffRecord> takeoffs;  // every take-off of the run
 };

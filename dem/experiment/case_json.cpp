@@ -107,11 +107,13 @@ void parse_case(const json& c, CaseSpec& s) {
   if (c.contains("windows")) {
     const json& w = c["windows"];
     const std::string p = P + "/windows";
-    check_keys(w, p, {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks"});
+    check_keys(w, p, {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks",
+                      "rate_max_erosion_d"});
     s.threshold_window_s = get_number(w, p, "threshold_s", s.threshold_window_s, 1e-6, 100.0);
     s.rate_duration_s = get_number(w, p, "rate_duration_s", s.rate_duration_s, 1e-6, 100.0);
     s.rate_transient_s = get_number(w, p, "rate_transient_s", s.rate_transient_s, 0.0, 100.0);
     s.rate_blocks = static_cast<int>(get_number(w, p, "rate_blocks", s.rate_blocks, 2, 100));
+    s.rate_max_erosion_d = get_number(w, p, "rate_max_erosion_d", s.rate_max_erosion_d, 0.0, 1000.0);
   }
   s.frozen_depth_d = get_number(c, P, "frozen_depth_d", s.frozen_depth_d, 0.0, 1000.0);
   s.refreeze_every_steps = static_cast<std::int64_t>(get_number(

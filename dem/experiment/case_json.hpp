@@ -10,7 +10,8 @@
 //     "air":      {"density_kg_m3", "kinematic_viscosity_m2_s"},
 //     "wind":     {"kappa", "z0_d", "table": {"z_m": [...], "u_m_s": [...], "u_star_m_s"}},
 //     "effects":  {"lift", "lift_coefficient", "shading", "shading_slope"},
-//     "windows":  {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks"},
+//     "windows":  {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks",
+//                  "rate_max_erosion_d"},
 //     "frozen_depth_d", "refreeze_every_steps", "threads"
 //   },
 //   "cache_dir": "bed-cache",

@@ -179,6 +179,10 @@ void validate_case_spec(const CaseSpec& s) {
   if (s.rate_transient_s >= s.rate_duration_s)
     throw ConfigError("case.rate_transient_s must be < rate_duration_s");
   check_range(s.rate_blocks, 2, 100, "rate_blocks");
+  check_range(s.rate_max_erosion_d, 0.0, 1000.0, "rate_max_erosion_d");
+  if (s.rate_max_erosion_d > 0.0 && s.rate_max_erosion_d < 0.25)
+    throw ConfigError("case.rate_max_erosion_d must be 0 (off) or in [0.25, 1000] (a quarter of a "
+                      "grain layer at least), got " + std::to_string(s.rate_max_erosion_d));
   check_range(s.frozen_depth_d, 0.0, 1000.0, "frozen_depth_d");
   if (s.frozen_depth_d > 0.0 && s.frozen_depth_d < 1.5)
     throw ConfigError("case.frozen_depth_d must be 0 (off) or >= 1.5 (a surface grain's "
@@ -287,6 +291,9 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   if (opt.stop_at_rest && !(opt.rest_hold_t_ref >= 0.1 && opt.rest_hold_t_ref <= 100.0))
     throw ConfigError("rest_hold_t_ref must be in [0.1, 100], got " +
                       std::to_string(opt.rest_hold_t_ref));
+  if (!(opt.max_erosion_m >= 0.0) || !std::isfinite(opt.max_erosion_m))
+    throw ConfigError("max_erosion_m must be finite and >= 0 (0 = no limit), got " +
+                      std::to_string(opt.max_erosion_m));
   const auto wall0 = std::chrono::steady_clock::now();
   const double d = s.diameter_m;
 
@@ -439,12 +446,19 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
       drag->set_h_bed(hb.value_m());
     }
     run.cost.steps = k + 1;
+    // The bed has come down as far as the run may take it (WindRunOptions::max_erosion_m).
+    const bool eroded = opt.max_erosion_m > 0.0 &&
+                        run.h_bed_start_m - hb.value_m() >= opt.max_erosion_m * (1.0 - 1e-12);
     if (deep && (k + 1) % s.refreeze_every_steps == 0) deep->update(e, hb.value_m());
     if (progress && (elapsed >= next_report || elapsed >= duration - 1e-9 * dt)) {
       progress({"wind u*=" + std::to_string(u_star), std::min(elapsed, duration), duration});
       next_report += report_dt;
     }
     if (opt.stop_at_first_takeoff && !run.events.empty()) break;
+    if (eroded) {
+      run.ended_eroded = true;
+      break;
+    }
     if (opt.stop_at_rest) {
       // At rest for the hold: all below the rest speed, and the fastest no faster in the hold's
       // second half than in its first (a grain starting to roll out, or rocking ever wider,
@@ -598,10 +612,12 @@ RateResult measure_rate(const CaseSpec& s, const PreparedBed& bed, double u_star
   validate_case_spec(s);
   WindRunOptions o;
   o.duration_s = s.rate_duration_s;
+  o.max_erosion_m = s.rate_max_erosion_d * s.diameter_m;
   RateResult r;
   r.u_star_m_s = u_star;
   r.run = run_wind(s, bed, u_star, o, progress);
   r.t_crit_s = r.run.first_takeoff_s;
+  r.ended_eroded = r.run.ended_eroded;
   const double area = s.box_x_d * s.box_y_d * s.diameter_m * s.diameter_m;
   r.block_counts.assign(static_cast<std::size_t>(s.rate_blocks), 0);
   if (r.run.first_takeoff_s < 0.0) {
@@ -614,6 +630,13 @@ RateResult measure_rate(const CaseSpec& s, const PreparedBed& bed, double u_star
   } else {
     r.window_start_s = r.run.first_takeoff_s + s.rate_transient_s;
     r.window_end_s = r.run.duration_s;
+    if (r.run.ended_eroded) {
+      // A bed lifted faster than the transient lasts: the window keeps at least the second
+      // half of the eroded grains (from the take-off that brought the bed down by half the
+      // allowed depth), start-up included, rather than nothing.
+      const TakeoffEvent& half = r.run.events[(r.run.events.size() - 1) / 2];
+      r.window_start_s = std::min(r.window_start_s, half.time_s);
+    }
     const double T = r.window_end_s - r.window_start_s;
     if (T > 0.0) {
       for (const TakeoffEvent& ev : r.run.events) {

@@ -69,6 +69,13 @@ struct CaseSpec {
   double rate_transient_s = 0.01;
   /// Number of blocks the steady window is cut into for the steadiness test, [2, 100].
   int rate_blocks = 5;
+  /// Rate run: the run and its window end once the bed surface has come down this many
+  /// diameters (Eq. 11, from the take-offs), so that the rate is that of the bed the threshold
+  /// was found on, not of a bed blown down towards its floor: a bonded bed above its threshold
+  /// is lifted whole within the run, and a window that runs on past that counts the bed's
+  /// inventory, not its rate (docs/physics.md (part 2), "A bed that erodes"). 0 = off,
+  /// else [0.25, 1000].
+  double rate_max_erosion_d = 2.0;
 
   // ---- cost ----
   /// Grains whose centre lies deeper than frozen_depth_d * d below H_bed are frozen (not
@@ -135,6 +142,9 @@ struct WindRun {
   /// at_rest_from_s is when the rest that ended it began (-1: not at rest).
   bool ended_at_rest = false;
   double at_rest_from_s = -1.0;
+  /// The run ended before duration_s because the bed surface had come down by
+  /// WindRunOptions::max_erosion_m (take-offs of the run's last step included).
+  bool ended_eroded = false;
 };
 
 struct WindRunOptions {
@@ -151,6 +161,8 @@ struct WindRunOptions {
   bool stop_at_rest = false;
   double rest_speed_v_ref = 1e-4;   ///< (0, 1e-2]
   double rest_hold_t_ref = 1.0;     ///< [0.1, 100]
+  /// End the run once H_bed (Eq. 11) has come down this far from its start; 0 = never.
+  double max_erosion_m = 0.0;
 };
 
 /// Runs the wind at u* on the prepared bed (loaded afresh) for duration_s.
@@ -214,11 +226,17 @@ struct RateResult {
   double steadiness_p_value = 0.0;
   std::vector<std::int64_t> block_counts;
   double t_crit_s = -1.0;                  ///< first take-off time at this u*
+  /// The bed came down by spec.rate_max_erosion_d before rate_duration_s: the run and the
+  /// window ended there (run.ended_eroded).
+  bool ended_eroded = false;
   WindRun run;                             ///< all events, bed heights, counts, cost
 };
 
 /// Rate at u*: a wind run of spec.rate_duration_s; the steady window starts
-/// spec.rate_transient_s after the first take-off and ends at the end of the run.
+/// spec.rate_transient_s after the first take-off and ends at the end of the run. A run whose
+/// bed comes down by spec.rate_max_erosion_d ends there; its window then starts no later than
+/// the take-off that brought the bed down by half that depth, so that it holds at least the
+/// second half of the eroded grains (docs/physics.md (part 2), "A bed that erodes").
 RateResult measure_rate(const CaseSpec& s, const PreparedBed& bed, double u_star_m_s,
                         const ProgressFn& progress = {});
 

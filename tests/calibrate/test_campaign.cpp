@@ -81,6 +81,12 @@ TEST(Campaign, ErrorsNameTheFieldAndTheRange) {
   EXPECT_NE(e.find("(0, 0.2]"), std::string::npos) << e;
 
   j = minimal();
+  j["accuracy"] = {{"preset", "standard"}, {"overrides", {{"rate_max_erosion_d", 0.1}}}};
+  e = error_of(j);
+  EXPECT_NE(e.find("/accuracy/overrides/rate_max_erosion_d"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0.25, 1000]"), std::string::npos) << e;
+
+  j = minimal();
   j["repeat"] = 3;  // typo of "repeats"
   e = error_of(j);
   EXPECT_NE(e.find("/repeat"), std::string::npos) << e;
@@ -114,6 +120,10 @@ TEST(Campaign, OverridesChangeOnlyTheirField) {
   EXPECT_DOUBLE_EQ(c.accuracy.box_x_d, 30.0);
   EXPECT_DOUBLE_EQ(c.accuracy.box_y_d, s.box_y_d);
   EXPECT_DOUBLE_EQ(c.accuracy.rate_duration_s, s.rate_duration_s);
+  EXPECT_DOUBLE_EQ(c.accuracy.rate_max_erosion_d, s.rate_max_erosion_d);
+  j["accuracy"]["overrides"] = {{"rate_max_erosion_d", 0}};  // 0: rate runs never end early
+  EXPECT_EQ(parse_campaign(j).accuracy.rate_max_erosion_d, 0.0);
+  EXPECT_NE(campaign_hash(parse_campaign(j)), campaign_hash(c));
 }
 
 TEST(Campaign, HashFollowsMeaningNotSpelling) {

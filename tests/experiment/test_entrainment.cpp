@@ -203,6 +203,62 @@ TEST(Entrainment, FarAboveThresholdGrainsLeaveAndEveryOneIsRecordedOnce) {
   std::filesystem::remove_all(s.trajectory_dir);
 }
 
+// A bed that erodes (docs/physics.md (part 2)): the rate run ends once the surface has come
+// down rate_max_erosion_d, and everything before that end is the same run as without it.
+TEST(Entrainment, ARateRunEndsOnceTheBedHasComeDownByTheErosionLimit) {
+  CaseSpec s = small_case();
+  s.rate_duration_s = 0.04;
+  s.rate_transient_s = 0.005;
+  s.rate_max_erosion_d = 0.25;  // about 19 grains of this bed
+  const double d = s.diameter_m;
+  const RateResult r = measure_rate(s, small_bed(), kStrongWind);
+  const WindRun& w = r.run;
+  ASSERT_TRUE(r.ended_eroded);
+  EXPECT_TRUE(w.ended_eroded);
+  EXPECT_LT(w.duration_s, s.rate_duration_s - 100.0 * w.dt_s);
+  // It ended in the step whose take-offs brought H_bed down by the limit, not later.
+  const double per_grain =
+      M_PI / 6.0 * d * d * d / ((1.0 - small_bed().stats.porosity) * 64.0 * d * d);
+  const double drop = w.h_bed_start_m - w.h_bed_end_m;
+  std::size_t last_step = 0;
+  for (const TakeoffEvent& e : w.events) last_step += e.time_s == w.events.back().time_s;
+  EXPECT_GE(drop, 0.25 * d * (1.0 - 1e-12));
+  EXPECT_LT(drop - static_cast<double>(last_step) * per_grain, 0.25 * d);
+  EXPECT_NEAR(w.events.back().time_s, w.duration_s, 1e-12);
+  // The window: from no later than the take-off that made half the erosion to the end.
+  EXPECT_DOUBLE_EQ(r.window_end_s, w.duration_s);
+  EXPECT_LE(r.window_start_s, w.events[(w.events.size() - 1) / 2].time_s);
+  EXPECT_LE(r.window_start_s, r.t_crit_s + s.rate_transient_s);
+  const double area = 64.0 * d * d, T = r.window_end_s - r.window_start_s;
+  ASSERT_GT(T, 0.0);
+  EXPECT_GE(r.count_in_window, static_cast<std::int64_t>(w.events.size() / 2));
+  EXPECT_NEAR(r.rate_per_m2_s, r.count_in_window / (area * T), 1e-9 * r.rate_per_m2_s);
+  // Without the limit the same run goes on: identical take-offs up to the end, then more.
+  CaseSpec off = s;
+  off.rate_max_erosion_d = 0.0;
+  const RateResult full = measure_rate(off, small_bed(), kStrongWind);
+  EXPECT_FALSE(full.ended_eroded);
+  EXPECT_NEAR(full.run.duration_s, s.rate_duration_s, full.run.dt_s);
+  ASSERT_GT(full.run.events.size(), w.events.size());
+  for (std::size_t k = 0; k < w.events.size(); ++k) {
+    EXPECT_EQ(full.run.events[k].grain_id, w.events[k].grain_id) << k;
+    EXPECT_EQ(full.run.events[k].time_s, w.events[k].time_s) << k;
+  }
+  // Out of range: names the field and the range.
+  CaseSpec bad = small_case();
+  bad.rate_max_erosion_d = 0.1;
+  try {
+    validate_case_spec(bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("case.rate_max_erosion_d"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[0.25, 1000]"), std::string::npos) << e.what();
+  }
+  WindRunOptions o;
+  o.max_erosion_m = -1.0;
+  EXPECT_THROW(run_wind(small_case(), small_bed(), 0.2, o), ConfigError);
+}
+
 TEST(Entrainment, FrozenDeepGrainsKeepCountsAndCutCost) {
   CaseSpec s = small_case();
   s.frozen_depth_d = 2.0;

@@ -65,6 +65,7 @@ TEST(HardExperiment, WindAtTenTimesTheThreshold) {
   CaseSpec s = small_case(2650.0);
   s.rate_duration_s = 0.02;
   s.rate_transient_s = 0.002;
+  s.rate_max_erosion_d = 0.0;  // no early end: the hard case is the bed stripped to its floor
   const double u = 10.0 * m.threshold.u_star_t_m_s;
   const RateResult r = measure_rate(s, m.bed, u);
   expect_consistent(r.run, s.diameter_m);
