@@ -38,7 +38,11 @@ struct Box {
   Boundary x_lo = Boundary::periodic, x_hi = Boundary::periodic;
   Boundary y_lo = Boundary::periodic, y_hi = Boundary::periodic;
   Boundary z_lo = Boundary::wall, z_hi = Boundary::reflect;
+  /// What would be padding, made a zeroed member: state files write the box as raw bytes, and
+  /// implicit padding carried whatever the memory held, so two identical beds hashed apart.
+  std::uint8_t reserved_[2] = {0, 0};
 };
+static_assert(sizeof(Box) == 2 * sizeof(Vec3) + 8, "Box has no implicit padding (state file layout)");
 
 /// Effect switches. An effect that is off costs nothing in the inner loop: the force kernel
 /// and the integrator are compiled once per combination (engine.cpp).

@@ -106,8 +106,10 @@ struct BrokenBond {
   double time_s = 0.0;
   std::int64_t step = 0;
   BondBreak mode = BondBreak::tension;
+  std::uint8_t reserved_[7] = {};  ///< zeroed filler of what would be padding (state file bytes)
   double force_N = 0.0;  ///< the force that exceeded F_Phi
 };
+static_assert(sizeof(BrokenBond) == 72, "BrokenBond has no implicit padding (state file layout)");
 
 /// Per-step counters for diagnostics and benchmarks.
 struct EngineStats {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <random>
 
 #include "dem/scene/scene.hpp"
@@ -162,6 +163,42 @@ TEST(State, ResumeIsBitIdentical) {
     EXPECT_TRUE(same_state(a, b)) << threads << " threads";
     EXPECT_GT(a.bond_count(), 0u);
     std::remove(path.c_str());
+  }
+}
+
+// Identical engines write identical state files, byte for byte, whatever the memory their
+// configuration was built in held: the raw-written structs have no implicit padding (there were
+// 2 bytes in Box, which made two identical beds' state hashes differ).
+TEST(State, IdenticalEnginesWriteIdenticalBytes) {
+  auto bytes_of = [](const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    std::string b;
+    char buf[4096];
+    for (std::size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;) b.append(buf, n);
+    if (f) std::fclose(f);
+    return b;
+  };
+  std::string first;
+  for (unsigned char fill : {0x00, 0xAB}) {
+    // The box built in storage that held `fill`, then copied byte for byte into the
+    // configuration (as a byte-wise copy or a reused heap block would carry it).
+    alignas(Box) unsigned char raw[sizeof(Box)];
+    std::memset(raw, fill, sizeof raw);
+    EngineConfig cfg = bed_box(5, 5, 10);
+    Box* box = new (raw) Box;
+    box->lo = cfg.box.lo;
+    box->hi = cfg.box.hi;
+    std::memcpy(static_cast<void*>(&cfg.box), raw, sizeof(Box));
+    Engine e(cfg);
+    for (int i = 0; i < 3; ++i) e.add_grain({kR, {(i + 0.5) * 1.2 * kD, 0.5 * kD, kR}, {}, {}});
+    e.run(10);
+    const std::string path = ::testing::TempDir() + "dem_state_bytes.bin";
+    e.save_state(path);
+    const std::string b = bytes_of(path);
+    std::remove(path.c_str());
+    ASSERT_FALSE(b.empty());
+    if (first.empty()) first = b;
+    else EXPECT_TRUE(b == first) << "state files of identical engines differ";
   }
 }
 
