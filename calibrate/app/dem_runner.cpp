@@ -131,7 +131,7 @@ class DemRunner final : public CaseRunner {
       rr.window_start_s = q.window_start_s;
       rr.window_end_s = q.window_end_s;
       rr.steady = q.steady;
-      rr.ended_eroded = q.ended_eroded;
+      rr.ended_eroded = q.run.ended_eroded;
       rr.t_first_s = q.t_crit_s;
       for (const auto& e : q.run.events) rr.takeoffs.push_back({e.speed_m_s, e.alpha_deg, e.beta_deg, e.time_s});
       r.rates_particle_steps += q.run.cost.particle_steps;

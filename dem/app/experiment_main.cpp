@@ -152,7 +152,7 @@ int run_scene(ExperimentScene x, bool quiet, bool bed_only, const std::string& d
                 u, r.rate_per_m2_s, r.rate_uncertainty_per_m2_s, (long long)r.count_in_window,
                 r.window_start_s, r.window_end_s, r.steady ? "steady" : "NOT steady",
                 r.steadiness_p_value, r.t_crit_s, r.run.cost.wall_s,
-                r.ended_eroded ? ", ended: the bed came down rate_max_erosion_d" : "");
+                r.run.ended_eroded ? ", ended: the bed came down rate_max_erosion_d" : "");
     char name[64];
     std::snprintf(name, sizeof name, "events-u%.4f.csv", u);
     write_events_csv((fs::path(x.output_dir) / name).string(), r.run.events);

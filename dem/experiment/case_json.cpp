@@ -224,7 +224,7 @@ json to_json(const RateResult& r) {
           {"window_end_s", r.window_end_s},
           {"count_in_window", r.count_in_window},
           {"steady", r.steady},
-          {"ended_eroded", r.ended_eroded},
+          {"ended_eroded", r.run.ended_eroded},
           {"steadiness_p_value", r.steadiness_p_value},
           {"block_counts", r.block_counts},
           {"t_crit_s", r.t_crit_s},

@@ -617,7 +617,6 @@ RateResult measure_rate(const CaseSpec& s, const PreparedBed& bed, double u_star
   r.u_star_m_s = u_star;
   r.run = run_wind(s, bed, u_star, o, progress);
   r.t_crit_s = r.run.first_takeoff_s;
-  r.ended_eroded = r.run.ended_eroded;
   const double area = s.box_x_d * s.box_y_d * s.diameter_m * s.diameter_m;
   r.block_counts.assign(static_cast<std::size_t>(s.rate_blocks), 0);
   if (r.run.first_takeoff_s < 0.0) {

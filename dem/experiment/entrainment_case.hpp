@@ -226,10 +226,9 @@ struct RateResult {
   double steadiness_p_value = 0.0;
   std::vector<std::int64_t> block_counts;
   double t_crit_s = -1.0;                  ///< first take-off time at this u*
-  /// The bed came down by spec.rate_max_erosion_d before rate_duration_s: the run and the
-  /// window ended there (run.ended_eroded).
-  bool ended_eroded = false;
-  WindRun run;                             ///< all events, bed heights, counts, cost
+  /// All events, bed heights, counts, cost; run.ended_eroded: the bed came down by
+  /// spec.rate_max_erosion_d before rate_duration_s, and the window ended with the run.
+  WindRun run;
 };
 
 /// Rate at u*: a wind run of spec.rate_duration_s; the steady window starts

@@ -213,8 +213,7 @@ TEST(Entrainment, ARateRunEndsOnceTheBedHasComeDownByTheErosionLimit) {
   const double d = s.diameter_m;
   const RateResult r = measure_rate(s, small_bed(), kStrongWind);
   const WindRun& w = r.run;
-  ASSERT_TRUE(r.ended_eroded);
-  EXPECT_TRUE(w.ended_eroded);
+  ASSERT_TRUE(w.ended_eroded);
   EXPECT_LT(w.duration_s, s.rate_duration_s - 100.0 * w.dt_s);
   // It ended in the step whose take-offs brought H_bed down by the limit, not later.
   const double per_grain =
@@ -237,7 +236,7 @@ TEST(Entrainment, ARateRunEndsOnceTheBedHasComeDownByTheErosionLimit) {
   CaseSpec off = s;
   off.rate_max_erosion_d = 0.0;
   const RateResult full = measure_rate(off, small_bed(), kStrongWind);
-  EXPECT_FALSE(full.ended_eroded);
+  EXPECT_FALSE(full.run.ended_eroded);
   EXPECT_NEAR(full.run.duration_s, s.rate_duration_s, full.run.dt_s);
   ASSERT_GT(full.run.events.size(), w.events.size());
   for (std::size_t k = 0; k < w.events.size(); ++k) {
