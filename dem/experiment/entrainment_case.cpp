@@ -446,7 +446,8 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
       drag->set_h_bed(hb.value_m());
     }
     run.cost.steps = k + 1;
-    // The bed has come down as far as the run may take it (WindRunOptions::max_erosion_m).
+    // The bed has come down as far as the run may take it (WindRunOptions::max_erosion_m); the
+    // 1e-12 lets a drop summed grain by grain meet a limit that is an exact number of grains.
     const bool eroded = opt.max_erosion_m > 0.0 &&
                         run.h_bed_start_m - hb.value_m() >= opt.max_erosion_m * (1.0 - 1e-12);
     if (deep && (k + 1) % s.refreeze_every_steps == 0) deep->update(e, hb.value_m());
