@@ -858,6 +858,8 @@ struct Engine::Impl {
     a.tjx = out[6];
     a.tjy = out[7];
     a.tjz = out[8];
+    a.G = scratch + 9 * kBlock;
+    a.gs = kBlock;
     const std::int32_t* __restrict I = pairs.i.data();
     const std::int32_t* __restrict J = pairs.j.data();
     double* __restrict F = o.f - 8 * static_cast<std::ptrdiff_t>(o.off);
@@ -1009,7 +1011,7 @@ struct Engine::Impl {
       tb.broken.clear();
       KernelOut o{tb.f.data(), tb.lo, &tb.broken};
       if (pass) {
-        tb.scratch.resize(9 * kBlock);
+        tb.scratch.resize((9 + detail::kPassRows) * kBlock);
         pair_kernel_simd<ROT, FRIC>(tb.pair_begin, tb.pair_end, o, pass, tb.scratch.data());
       } else {
         pair_kernel<ROT, FRIC, BOND>(tb.pair_begin, tb.pair_end, o);

@@ -1,5 +1,5 @@
 // Vectorised per-pair pass of the grain-grain contact kernel (docs/perf/dem.md): for a block of
-// listed pairs it computes the pair force, the two torques and the new history, branch-free,
+// listed pairs it gathers the grains' data, computes the pair force, the two torques and the new history, branch-free,
 // over the structure-of-arrays pair list; the engine then scatters the results to grains in list
 // order. The same body is compiled three times (baseline x86-64, AVX2, AVX-512) in separate
 // translation units with -ffp-contract=off and picked at run time: every lane performs the same
@@ -30,7 +30,13 @@ struct PairPassArgs {
   double *fx = nullptr, *fy = nullptr, *fz = nullptr;
   double *tix = nullptr, *tiy = nullptr, *tiz = nullptr;
   double *tjx = nullptr, *tjy = nullptr, *tjz = nullptr;
+  /// Scratch of the block: kPassRows rows of gs doubles (gs >= n).
+  double* G = nullptr;
+  std::size_t gs = 0;
 };
+
+/// Rows of scratch a pass needs per pair of its block (the gathered grain data).
+constexpr std::size_t kPassRows = 20;
 
 using PairPassFn = void (*)(const PairPassArgs&);
 

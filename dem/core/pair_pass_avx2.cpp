@@ -1,6 +1,8 @@
 // The pair pass compiled for the avx2 ISA (flags in dem/CMakeLists.txt); body in pair_pass_body.hpp.
 #include "dem/core/pair_pass.hpp"
 
+#include <immintrin.h>
+
 namespace entrain::dem::detail {
 namespace {
 #include "dem/core/pair_pass_body.hpp"

@@ -1,6 +1,14 @@
 // The pair pass compiled for the avx512 ISA (flags in dem/CMakeLists.txt); body in pair_pass_body.hpp.
 #include "dem/core/pair_pass.hpp"
 
+// GCC 12 warns that the pass-through operand of its AVX-512 shuffle and insert intrinsics
+// (_mm512_undefined_pd, self-initialised by design) may be used uninitialised once they are
+// inlined here (GCC bug 105593); the operand is never read.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#include <immintrin.h>
+
 namespace entrain::dem::detail {
 namespace {
 #include "dem/core/pair_pass_body.hpp"

@@ -1,20 +1,111 @@
 // Body of the vectorised pair pass (pair_pass.hpp), included by pair_pass_{baseline,avx2,avx512}.cpp
 // inside an anonymous namespace, so that each ISA's copy has internal linkage (no AVX-512 code
 // can be picked by the linker for a baseline caller). It uses no library templates for the same
-// reason: only builtins and plain loops.
+// reason: only builtins, intrinsics (always inlined) and plain loops.
 //
+// A block is done in two steps:
+//   1. gather: the two grains' position, radius, velocity and spin of every pair are copied into
+//      the block's structure-of-arrays rows G. With AVX2 and AVX-512 this is a 4x4 or 4x8
+//      transpose of the packed grain lines (one load per 4 values and two shuffles per 4x4),
+//      where the compiler would emit a load and an insert per value and lane for A[4 * i + c];
+//   2. the per-pair pass over those rows (contiguous vector loads only).
 // Every expression repeats the scalar kernel of engine.cpp (pair_kernel) operation for
 // operation; the branches there become selects here. A select between a value and 1.0 (a
 // skipped rescale) or between a value and the unchanged input is exact, so the results are
 // bit-identical to the scalar kernel. Divisions and square roots are given safe operands in the
 // lanes whose result is discarded, so no lane computes NaN or traps.
 
-template <bool ROT, bool FRIC>
-void pass_body(const entrain::dem::detail::PairPassArgs& a) {
+// Rows of G (stride gs): 0-3 x y z r of j, 4-7 of i, 8-13 v and omega of i, 14-19 of j.
+enum : int { kGxj = 0, kGxi = 4, kGvi = 8, kGvj = 14, kGrows = 20 };
+static_assert(kGrows == entrain::dem::detail::kPassRows, "scratch rows");
+
+template <bool ROT>
+inline void gather_scalar(const entrain::dem::detail::PairPassArgs& a, std::size_t k0) {
   const double* __restrict A = a.A;
   const double* __restrict B = a.B;
-  const std::int32_t* __restrict I = a.I;
-  const std::int32_t* __restrict J = a.J;
+  double* __restrict G = a.G;
+  const std::size_t S = a.gs;
+  for (std::size_t k = k0; k < a.n; ++k) {
+    const std::ptrdiff_t i = a.I[k], j = a.J[k];
+    for (int c = 0; c < 4; ++c) {
+      G[(kGxj + c) * S + k] = A[4 * j + c];
+      G[(kGxi + c) * S + k] = A[4 * i + c];
+    }
+    for (int c = 0; c < (ROT ? 6 : 3); ++c) {
+      G[(kGvi + c) * S + k] = B[8 * i + c];
+      G[(kGvj + c) * S + k] = B[8 * j + c];
+    }
+  }
+}
+
+#if defined(__AVX512F__)
+// Lines of 4 doubles at base + STRIDE * idx[l] + OFF, l = 0..7, transposed into NOUT rows of 8.
+template <int STRIDE, int OFF, int NOUT>
+inline void transpose_lines(const double* __restrict base, const std::int32_t* __restrict idx,
+                            double* o0, double* o1, double* o2, double* o3) {
+#define ENTRAIN_LINE(l) _mm256_loadu_pd(base + STRIDE * static_cast<std::ptrdiff_t>(idx[l]) + OFF)
+  const __m512d p = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(0)), ENTRAIN_LINE(2), 1);
+  const __m512d q = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(1)), ENTRAIN_LINE(3), 1);
+  const __m512d p2 = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(4)), ENTRAIN_LINE(6), 1);
+  const __m512d q2 = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(5)), ENTRAIN_LINE(7), 1);
+#undef ENTRAIN_LINE
+  const __m512d t0 = _mm512_unpacklo_pd(p, q), t1 = _mm512_unpackhi_pd(p, q);
+  const __m512d t2 = _mm512_unpacklo_pd(p2, q2), t3 = _mm512_unpackhi_pd(p2, q2);
+  _mm512_storeu_pd(o0, _mm512_shuffle_f64x2(t0, t2, _MM_SHUFFLE(2, 0, 2, 0)));
+  _mm512_storeu_pd(o1, _mm512_shuffle_f64x2(t1, t3, _MM_SHUFFLE(2, 0, 2, 0)));
+  if (NOUT > 2) _mm512_storeu_pd(o2, _mm512_shuffle_f64x2(t0, t2, _MM_SHUFFLE(3, 1, 3, 1)));
+  if (NOUT > 3) _mm512_storeu_pd(o3, _mm512_shuffle_f64x2(t1, t3, _MM_SHUFFLE(3, 1, 3, 1)));
+}
+constexpr std::size_t kLines = 8;
+#elif defined(__AVX2__)
+// Lines of 4 doubles at base + STRIDE * idx[l] + OFF, l = 0..3, transposed into NOUT rows of 4.
+template <int STRIDE, int OFF, int NOUT>
+inline void transpose_lines(const double* __restrict base, const std::int32_t* __restrict idx,
+                            double* o0, double* o1, double* o2, double* o3) {
+#define ENTRAIN_LINE(l) _mm256_loadu_pd(base + STRIDE * static_cast<std::ptrdiff_t>(idx[l]) + OFF)
+  const __m256d r0 = ENTRAIN_LINE(0), r1 = ENTRAIN_LINE(1), r2 = ENTRAIN_LINE(2), r3 = ENTRAIN_LINE(3);
+#undef ENTRAIN_LINE
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  _mm256_storeu_pd(o0, _mm256_permute2f128_pd(t0, t2, 0x20));
+  _mm256_storeu_pd(o1, _mm256_permute2f128_pd(t1, t3, 0x20));
+  if (NOUT > 2) _mm256_storeu_pd(o2, _mm256_permute2f128_pd(t0, t2, 0x31));
+  if (NOUT > 3) _mm256_storeu_pd(o3, _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+constexpr std::size_t kLines = 4;
+#endif
+
+template <bool ROT>
+void gather(const entrain::dem::detail::PairPassArgs& a) {
+  std::size_t k = 0;
+#if defined(__AVX512F__) || defined(__AVX2__)
+  const std::size_t S = a.gs;
+  for (; k + kLines <= a.n; k += kLines) {
+    double* g = a.G + k;
+    const std::int32_t* I = a.I + k;
+    const std::int32_t* J = a.J + k;
+    transpose_lines<4, 0, 4>(a.A, J, g + kGxj * S, g + (kGxj + 1) * S, g + (kGxj + 2) * S,
+                             g + (kGxj + 3) * S);
+    transpose_lines<4, 0, 4>(a.A, I, g + kGxi * S, g + (kGxi + 1) * S, g + (kGxi + 2) * S,
+                             g + (kGxi + 3) * S);
+    transpose_lines<8, 0, ROT ? 4 : 3>(a.B, I, g + kGvi * S, g + (kGvi + 1) * S,
+                                       g + (kGvi + 2) * S, g + (kGvi + 3) * S);
+    transpose_lines<8, 0, ROT ? 4 : 3>(a.B, J, g + kGvj * S, g + (kGvj + 1) * S,
+                                       g + (kGvj + 2) * S, g + (kGvj + 3) * S);
+    if (ROT) {
+      transpose_lines<8, 4, 2>(a.B, I, g + (kGvi + 4) * S, g + (kGvi + 5) * S, nullptr, nullptr);
+      transpose_lines<8, 4, 2>(a.B, J, g + (kGvj + 4) * S, g + (kGvj + 5) * S, nullptr, nullptr);
+    }
+  }
+#endif
+  gather_scalar<ROT>(a, k);
+}
+
+/// The per-pair pass over the gathered rows.
+template <bool ROT, bool FRIC>
+void pass_rows(const entrain::dem::detail::PairPassArgs& a) {
+  const double* __restrict G = a.G;
+  const std::size_t S = a.gs;
   double* __restrict HX = a.HX;
   double* __restrict HY = a.HY;
   double* __restrict HZ = a.HZ;
@@ -36,14 +127,13 @@ void pass_body(const entrain::dem::detail::PairPassArgs& a) {
   const std::size_t n = a.n;
 #pragma omp simd
   for (std::size_t k = 0; k < n; ++k) {
-    const std::ptrdiff_t i = I[k], j = J[k];
-    double dx = A[4 * j + 0] - A[4 * i + 0];
-    double dy = A[4 * j + 1] - A[4 * i + 1];
-    const double dz = A[4 * j + 2] - A[4 * i + 2];
+    double dx = G[kGxj * S + k] - G[kGxi * S + k];
+    double dy = G[(kGxj + 1) * S + k] - G[(kGxi + 1) * S + k];
+    const double dz = G[(kGxj + 2) * S + k] - G[(kGxi + 2) * S + k];
     dx = dx > hLx ? dx - Lx : (dx < -hLx ? dx + Lx : dx);
     dy = dy > hLy ? dy - Ly : (dy < -hLy ? dy + Ly : dy);
     const double r2 = dx * dx + dy * dy + dz * dz;
-    const double Ri = A[4 * i + 3], Rj = A[4 * j + 3];
+    const double Ri = G[(kGxi + 3) * S + k], Rj = G[(kGxj + 3) * S + k];
     const double rs = Ri + Rj;
     const bool touch = r2 < rs * rs;
     const double r = __builtin_sqrt(r2);
@@ -53,12 +143,12 @@ void pass_body(const entrain::dem::detail::PairPassArgs& a) {
                  nz = pos ? dz * inv_r : 1.0;  // n points from i to j
     const double delta = rs - r;
     const double ai = Ri - 0.5 * delta, aj = Rj - 0.5 * delta;  // arms to the contact point
-    double vrx = B[8 * i + 0] - B[8 * j + 0], vry = B[8 * i + 1] - B[8 * j + 1],
-           vrz = B[8 * i + 2] - B[8 * j + 2];
+    double vrx = G[kGvi * S + k] - G[kGvj * S + k], vry = G[(kGvi + 1) * S + k] - G[(kGvj + 1) * S + k],
+           vrz = G[(kGvi + 2) * S + k] - G[(kGvj + 2) * S + k];
     if (ROT) {
-      const double sx = ai * B[8 * i + 3] + aj * B[8 * j + 3],
-                   sy = ai * B[8 * i + 4] + aj * B[8 * j + 4],
-                   sz = ai * B[8 * i + 5] + aj * B[8 * j + 5];
+      const double sx = ai * G[(kGvi + 3) * S + k] + aj * G[(kGvj + 3) * S + k],
+                   sy = ai * G[(kGvi + 4) * S + k] + aj * G[(kGvj + 4) * S + k],
+                   sz = ai * G[(kGvi + 5) * S + k] + aj * G[(kGvj + 5) * S + k];
       vrx += sy * nz - sz * ny;
       vry += sz * nx - sx * nz;
       vrz += sx * ny - sy * nx;
@@ -125,6 +215,13 @@ void pass_body(const entrain::dem::detail::PairPassArgs& a) {
       Tjz[k] = touch ? aj * cz : 0.0;
     }
   }
+}
+
+
+template <bool ROT, bool FRIC>
+void pass_body(const entrain::dem::detail::PairPassArgs& a) {
+  gather<ROT>(a);
+  pass_rows<ROT, FRIC>(a);
 }
 
 entrain::dem::detail::PairPassFn pass_table(int code) {
