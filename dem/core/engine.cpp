@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <numeric>
 #include <sstream>
 #include <unordered_map>
@@ -103,12 +104,31 @@ struct WallHist {
 };
 
 /// Forces accumulated by one thread over the index range [lo, hi).
+/// Cache-line aligned storage: a grain's 8-double line of the force buffer or of the packed
+/// state is then one cache line, which the vectorised pass loads and stores whole.
+template <class T>
+struct LineAllocator {
+  using value_type = T;
+  LineAllocator() = default;
+  template <class U>
+  LineAllocator(const LineAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64)));
+  }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t(64)); }
+  template <class U>
+  bool operator==(const LineAllocator<U>&) const noexcept { return true; }
+  template <class U>
+  bool operator!=(const LineAllocator<U>&) const noexcept { return false; }
+};
+using LineVector = std::vector<double, LineAllocator<double>>;
+
 struct ThreadBuf {
-  std::vector<double> f;  ///< 8 doubles per grain of [lo, hi): fx fy fz tx ty tz - -
+  LineVector f;  ///< 8 doubles per grain of [lo, hi): fx fy fz tx ty tz - -
   std::int32_t lo = 0, hi = 0;
   std::size_t pair_begin = 0, pair_end = 0;
   std::vector<BrokenBond> broken;
-  std::vector<double> scratch;  ///< the vectorised pass's per-block results
+  LineVector scratch;  ///< the vectorised pass's per-block results and gathered rows
 };
 
 inline double wrap_delta(double d, double L, double halfL) {
@@ -647,7 +667,7 @@ struct Engine::Impl {
 
   // Grain state packed for the pair kernel: the kernel touches a partner j through 1.5 cache
   // lines (x y z r | vx vy vz wx wy wz - -) instead of ten separate arrays.
-  std::vector<double> pk_a, pk_b;
+  LineVector pk_a, pk_b;
 
   void pack() {
     const std::size_t n = p.size();
@@ -825,9 +845,9 @@ struct Engine::Impl {
   /// Pairs per block of the vectorised pass: the block's results (9 doubles a pair) stay in L1.
   static constexpr std::size_t kBlock = 128;
 
-  /// The same as pair_kernel<ROT, FRIC, false>, in two passes per block of pairs: the
-  /// vectorised per-pair pass (pair_pass.hpp), then the scatter to grains in list order with
-  /// grain i's run summed in registers, exactly as pair_kernel sums (bit-identical results).
+  /// The same as pair_kernel<ROT, FRIC, false>, by blocks of pairs: the vectorised pass
+  /// (pair_pass.hpp) gathers, computes and scatters to grains in list order with grain i's run
+  /// summed first, exactly as pair_kernel sums (bit-identical results).
   template <bool ROT, bool FRIC>
   void pair_kernel_simd(std::size_t kb, std::size_t ke, const KernelOut& o, detail::PairPassFn pass,
                         double* scratch) {
@@ -860,73 +880,22 @@ struct Engine::Impl {
     a.tjz = out[8];
     a.G = scratch + 9 * kBlock;
     a.gs = kBlock;
-    const std::int32_t* __restrict I = pairs.i.data();
-    const std::int32_t* __restrict J = pairs.j.data();
-    double* __restrict F = o.f - 8 * static_cast<std::ptrdiff_t>(o.off);
-    std::int32_t cur = -1;
-    double ax = 0.0, ay = 0.0, az = 0.0, bx = 0.0, by = 0.0, bz = 0.0;
+    a.F = o.f - 8 * static_cast<std::ptrdiff_t>(o.off);
+    detail::PairPassArgs::Run run;
+    a.run = &run;
     for (std::size_t k0 = kb; k0 < ke; k0 += kBlock) {
-      const std::size_t nb = std::min(kBlock, ke - k0);
-      a.I = I + k0;
-      a.J = J + k0;
+      a.I = pairs.i.data() + k0;
+      a.J = pairs.j.data() + k0;
       a.HX = pairs.hx.data() + k0;
       a.HY = pairs.hy.data() + k0;
       a.HZ = pairs.hz.data() + k0;
       a.FN = pairs.fn.data() + k0;
       a.KN = pairs.kn.data() + k0;
       a.SQ = pairs.sq.data() + k0;
-      a.n = nb;
+      a.n = std::min(kBlock, ke - k0);
       pass(a);
-      const double* __restrict Fx = out[0];
-      const double* __restrict Fy = out[1];
-      const double* __restrict Fz = out[2];
-      const double* __restrict Tix = out[3];
-      const double* __restrict Tiy = out[4];
-      const double* __restrict Tiz = out[5];
-      const double* __restrict Tjx = out[6];
-      const double* __restrict Tjy = out[7];
-      const double* __restrict Tjz = out[8];
-      for (std::size_t u = 0; u < nb; ++u) {
-        const std::int32_t i = I[k0 + u], j = J[k0 + u];
-        if (i != cur) {
-          if (cur >= 0) {
-            double* __restrict fc = F + 8 * static_cast<std::ptrdiff_t>(cur);
-            fc[0] += ax;
-            fc[1] += ay;
-            fc[2] += az;
-            fc[3] += bx;
-            fc[4] += by;
-            fc[5] += bz;
-            ax = ay = az = bx = by = bz = 0.0;
-          }
-          cur = i;
-        }
-        double* __restrict fj = F + 8 * static_cast<std::ptrdiff_t>(j);
-        ax += Fx[u];
-        ay += Fy[u];
-        az += Fz[u];
-        fj[0] -= Fx[u];
-        fj[1] -= Fy[u];
-        fj[2] -= Fz[u];
-        if (ROT && FRIC) {
-          bx += Tix[u];
-          by += Tiy[u];
-          bz += Tiz[u];
-          fj[3] += Tjx[u];
-          fj[4] += Tjy[u];
-          fj[5] += Tjz[u];
-        }
-      }
     }
-    if (cur >= 0) {
-      double* __restrict fc = F + 8 * static_cast<std::ptrdiff_t>(cur);
-      fc[0] += ax;
-      fc[1] += ay;
-      fc[2] += az;
-      fc[3] += bx;
-      fc[4] += by;
-      fc[5] += bz;
-    }
+    detail::flush_run(run, a.F);
   }
 
   template <bool ROT, bool FRIC>

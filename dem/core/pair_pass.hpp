@@ -13,6 +13,8 @@
 namespace entrain::dem::detail {
 
 /// Inputs and outputs of one block of n pairs. Pair arrays point at the block's first pair.
+/// A pass gathers the block's grain data, computes every pair, and adds the forces and torques
+/// to the grains in list order, grain i's run summed first (as the scalar kernel sums).
 struct PairPassArgs {
   const double* A = nullptr;  ///< per grain: x y z r
   const double* B = nullptr;  ///< per grain: vx vy vz wx wy wz - -
@@ -33,7 +35,23 @@ struct PairPassArgs {
   /// Scratch of the block: kPassRows rows of gs doubles (gs >= n).
   double* G = nullptr;
   std::size_t gs = 0;
+  /// The scatter: F + 8 * g is grain g's line of the thread's buffer (fx fy fz tx ty tz - -);
+  /// run carries grain i's running sum from block to block (pairs are sorted by i).
+  double* F = nullptr;
+  struct Run {
+    std::int32_t cur = -1;  ///< the grain whose run is being summed, -1 before the first
+    double sum[8] = {0, 0, 0, 0, 0, 0, 0, 0};  ///< fx fy fz tx ty tz, then two zeros
+  }* run = nullptr;
 };
+
+/// Adds the run's sum to its grain's line and clears the run (after the last block).
+inline void flush_run(PairPassArgs::Run& r, double* F) {
+  if (r.cur < 0) return;
+  double* __restrict fc = F + 8 * static_cast<std::ptrdiff_t>(r.cur);
+  for (int c = 0; c < 6; ++c) fc[c] += r.sum[c];
+  for (double& v : r.sum) v = 0.0;
+  r.cur = -1;
+}
 
 /// Rows of scratch a pass needs per pair of its block (the gathered grain data).
 constexpr std::size_t kPassRows = 20;

@@ -218,10 +218,109 @@ void pass_rows(const entrain::dem::detail::PairPassArgs& a) {
 }
 
 
+// The scatter, in list order: grain i's force and torque summed over its run and added to its
+// line when the run ends; grain j's line gets -F and its torque at once. The vector versions
+// add whole lines (6 values and 2 zeros) built by transposing the block's result rows; each
+// element sees the same additions in the same order as scalar_scatter (a - b is a + (-b)).
+template <bool TQ>
+inline void scatter_scalar(const entrain::dem::detail::PairPassArgs& a, std::size_t k0) {
+  entrain::dem::detail::PairPassArgs::Run& r = *a.run;
+  double* __restrict F = a.F;
+  for (std::size_t k = k0; k < a.n; ++k) {
+    const std::int32_t i = a.I[k], j = a.J[k];
+    if (i != r.cur) {
+      entrain::dem::detail::flush_run(r, F);
+      r.cur = i;
+    }
+    double* __restrict fj = F + 8 * static_cast<std::ptrdiff_t>(j);
+    r.sum[0] += a.fx[k];
+    r.sum[1] += a.fy[k];
+    r.sum[2] += a.fz[k];
+    fj[0] -= a.fx[k];
+    fj[1] -= a.fy[k];
+    fj[2] -= a.fz[k];
+    if (TQ) {
+      r.sum[3] += a.tix[k];
+      r.sum[4] += a.tiy[k];
+      r.sum[5] += a.tiz[k];
+      fj[3] += a.tjx[k];
+      fj[4] += a.tjy[k];
+      fj[5] += a.tjz[k];
+    }
+  }
+}
+
+#if defined(__AVX512F__)
+// Rows r0..r5 of 8 lanes into 8 lines [r0 r1 r2 r3 r4 r5 0 0] of lane l (an 8x8 transpose).
+inline void lines8(const double* r0, const double* r1, const double* r2, const double* r3,
+                   const double* r4, const double* r5, bool neg3, __m512d* out) {
+  __m512d a0 = _mm512_loadu_pd(r0), a1 = _mm512_loadu_pd(r1), a2 = _mm512_loadu_pd(r2);
+  if (neg3) {  // -F for grain j: -0 - x is -x exactly, signed zeros included
+    const __m512d m0 = _mm512_set1_pd(-0.0);
+    a0 = _mm512_sub_pd(m0, a0);
+    a1 = _mm512_sub_pd(m0, a1);
+    a2 = _mm512_sub_pd(m0, a2);
+  }
+  const __m512d a3 = r3 ? _mm512_loadu_pd(r3) : _mm512_setzero_pd();
+  const __m512d a4 = r4 ? _mm512_loadu_pd(r4) : _mm512_setzero_pd();
+  const __m512d a5 = r5 ? _mm512_loadu_pd(r5) : _mm512_setzero_pd();
+  const __m512d z = _mm512_setzero_pd();
+  const __m512d t0 = _mm512_unpacklo_pd(a0, a1), t1 = _mm512_unpackhi_pd(a0, a1);
+  const __m512d t2 = _mm512_unpacklo_pd(a2, a3), t3 = _mm512_unpackhi_pd(a2, a3);
+  const __m512d t4 = _mm512_unpacklo_pd(a4, a5), t5 = _mm512_unpackhi_pd(a4, a5);
+  const __m512d u0 = _mm512_shuffle_f64x2(t0, t2, 0x88), u1 = _mm512_shuffle_f64x2(t0, t2, 0xdd);
+  const __m512d u2 = _mm512_shuffle_f64x2(t1, t3, 0x88), u3 = _mm512_shuffle_f64x2(t1, t3, 0xdd);
+  const __m512d u4 = _mm512_shuffle_f64x2(t4, z, 0x88), u5 = _mm512_shuffle_f64x2(t4, z, 0xdd);
+  const __m512d u6 = _mm512_shuffle_f64x2(t5, z, 0x88), u7 = _mm512_shuffle_f64x2(t5, z, 0xdd);
+  out[0] = _mm512_shuffle_f64x2(u0, u4, 0x88);
+  out[4] = _mm512_shuffle_f64x2(u0, u4, 0xdd);
+  out[2] = _mm512_shuffle_f64x2(u1, u5, 0x88);
+  out[6] = _mm512_shuffle_f64x2(u1, u5, 0xdd);
+  out[1] = _mm512_shuffle_f64x2(u2, u6, 0x88);
+  out[5] = _mm512_shuffle_f64x2(u2, u6, 0xdd);
+  out[3] = _mm512_shuffle_f64x2(u3, u7, 0x88);
+  out[7] = _mm512_shuffle_f64x2(u3, u7, 0xdd);
+}
+#endif
+
+template <bool TQ>
+void scatter(const entrain::dem::detail::PairPassArgs& a) {
+  std::size_t k = 0;
+#if defined(__AVX512F__)
+  entrain::dem::detail::PairPassArgs::Run& r = *a.run;
+  double* __restrict F = a.F;
+  __m512d sum = _mm512_loadu_pd(r.sum);
+  for (; k + 8 <= a.n; k += 8) {
+    __m512d li[8], lj[8];
+    lines8(a.fx + k, a.fy + k, a.fz + k, TQ ? a.tix + k : nullptr, TQ ? a.tiy + k : nullptr,
+           TQ ? a.tiz + k : nullptr, false, li);
+    lines8(a.fx + k, a.fy + k, a.fz + k, TQ ? a.tjx + k : nullptr, TQ ? a.tjy + k : nullptr,
+           TQ ? a.tjz + k : nullptr, true, lj);
+    for (int l = 0; l < 8; ++l) {
+      const std::int32_t i = a.I[k + l], j = a.J[k + l];
+      if (i != r.cur) {
+        if (r.cur >= 0) {
+          double* fc = F + 8 * static_cast<std::ptrdiff_t>(r.cur);
+          _mm512_storeu_pd(fc, _mm512_add_pd(_mm512_loadu_pd(fc), sum));
+        }
+        sum = _mm512_setzero_pd();
+        r.cur = i;
+      }
+      sum = _mm512_add_pd(sum, li[l]);
+      double* fj = F + 8 * static_cast<std::ptrdiff_t>(j);
+      _mm512_storeu_pd(fj, _mm512_add_pd(_mm512_loadu_pd(fj), lj[l]));
+    }
+  }
+  _mm512_storeu_pd(r.sum, sum);
+#endif
+  scatter_scalar<TQ>(a, k);
+}
+
 template <bool ROT, bool FRIC>
 void pass_body(const entrain::dem::detail::PairPassArgs& a) {
   gather<ROT>(a);
   pass_rows<ROT, FRIC>(a);
+  scatter<ROT && FRIC>(a);
 }
 
 entrain::dem::detail::PairPassFn pass_table(int code) {
