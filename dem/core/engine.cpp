@@ -129,6 +129,7 @@ struct ThreadBuf {
   std::size_t pair_begin = 0, pair_end = 0;
   std::vector<BrokenBond> broken;
   LineVector scratch;  ///< the vectorised pass's per-block results and gathered rows
+  std::vector<std::int32_t> iscratch;  ///< and its index rows
 };
 
 inline double wrap_delta(double d, double L, double halfL) {
@@ -844,13 +845,14 @@ struct Engine::Impl {
 
   /// Pairs per block of the vectorised pass: the block's results (9 doubles a pair) stay in L1.
   static constexpr std::size_t kBlock = 128;
+  static_assert(kBlock % 8 == 0, "the pass works in groups of 8 pairs");
 
   /// The same as pair_kernel<ROT, FRIC, false>, by blocks of pairs: the vectorised pass
   /// (pair_pass.hpp) gathers, computes and scatters to grains in list order with grain i's run
   /// summed first, exactly as pair_kernel sums (bit-identical results).
   template <bool ROT, bool FRIC>
   void pair_kernel_simd(std::size_t kb, std::size_t ke, const KernelOut& o, detail::PairPassFn pass,
-                        double* scratch) {
+                        double* scratch, std::int32_t* iscratch) {
     const Box& b = cfg.box;
     const bool perx = b.x_lo == Boundary::periodic, pery = b.y_lo == Boundary::periodic;
     const Material& m = cfg.material;
@@ -879,6 +881,7 @@ struct Engine::Impl {
     a.tjy = out[7];
     a.tjz = out[8];
     a.G = scratch + 9 * kBlock;
+    a.Gi = iscratch;
     a.gs = kBlock;
     a.F = o.f - 8 * static_cast<std::ptrdiff_t>(o.off);
     detail::PairPassArgs::Run run;
@@ -981,7 +984,9 @@ struct Engine::Impl {
       KernelOut o{tb.f.data(), tb.lo, &tb.broken};
       if (pass) {
         tb.scratch.resize((9 + detail::kPassRows) * kBlock);
-        pair_kernel_simd<ROT, FRIC>(tb.pair_begin, tb.pair_end, o, pass, tb.scratch.data());
+        tb.iscratch.resize(detail::kPassIndexRows * kBlock);
+        pair_kernel_simd<ROT, FRIC>(tb.pair_begin, tb.pair_end, o, pass, tb.scratch.data(),
+                                    tb.iscratch.data());
       } else {
         pair_kernel<ROT, FRIC, BOND>(tb.pair_begin, tb.pair_end, o);
       }

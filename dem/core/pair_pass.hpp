@@ -32,8 +32,10 @@ struct PairPassArgs {
   double *fx = nullptr, *fy = nullptr, *fz = nullptr;
   double *tix = nullptr, *tiy = nullptr, *tiz = nullptr;
   double *tjx = nullptr, *tjy = nullptr, *tjz = nullptr;
-  /// Scratch of the block: kPassRows rows of gs doubles (gs >= n).
+  /// Scratch of the block: kPassRows rows of gs doubles and kPassIndexRows rows of gs indices
+  /// (gs >= n, a multiple of 8).
   double* G = nullptr;
+  std::int32_t* Gi = nullptr;
   std::size_t gs = 0;
   /// The scatter: F + 8 * g is grain g's line of the thread's buffer (fx fy fz tx ty tz - -);
   /// run carries grain i's running sum from block to block (pairs are sorted by i).
@@ -53,8 +55,10 @@ inline void flush_run(PairPassArgs::Run& r, double* F) {
   r.cur = -1;
 }
 
-/// Rows of scratch a pass needs per pair of its block (the gathered grain data).
-constexpr std::size_t kPassRows = 20;
+/// Rows of scratch a pass needs per pair of its block: the gathered grain data, and (AVX-512)
+/// the history of the pairs in contact and their indices.
+constexpr std::size_t kPassRows = 26;
+constexpr std::size_t kPassIndexRows = 3;
 
 using PairPassFn = void (*)(const PairPassArgs&);
 

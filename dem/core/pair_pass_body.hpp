@@ -16,8 +16,9 @@
 // lanes whose result is discarded, so no lane computes NaN or traps.
 
 // Rows of G (stride gs): 0-3 x y z r of j, 4-7 of i, 8-13 v and omega of i, 14-19 of j.
-enum : int { kGxj = 0, kGxi = 4, kGvi = 8, kGvj = 14, kGrows = 20 };
-static_assert(kGrows == entrain::dem::detail::kPassRows, "scratch rows");
+// With AVX-512, rows 20-25 hold hx hy hz fn kn sq of the pairs in contact, in their order.
+enum : int { kGxj = 0, kGxi = 4, kGvi = 8, kGvj = 14, kGrows = 20, kGhist = 20 };
+static_assert(kGhist + 6 == entrain::dem::detail::kPassRows, "scratch rows");
 
 template <bool ROT>
 inline void gather_scalar(const entrain::dem::detail::PairPassArgs& a, std::size_t k0) {
@@ -316,12 +317,125 @@ void scatter(const entrain::dem::detail::PairPassArgs& a) {
   scatter_scalar<TQ>(a, k);
 }
 
+#if defined(__AVX512F__)
+// Pairs apart are 30-40% of a dense bed's list (the skin): with AVX-512 the block is compacted
+// to the pairs in contact before the rest is gathered and computed. The test is the pass's own
+// (same operations on the same values), so the compacted pass sees exactly the pairs that the
+// full one would compute; the others forget their history as in the scalar kernel and exert
+// nothing, so skipping their zero forces changes no sum.
+template <bool ROT, bool FRIC>
+void pass_body(const entrain::dem::detail::PairPassArgs& a) {
+  const std::size_t S = a.gs, n = a.n;
+  double* __restrict G = a.G;
+  std::int32_t* __restrict Ic = a.Gi;
+  std::int32_t* __restrict Jc = a.Gi + S;
+  std::int32_t* __restrict Kc = a.Gi + 2 * S;
+  double* const H[6] = {G + kGhist * S,       G + (kGhist + 1) * S, G + (kGhist + 2) * S,
+                        G + (kGhist + 3) * S, G + (kGhist + 4) * S, G + (kGhist + 5) * S};
+  const __m512d Lx = _mm512_set1_pd(a.Lx), Ly = _mm512_set1_pd(a.Ly);
+  const __m512d hLx = _mm512_set1_pd(a.hLx), hLy = _mm512_set1_pd(a.hLy);
+  const __m512d mhLx = _mm512_set1_pd(-a.hLx), mhLy = _mm512_set1_pd(-a.hLy);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::size_t m = 0;  // pairs in contact so far
+  for (std::size_t k = 0; k < n; k += 8) {
+    const std::size_t nl = n - k < 8 ? n - k : 8;
+    const __mmask8 valid = static_cast<__mmask8>((1u << nl) - 1u);
+    // Indices of the lanes, the missing ones of a short last group pointing at lane 0's grains.
+    std::int32_t ii[8], jj[8];
+    for (std::size_t l = 0; l < 8; ++l) {
+      ii[l] = a.I[k + (l < nl ? l : 0)];
+      jj[l] = a.J[k + (l < nl ? l : 0)];
+    }
+    alignas(64) double xyz[8][8];  // xj yj zj rj xi yi zi ri
+    transpose_lines<4, 0, 4>(a.A, jj, xyz[0], xyz[1], xyz[2], xyz[3]);
+    transpose_lines<4, 0, 4>(a.A, ii, xyz[4], xyz[5], xyz[6], xyz[7]);
+    __m512d r[8];
+    for (int c = 0; c < 8; ++c) r[c] = _mm512_load_pd(xyz[c]);
+    // As pass_rows: d = x_j - x_i wrapped on periodic axes, touch = |d|^2 < (R_i + R_j)^2.
+    const __m512d dx0 = _mm512_sub_pd(r[0], r[4]), dy0 = _mm512_sub_pd(r[1], r[5]);
+    const __m512d dz = _mm512_sub_pd(r[2], r[6]);
+    __m512d dx = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(dx0, mhLx, _CMP_LT_OQ), dx0,
+                                      _mm512_add_pd(dx0, Lx));
+    dx = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(dx0, hLx, _CMP_GT_OQ), dx, _mm512_sub_pd(dx0, Lx));
+    __m512d dy = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(dy0, mhLy, _CMP_LT_OQ), dy0,
+                                      _mm512_add_pd(dy0, Ly));
+    dy = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(dy0, hLy, _CMP_GT_OQ), dy, _mm512_sub_pd(dy0, Ly));
+    const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __m512d rs = _mm512_add_pd(r[7], r[3]);
+    const __mmask8 t = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ) & valid;
+    // Compact the contacts: their grain rows, history and indices.
+    for (int c = 0; c < 8; ++c) _mm512_storeu_pd(G + c * S + m, _mm512_maskz_compress_pd(t, r[c]));
+    double* const hist[4] = {a.HX + k, a.HY + k, a.HZ + k, a.FN + k};
+    __m512d h[4];
+    for (int c = 0; c < 4; ++c) {
+      h[c] = _mm512_maskz_loadu_pd(valid, hist[c]);
+      _mm512_storeu_pd(H[c] + m, _mm512_maskz_compress_pd(t, h[c]));
+    }
+    _mm512_storeu_pd(H[4] + m, _mm512_maskz_compress_pd(t, _mm512_maskz_loadu_pd(valid, a.KN + k)));
+    _mm512_storeu_pd(H[5] + m, _mm512_maskz_compress_pd(t, _mm512_maskz_loadu_pd(valid, a.SQ + k)));
+    const __m256i iv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ii));
+    const __m256i jv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(jj));
+    const __m256i kv = _mm256_add_epi32(lane, _mm256_set1_epi32(static_cast<int>(k)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(Ic + m), _mm256_maskz_compress_epi32(t, iv));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(Jc + m), _mm256_maskz_compress_epi32(t, jv));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(Kc + m), _mm256_maskz_compress_epi32(t, kv));
+    // Pairs apart forget their history, when some of it is non-zero (as the scalar kernel).
+    const __m512d zero = _mm512_setzero_pd();
+    const __mmask8 some = _mm512_cmp_pd_mask(h[0], zero, _CMP_NEQ_UQ) |
+                          _mm512_cmp_pd_mask(h[1], zero, _CMP_NEQ_UQ) |
+                          _mm512_cmp_pd_mask(h[2], zero, _CMP_NEQ_UQ) |
+                          _mm512_cmp_pd_mask(h[3], zero, _CMP_NEQ_UQ);
+    const __mmask8 forget = static_cast<__mmask8>(some & ~t & valid);
+    for (int c = 0; c < 4; ++c) _mm512_mask_storeu_pd(hist[c], forget, zero);
+    m += static_cast<std::size_t>(__builtin_popcount(t));
+  }
+  // Pad the compacted indices to whole groups with a valid grain, for the line gathers.
+  for (std::size_t c = m; c < ((m + 7) & ~std::size_t(7)); ++c) {
+    Ic[c] = a.I[0];
+    Jc[c] = a.J[0];
+  }
+  entrain::dem::detail::PairPassArgs b = a;
+  b.I = Ic;
+  b.J = Jc;
+  b.n = m;
+  b.HX = H[0];
+  b.HY = H[1];
+  b.HZ = H[2];
+  b.FN = H[3];
+  b.KN = H[4];
+  b.SQ = H[5];
+  const std::size_t mg = (m + 7) & ~std::size_t(7);
+  for (std::size_t k = 0; k < mg; k += 8) {
+    double* g = G + k;
+    transpose_lines<8, 0, ROT ? 4 : 3>(a.B, Ic + k, g + kGvi * S, g + (kGvi + 1) * S,
+                                       g + (kGvi + 2) * S, g + (kGvi + 3) * S);
+    transpose_lines<8, 0, ROT ? 4 : 3>(a.B, Jc + k, g + kGvj * S, g + (kGvj + 1) * S,
+                                       g + (kGvj + 2) * S, g + (kGvj + 3) * S);
+    if (ROT) {
+      transpose_lines<8, 4, 2>(a.B, Ic + k, g + (kGvi + 4) * S, g + (kGvi + 5) * S, nullptr, nullptr);
+      transpose_lines<8, 4, 2>(a.B, Jc + k, g + (kGvj + 4) * S, g + (kGvj + 5) * S, nullptr, nullptr);
+    }
+  }
+  pass_rows<ROT, FRIC>(b);
+  // The contacts' new history back to their pairs.
+  for (std::size_t c = 0; c < m; ++c) {
+    const std::size_t k = static_cast<std::size_t>(Kc[c]);
+    a.HX[k] = H[0][c];
+    a.HY[k] = H[1][c];
+    a.HZ[k] = H[2][c];
+    a.FN[k] = H[3][c];
+  }
+  scatter<ROT && FRIC>(b);
+}
+#else
 template <bool ROT, bool FRIC>
 void pass_body(const entrain::dem::detail::PairPassArgs& a) {
   gather<ROT>(a);
   pass_rows<ROT, FRIC>(a);
   scatter<ROT && FRIC>(a);
 }
+#endif
 
 entrain::dem::detail::PairPassFn pass_table(int code) {
   switch (code) {
