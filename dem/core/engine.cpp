@@ -845,7 +845,7 @@ struct Engine::Impl {
 
   /// Pairs per block of the vectorised pass: the block's results (9 doubles a pair) stay in L1.
   static constexpr std::size_t kBlock = 128;
-  static_assert(kBlock % 8 == 0, "the pass works in groups of 8 pairs");
+  static_assert(kBlock % 8 == 0 && kBlock <= detail::kMaxPassBlock, "the pass's groups of 8");
 
   /// The same as pair_kernel<ROT, FRIC, false>, by blocks of pairs: the vectorised pass
   /// (pair_pass.hpp) gathers, computes and scatters to grains in list order with grain i's run

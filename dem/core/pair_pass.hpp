@@ -23,7 +23,7 @@ struct PairPassArgs {
   double *HX = nullptr, *HY = nullptr, *HZ = nullptr;  ///< tangential history, updated in place
   double* FN = nullptr;                                ///< signed normal force, written
   const double *KN = nullptr, *SQ = nullptr;           ///< k_n and sqrt(m_eff k_n)
-  std::size_t n = 0;
+  std::size_t n = 0;  ///< at most kMaxPassBlock
   double Lx = 0.0, Ly = 0.0;    ///< periodic lengths
   double hLx = 0.0, hLy = 0.0;  ///< half lengths, +inf on a non-periodic axis
   double two_bn = 0.0, inv_kstar = 0.0, two_bs_sqrt = 0.0, mu = 0.0, dt = 0.0;
@@ -58,7 +58,8 @@ inline void flush_run(PairPassArgs::Run& r, double* F) {
 /// Rows of scratch a pass needs per pair of its block: the gathered grain data, and (AVX-512)
 /// the history of the pairs in contact and their indices.
 constexpr std::size_t kPassRows = 26;
-constexpr std::size_t kPassIndexRows = 3;
+constexpr std::size_t kMaxPassBlock = 128;
+constexpr std::size_t kPassIndexRows = 2;
 
 using PairPassFn = void (*)(const PairPassArgs&);
 

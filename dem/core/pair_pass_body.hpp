@@ -58,6 +58,23 @@ inline void transpose_lines(const double* __restrict base, const std::int32_t* _
   if (NOUT > 3) _mm512_storeu_pd(o3, _mm512_shuffle_f64x2(t1, t3, _MM_SHUFFLE(3, 1, 3, 1)));
 }
 constexpr std::size_t kLines = 8;
+
+// The same transpose of x y z r lines, into registers.
+inline void transpose_xyzr(const double* __restrict base, const std::int32_t* __restrict idx,
+                           __m512d* o) {
+#define ENTRAIN_LINE(l) _mm256_loadu_pd(base + 4 * static_cast<std::ptrdiff_t>(idx[l]))
+  const __m512d p = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(0)), ENTRAIN_LINE(2), 1);
+  const __m512d q = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(1)), ENTRAIN_LINE(3), 1);
+  const __m512d p2 = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(4)), ENTRAIN_LINE(6), 1);
+  const __m512d q2 = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(5)), ENTRAIN_LINE(7), 1);
+#undef ENTRAIN_LINE
+  const __m512d t0 = _mm512_unpacklo_pd(p, q), t1 = _mm512_unpackhi_pd(p, q);
+  const __m512d t2 = _mm512_unpacklo_pd(p2, q2), t3 = _mm512_unpackhi_pd(p2, q2);
+  o[0] = _mm512_shuffle_f64x2(t0, t2, _MM_SHUFFLE(2, 0, 2, 0));
+  o[1] = _mm512_shuffle_f64x2(t1, t3, _MM_SHUFFLE(2, 0, 2, 0));
+  o[2] = _mm512_shuffle_f64x2(t0, t2, _MM_SHUFFLE(3, 1, 3, 1));
+  o[3] = _mm512_shuffle_f64x2(t1, t3, _MM_SHUFFLE(3, 1, 3, 1));
+}
 #elif defined(__AVX2__)
 // Lines of 4 doubles at base + STRIDE * idx[l] + OFF, l = 0..3, transposed into NOUT rows of 4.
 template <int STRIDE, int OFF, int NOUT>
@@ -291,6 +308,7 @@ void scatter(const entrain::dem::detail::PairPassArgs& a) {
   entrain::dem::detail::PairPassArgs::Run& r = *a.run;
   double* __restrict F = a.F;
   __m512d sum = _mm512_loadu_pd(r.sum);
+  alignas(64) double spare[8][8] = {};
   for (; k + 8 <= a.n; k += 8) {
     __m512d li[8], lj[8];
     lines8(a.fx + k, a.fy + k, a.fz + k, TQ ? a.tix + k : nullptr, TQ ? a.tiy + k : nullptr,
@@ -299,14 +317,13 @@ void scatter(const entrain::dem::detail::PairPassArgs& a) {
            TQ ? a.tjz + k : nullptr, true, lj);
     for (int l = 0; l < 8; ++l) {
       const std::int32_t i = a.I[k + l], j = a.J[k + l];
-      if (i != r.cur) {
-        if (r.cur >= 0) {
-          double* fc = F + 8 * static_cast<std::ptrdiff_t>(r.cur);
-          _mm512_storeu_pd(fc, _mm512_add_pd(_mm512_loadu_pd(fc), sum));
-        }
-        sum = _mm512_setzero_pd();
-        r.cur = i;
-      }
+      // Branch-free (a run is ~2-4 pairs, so the branch would be mispredicted often): the sum
+      // goes to the grain whose run ends, else to this lane's spare line.
+      const bool ends = i != r.cur;
+      double* fc = ends && r.cur >= 0 ? F + 8 * static_cast<std::ptrdiff_t>(r.cur) : spare[l];
+      _mm512_storeu_pd(fc, _mm512_add_pd(_mm512_loadu_pd(fc), sum));
+      sum = _mm512_maskz_mov_pd(static_cast<__mmask8>(ends ? 0x00 : 0xff), sum);
+      r.cur = i;
       sum = _mm512_add_pd(sum, li[l]);
       double* fj = F + 8 * static_cast<std::ptrdiff_t>(j);
       _mm512_storeu_pd(fj, _mm512_add_pd(_mm512_loadu_pd(fj), lj[l]));
@@ -329,28 +346,31 @@ void pass_body(const entrain::dem::detail::PairPassArgs& a) {
   double* __restrict G = a.G;
   std::int32_t* __restrict Ic = a.Gi;
   std::int32_t* __restrict Jc = a.Gi + S;
-  std::int32_t* __restrict Kc = a.Gi + 2 * S;
   double* const H[6] = {G + kGhist * S,       G + (kGhist + 1) * S, G + (kGhist + 2) * S,
                         G + (kGhist + 3) * S, G + (kGhist + 4) * S, G + (kGhist + 5) * S};
   const __m512d Lx = _mm512_set1_pd(a.Lx), Ly = _mm512_set1_pd(a.Ly);
   const __m512d hLx = _mm512_set1_pd(a.hLx), hLy = _mm512_set1_pd(a.hLy);
   const __m512d mhLx = _mm512_set1_pd(-a.hLx), mhLy = _mm512_set1_pd(-a.hLy);
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  std::size_t m = 0;  // pairs in contact so far
+  __mmask8 masks[16];      // contacts among each group's 8 pairs
+  std::size_t first[16];   // and the place of its first in the compacted rows
+  std::size_t m = 0;       // pairs in contact so far
   for (std::size_t k = 0; k < n; k += 8) {
     const std::size_t nl = n - k < 8 ? n - k : 8;
     const __mmask8 valid = static_cast<__mmask8>((1u << nl) - 1u);
-    // Indices of the lanes, the missing ones of a short last group pointing at lane 0's grains.
-    std::int32_t ii[8], jj[8];
-    for (std::size_t l = 0; l < 8; ++l) {
-      ii[l] = a.I[k + (l < nl ? l : 0)];
-      jj[l] = a.J[k + (l < nl ? l : 0)];
+    const std::int32_t* ii = a.I + k;
+    const std::int32_t* jj = a.J + k;
+    std::int32_t ip[8], jp[8];
+    if (nl < 8) {  // a short last group: the missing lanes point at lane 0's grains
+      for (std::size_t l = 0; l < 8; ++l) {
+        ip[l] = ii[l < nl ? l : 0];
+        jp[l] = jj[l < nl ? l : 0];
+      }
+      ii = ip;
+      jj = jp;
     }
-    alignas(64) double xyz[8][8];  // xj yj zj rj xi yi zi ri
-    transpose_lines<4, 0, 4>(a.A, jj, xyz[0], xyz[1], xyz[2], xyz[3]);
-    transpose_lines<4, 0, 4>(a.A, ii, xyz[4], xyz[5], xyz[6], xyz[7]);
-    __m512d r[8];
-    for (int c = 0; c < 8; ++c) r[c] = _mm512_load_pd(xyz[c]);
+    __m512d r[8];  // xj yj zj rj xi yi zi ri
+    transpose_xyzr(a.A, jj, r);
+    transpose_xyzr(a.A, ii, r + 4);
     // As pass_rows: d = x_j - x_i wrapped on periodic axes, touch = |d|^2 < (R_i + R_j)^2.
     const __m512d dx0 = _mm512_sub_pd(r[0], r[4]), dy0 = _mm512_sub_pd(r[1], r[5]);
     const __m512d dz = _mm512_sub_pd(r[2], r[6]);
@@ -376,10 +396,8 @@ void pass_body(const entrain::dem::detail::PairPassArgs& a) {
     _mm512_storeu_pd(H[5] + m, _mm512_maskz_compress_pd(t, _mm512_maskz_loadu_pd(valid, a.SQ + k)));
     const __m256i iv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ii));
     const __m256i jv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(jj));
-    const __m256i kv = _mm256_add_epi32(lane, _mm256_set1_epi32(static_cast<int>(k)));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(Ic + m), _mm256_maskz_compress_epi32(t, iv));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(Jc + m), _mm256_maskz_compress_epi32(t, jv));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(Kc + m), _mm256_maskz_compress_epi32(t, kv));
     // Pairs apart forget their history, when some of it is non-zero (as the scalar kernel).
     const __m512d zero = _mm512_setzero_pd();
     const __mmask8 some = _mm512_cmp_pd_mask(h[0], zero, _CMP_NEQ_UQ) |
@@ -387,7 +405,10 @@ void pass_body(const entrain::dem::detail::PairPassArgs& a) {
                           _mm512_cmp_pd_mask(h[2], zero, _CMP_NEQ_UQ) |
                           _mm512_cmp_pd_mask(h[3], zero, _CMP_NEQ_UQ);
     const __mmask8 forget = static_cast<__mmask8>(some & ~t & valid);
-    for (int c = 0; c < 4; ++c) _mm512_mask_storeu_pd(hist[c], forget, zero);
+    if (forget)  // rare: only in the step a contact opens
+      for (int c = 0; c < 4; ++c) _mm512_mask_storeu_pd(hist[c], forget, zero);
+    masks[k / 8] = t;
+    first[k / 8] = m;
     m += static_cast<std::size_t>(__builtin_popcount(t));
   }
   // Pad the compacted indices to whole groups with a valid grain, for the line gathers.
@@ -418,13 +439,13 @@ void pass_body(const entrain::dem::detail::PairPassArgs& a) {
     }
   }
   pass_rows<ROT, FRIC>(b);
-  // The contacts' new history back to their pairs.
-  for (std::size_t c = 0; c < m; ++c) {
-    const std::size_t k = static_cast<std::size_t>(Kc[c]);
-    a.HX[k] = H[0][c];
-    a.HY[k] = H[1][c];
-    a.HZ[k] = H[2][c];
-    a.FN[k] = H[3][c];
+  // The contacts' new history back to their pairs (expanded into the lanes they came from).
+  double* const hist[4] = {a.HX, a.HY, a.HZ, a.FN};
+  for (std::size_t k = 0; k < n; k += 8) {
+    const __mmask8 t = masks[k / 8];
+    for (int c = 0; c < 4; ++c)
+      _mm512_mask_storeu_pd(hist[c] + k, t,  // H[c] has rows after it: 8 loads stay inside
+                            _mm512_maskz_expand_pd(t, _mm512_loadu_pd(H[c] + first[k / 8])));
   }
   scatter<ROT && FRIC>(b);
 }
