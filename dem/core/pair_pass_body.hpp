@@ -239,7 +239,7 @@ void pass_rows(const entrain::dem::detail::PairPassArgs& a) {
 // The scatter, in list order: grain i's force and torque summed over its run and added to its
 // line when the run ends; grain j's line gets -F and its torque at once. The vector versions
 // add whole lines (6 values and 2 zeros) built by transposing the block's result rows; each
-// element sees the same additions in the same order as scalar_scatter (a - b is a + (-b)).
+// element sees the same additions in the same order as scatter_scalar (a - b is a + (-b)).
 template <bool TQ>
 inline void scatter_scalar(const entrain::dem::detail::PairPassArgs& a, std::size_t k0) {
   entrain::dem::detail::PairPassArgs::Run& r = *a.run;
@@ -299,6 +299,34 @@ inline void lines8(const double* r0, const double* r1, const double* r2, const d
   out[3] = _mm512_shuffle_f64x2(u3, u7, 0x88);
   out[7] = _mm512_shuffle_f64x2(u3, u7, 0xdd);
 }
+#elif defined(__AVX2__)
+// Rows r0..r5 of 4 lanes into 4 lines [r0 r1 r2 r3 | r4 r5 0 0] (two halves per lane, out[2 l]
+// and out[2 l + 1]).
+inline void lines4(const double* r0, const double* r1, const double* r2, const double* r3,
+                   const double* r4, const double* r5, bool neg3, __m256d* out) {
+  __m256d a0 = _mm256_loadu_pd(r0), a1 = _mm256_loadu_pd(r1), a2 = _mm256_loadu_pd(r2);
+  if (neg3) {  // -F for grain j: -0 - x is -x exactly, signed zeros included
+    const __m256d m0 = _mm256_set1_pd(-0.0);
+    a0 = _mm256_sub_pd(m0, a0);
+    a1 = _mm256_sub_pd(m0, a1);
+    a2 = _mm256_sub_pd(m0, a2);
+  }
+  const __m256d z = _mm256_setzero_pd();
+  const __m256d a3 = r3 ? _mm256_loadu_pd(r3) : z;
+  const __m256d a4 = r4 ? _mm256_loadu_pd(r4) : z;
+  const __m256d a5 = r5 ? _mm256_loadu_pd(r5) : z;
+  const __m256d t0 = _mm256_unpacklo_pd(a0, a1), t1 = _mm256_unpackhi_pd(a0, a1);
+  const __m256d t2 = _mm256_unpacklo_pd(a2, a3), t3 = _mm256_unpackhi_pd(a2, a3);
+  const __m256d u0 = _mm256_unpacklo_pd(a4, a5), u1 = _mm256_unpackhi_pd(a4, a5);
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  out[2] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[4] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  out[6] = _mm256_permute2f128_pd(t1, t3, 0x31);
+  out[1] = _mm256_permute2f128_pd(u0, z, 0x20);
+  out[3] = _mm256_permute2f128_pd(u1, z, 0x20);
+  out[5] = _mm256_permute2f128_pd(u0, z, 0x21);
+  out[7] = _mm256_permute2f128_pd(u1, z, 0x21);
+}
 #endif
 
 template <bool TQ>
@@ -330,6 +358,36 @@ void scatter(const entrain::dem::detail::PairPassArgs& a) {
     }
   }
   _mm512_storeu_pd(r.sum, sum);
+#elif defined(__AVX2__)
+  entrain::dem::detail::PairPassArgs::Run& r = *a.run;
+  double* __restrict F = a.F;
+  __m256d sum_lo = _mm256_loadu_pd(r.sum), sum_hi = _mm256_loadu_pd(r.sum + 4);
+  alignas(32) double spare[4][8] = {};
+  for (; k + 4 <= a.n; k += 4) {
+    __m256d li[8], lj[8];
+    lines4(a.fx + k, a.fy + k, a.fz + k, TQ ? a.tix + k : nullptr, TQ ? a.tiy + k : nullptr,
+           TQ ? a.tiz + k : nullptr, false, li);
+    lines4(a.fx + k, a.fy + k, a.fz + k, TQ ? a.tjx + k : nullptr, TQ ? a.tjy + k : nullptr,
+           TQ ? a.tjz + k : nullptr, true, lj);
+    for (int l = 0; l < 4; ++l) {
+      const std::int32_t i = a.I[k + l], j = a.J[k + l];
+      const bool ends = i != r.cur;  // branch-free, as the AVX-512 version
+      double* fc = ends && r.cur >= 0 ? F + 8 * static_cast<std::ptrdiff_t>(r.cur) : spare[l];
+      _mm256_storeu_pd(fc, _mm256_add_pd(_mm256_loadu_pd(fc), sum_lo));
+      _mm256_storeu_pd(fc + 4, _mm256_add_pd(_mm256_loadu_pd(fc + 4), sum_hi));
+      const __m256d keep = _mm256_castsi256_pd(_mm256_set1_epi64x(ends ? 0 : -1));
+      sum_lo = _mm256_and_pd(sum_lo, keep);
+      sum_hi = _mm256_and_pd(sum_hi, keep);
+      r.cur = i;
+      sum_lo = _mm256_add_pd(sum_lo, li[2 * l]);
+      sum_hi = _mm256_add_pd(sum_hi, li[2 * l + 1]);
+      double* fj = F + 8 * static_cast<std::ptrdiff_t>(j);
+      _mm256_storeu_pd(fj, _mm256_add_pd(_mm256_loadu_pd(fj), lj[2 * l]));
+      _mm256_storeu_pd(fj + 4, _mm256_add_pd(_mm256_loadu_pd(fj + 4), lj[2 * l + 1]));
+    }
+  }
+  _mm256_storeu_pd(r.sum, sum_lo);
+  _mm256_storeu_pd(r.sum + 4, sum_hi);
 #endif
   scatter_scalar<TQ>(a, k);
 }
