@@ -122,9 +122,9 @@ struct EngineStats {
 enum class PairKernel {
   automatic,  ///< the widest vectorised pass this CPU supports (the default)
   scalar,     ///< the reference scalar kernel (always used with bonds on)
-  baseline,   ///< vectorised pass, baseline x86-64 (SSE2)
-  avx2,
-  avx512
+  baseline,   ///< the block pass for baseline x86-64 (SSE2; GCC 12 leaves its pair loop scalar)
+  avx2,       ///< the block pass with AVX2 transposes and vector loops
+  avx512      ///< the same with AVX-512, and blocks compacted to the pairs in contact
 };
 
 class Engine {
