@@ -2,10 +2,11 @@
 #include "dem/core/pair_pass.hpp"
 
 // GCC 12 warns that the pass-through operand of its AVX-512 shuffle and insert intrinsics
-// (_mm512_undefined_pd, self-initialised by design) may be used uninitialised once they are
-// inlined here (GCC bug 105593); the operand is never read.
+// (_mm512_undefined_pd, self-initialised by design) is or may be used uninitialised once they
+// are inlined here (GCC bug 105593); with an all-ones mask the operand is never read.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 #include <immintrin.h>
 

@@ -93,6 +93,22 @@ inline void transpose_lines(const double* __restrict base, const std::int32_t* _
 constexpr std::size_t kLines = 4;
 #endif
 
+#if defined(__AVX512F__) || defined(__AVX2__)
+/// Velocity and spin rows of the kLines pairs whose indices start at I and J, into g (stride S).
+template <bool ROT>
+inline void gather_velocities(const double* B, const std::int32_t* I, const std::int32_t* J,
+                              double* g, std::size_t S) {
+  transpose_lines<8, 0, ROT ? 4 : 3>(B, I, g + kGvi * S, g + (kGvi + 1) * S, g + (kGvi + 2) * S,
+                                     g + (kGvi + 3) * S);
+  transpose_lines<8, 0, ROT ? 4 : 3>(B, J, g + kGvj * S, g + (kGvj + 1) * S, g + (kGvj + 2) * S,
+                                     g + (kGvj + 3) * S);
+  if (ROT) {
+    transpose_lines<8, 4, 2>(B, I, g + (kGvi + 4) * S, g + (kGvi + 5) * S, nullptr, nullptr);
+    transpose_lines<8, 4, 2>(B, J, g + (kGvj + 4) * S, g + (kGvj + 5) * S, nullptr, nullptr);
+  }
+}
+#endif
+
 template <bool ROT>
 void gather(const entrain::dem::detail::PairPassArgs& a) {
   std::size_t k = 0;
@@ -106,14 +122,7 @@ void gather(const entrain::dem::detail::PairPassArgs& a) {
                              g + (kGxj + 3) * S);
     transpose_lines<4, 0, 4>(a.A, I, g + kGxi * S, g + (kGxi + 1) * S, g + (kGxi + 2) * S,
                              g + (kGxi + 3) * S);
-    transpose_lines<8, 0, ROT ? 4 : 3>(a.B, I, g + kGvi * S, g + (kGvi + 1) * S,
-                                       g + (kGvi + 2) * S, g + (kGvi + 3) * S);
-    transpose_lines<8, 0, ROT ? 4 : 3>(a.B, J, g + kGvj * S, g + (kGvj + 1) * S,
-                                       g + (kGvj + 2) * S, g + (kGvj + 3) * S);
-    if (ROT) {
-      transpose_lines<8, 4, 2>(a.B, I, g + (kGvi + 4) * S, g + (kGvi + 5) * S, nullptr, nullptr);
-      transpose_lines<8, 4, 2>(a.B, J, g + (kGvj + 4) * S, g + (kGvj + 5) * S, nullptr, nullptr);
-    }
+    gather_velocities<ROT>(a.B, I, J, g, S);
   }
 #endif
   gather_scalar<ROT>(a, k);
@@ -485,17 +494,7 @@ void pass_body(const entrain::dem::detail::PairPassArgs& a) {
   b.KN = H[4];
   b.SQ = H[5];
   const std::size_t mg = (m + 7) & ~std::size_t(7);
-  for (std::size_t k = 0; k < mg; k += 8) {
-    double* g = G + k;
-    transpose_lines<8, 0, ROT ? 4 : 3>(a.B, Ic + k, g + kGvi * S, g + (kGvi + 1) * S,
-                                       g + (kGvi + 2) * S, g + (kGvi + 3) * S);
-    transpose_lines<8, 0, ROT ? 4 : 3>(a.B, Jc + k, g + kGvj * S, g + (kGvj + 1) * S,
-                                       g + (kGvj + 2) * S, g + (kGvj + 3) * S);
-    if (ROT) {
-      transpose_lines<8, 4, 2>(a.B, Ic + k, g + (kGvi + 4) * S, g + (kGvi + 5) * S, nullptr, nullptr);
-      transpose_lines<8, 4, 2>(a.B, Jc + k, g + (kGvj + 4) * S, g + (kGvj + 5) * S, nullptr, nullptr);
-    }
-  }
+  for (std::size_t k = 0; k < mg; k += 8) gather_velocities<ROT>(a.B, Ic + k, Jc + k, G + k, S);
   pass_rows<ROT, FRIC>(b);
   // The contacts' new history back to their pairs (expanded into the lanes they came from).
   double* const hist[4] = {a.HX, a.HY, a.HZ, a.FN};
