@@ -8,7 +8,9 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
+#if defined(__AVX2__) || defined(__AVX512F__)  // the flags of dem/CMakeLists.txt (x86 only)
 #include <immintrin.h>
+#endif
 
 namespace entrain::dem::detail {
 namespace {
