@@ -40,29 +40,11 @@ inline void gather_scalar(const entrain::dem::detail::PairPassArgs& a, std::size
 }
 
 #if defined(__AVX512F__)
-// Lines of 4 doubles at base + STRIDE * idx[l] + OFF, l = 0..7, transposed into NOUT rows of 8.
-template <int STRIDE, int OFF, int NOUT>
-inline void transpose_lines(const double* __restrict base, const std::int32_t* __restrict idx,
-                            double* o0, double* o1, double* o2, double* o3) {
+// Lines of 4 doubles at base + STRIDE * idx[l] + OFF, l = 0..7, transposed into 4 registers of 8.
+template <int STRIDE, int OFF>
+inline void transpose_lines_to(const double* __restrict base, const std::int32_t* __restrict idx,
+                               __m512d* o) {
 #define ENTRAIN_LINE(l) _mm256_loadu_pd(base + STRIDE * static_cast<std::ptrdiff_t>(idx[l]) + OFF)
-  const __m512d p = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(0)), ENTRAIN_LINE(2), 1);
-  const __m512d q = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(1)), ENTRAIN_LINE(3), 1);
-  const __m512d p2 = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(4)), ENTRAIN_LINE(6), 1);
-  const __m512d q2 = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(5)), ENTRAIN_LINE(7), 1);
-#undef ENTRAIN_LINE
-  const __m512d t0 = _mm512_unpacklo_pd(p, q), t1 = _mm512_unpackhi_pd(p, q);
-  const __m512d t2 = _mm512_unpacklo_pd(p2, q2), t3 = _mm512_unpackhi_pd(p2, q2);
-  _mm512_storeu_pd(o0, _mm512_shuffle_f64x2(t0, t2, _MM_SHUFFLE(2, 0, 2, 0)));
-  _mm512_storeu_pd(o1, _mm512_shuffle_f64x2(t1, t3, _MM_SHUFFLE(2, 0, 2, 0)));
-  if (NOUT > 2) _mm512_storeu_pd(o2, _mm512_shuffle_f64x2(t0, t2, _MM_SHUFFLE(3, 1, 3, 1)));
-  if (NOUT > 3) _mm512_storeu_pd(o3, _mm512_shuffle_f64x2(t1, t3, _MM_SHUFFLE(3, 1, 3, 1)));
-}
-constexpr std::size_t kLines = 8;
-
-// The same transpose of x y z r lines, into registers.
-inline void transpose_xyzr(const double* __restrict base, const std::int32_t* __restrict idx,
-                           __m512d* o) {
-#define ENTRAIN_LINE(l) _mm256_loadu_pd(base + 4 * static_cast<std::ptrdiff_t>(idx[l]))
   const __m512d p = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(0)), ENTRAIN_LINE(2), 1);
   const __m512d q = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(1)), ENTRAIN_LINE(3), 1);
   const __m512d p2 = _mm512_insertf64x4(_mm512_castpd256_pd512(ENTRAIN_LINE(4)), ENTRAIN_LINE(6), 1);
@@ -75,6 +57,18 @@ inline void transpose_xyzr(const double* __restrict base, const std::int32_t* __
   o[2] = _mm512_shuffle_f64x2(t0, t2, _MM_SHUFFLE(3, 1, 3, 1));
   o[3] = _mm512_shuffle_f64x2(t1, t3, _MM_SHUFFLE(3, 1, 3, 1));
 }
+// The same, stored as the first NOUT rows (the unused shuffles are dead code).
+template <int STRIDE, int OFF, int NOUT>
+inline void transpose_lines(const double* __restrict base, const std::int32_t* __restrict idx,
+                            double* o0, double* o1, double* o2, double* o3) {
+  __m512d o[4];
+  transpose_lines_to<STRIDE, OFF>(base, idx, o);
+  _mm512_storeu_pd(o0, o[0]);
+  _mm512_storeu_pd(o1, o[1]);
+  if (NOUT > 2) _mm512_storeu_pd(o2, o[2]);
+  if (NOUT > 3) _mm512_storeu_pd(o3, o[3]);
+}
+constexpr std::size_t kLines = 8;
 #elif defined(__AVX2__)
 // Lines of 4 doubles at base + STRIDE * idx[l] + OFF, l = 0..3, transposed into NOUT rows of 4.
 template <int STRIDE, int OFF, int NOUT>
@@ -436,8 +430,8 @@ void pass_body(const entrain::dem::detail::PairPassArgs& a) {
       jj = jp;
     }
     __m512d r[8];  // xj yj zj rj xi yi zi ri
-    transpose_xyzr(a.A, jj, r);
-    transpose_xyzr(a.A, ii, r + 4);
+    transpose_lines_to<4, 0>(a.A, jj, r);
+    transpose_lines_to<4, 0>(a.A, ii, r + 4);
     // As pass_rows: d = x_j - x_i wrapped on periodic axes, touch = |d|^2 < (R_i + R_j)^2.
     const __m512d dx0 = _mm512_sub_pd(r[0], r[4]), dy0 = _mm512_sub_pd(r[1], r[5]);
     const __m512d dz = _mm512_sub_pd(r[2], r[6]);
