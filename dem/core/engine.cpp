@@ -160,6 +160,9 @@ struct Engine::Impl {
   std::vector<double> xr, yr, zr;  ///< positions at the last rebuild
   std::vector<WallHist> wall[6];   ///< per face, sized N when that face is a wall
   bool wall_active[6] = {false, false, false, false, false, false};
+  /// Per wall face, the grains that can touch it before the next rebuild (find_wall_near).
+  std::vector<std::int32_t> wall_near[6];
+  bool wall_near_valid = false;
 
   // Index remapping from the pair-list numbering to the current numbering (removals); empty
   // when identity. -1 marks a removed grain.
@@ -222,6 +225,7 @@ struct Engine::Impl {
   void invalidate() {
     list_valid = false;
     forces_valid = false;
+    wall_near_valid = false;
   }
 
   std::uint64_t add(const GrainInit& g) {
@@ -637,6 +641,33 @@ struct Engine::Impl {
     ++stats.neighbour_rebuilds;
     stats.pairs_listed = pairs.size();
     partition();
+    find_wall_near(true);
+  }
+
+  /// Grains whose surface lay within one skin of wall face w at the last rebuild (positions
+  /// xr, yr, zr). A grain moves less than skin / 2 from there before the next rebuild, so no
+  /// other grain can touch the wall, and the wall pass visits these only: the bottom layer of a
+  /// bed instead of every grain. clear_others: zero the others' wall history, which is what the
+  /// pass over every grain would do for a grain apart from the wall (at a rebuild; a restored
+  /// state has it zero already).
+  void find_wall_near(bool clear_others) {
+    const std::size_t n = p.size();
+    for (int w = 0; w < 6; ++w) {
+      wall_near[w].clear();
+      if (!wall_active[w]) continue;
+      const int axis = w / 2;
+      const double s = (w & 1) ? 1.0 : -1.0;
+      const double plane = face_plane(cfg.box, w);
+      const double* ref = axis == 0 ? xr.data() : axis == 1 ? yr.data() : zr.data();
+      WallHist* H = wall[w].data();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (s * (plane - ref[i]) - p.radius[i] <= skin)
+          wall_near[w].push_back(static_cast<std::int32_t>(i));
+        else if (clear_others)
+          H[i] = WallHist{};
+      }
+    }
+    wall_near_valid = true;
   }
 
   void partition() {
@@ -915,10 +946,15 @@ struct Engine::Impl {
     const double two_bs_sqrt = 2.0 * m.damping_tangential * std::sqrt(inv_kstar);
     const double E = m.youngs_modulus_Pa;
     WallHist* H = wall[w].data();
-    const std::size_t n = p.size();
+    // Only the grains near the wall (find_wall_near); every grain when that list is stale, and
+    // with the reference kernel, against which the kernel tests check the list bit for bit.
+    const bool near = wall_near_valid && kernel != PairKernel::scalar;
+    const std::int32_t* G = wall_near[w].data();
+    const std::size_t n = near ? wall_near[w].size() : p.size();
     const int T = static_cast<int>(tbuf.size());
 #pragma omp parallel for schedule(static) num_threads(T) if (T > 1 && n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = near ? static_cast<std::size_t>(G[k]) : k;
       const double gap = s * (plane - pos[i]);  // centre to wall along nw
       const double delta = p.radius[i] - gap;
       WallHist& hw = H[i];
@@ -979,7 +1015,8 @@ struct Engine::Impl {
       const int t = 0;
 #endif
       ThreadBuf& tb = tbuf[t];
-      std::fill(tb.f.begin(), tb.f.end(), 0.0);
+      // tb.f is all zeros here: partition() fills it so, and the reduction below zeroes each
+      // line it has read (while the line is in cache, instead of a second pass over it).
       tb.broken.clear();
       KernelOut o{tb.f.data(), tb.lo, &tb.broken};
       if (pass) {
@@ -998,10 +1035,11 @@ struct Engine::Impl {
         const auto i = static_cast<std::int32_t>(ii);
         double s[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
         for (int u = 0; u < T; ++u) {
-          const ThreadBuf& b = tbuf[u];
+          ThreadBuf& b = tbuf[u];
           if (i < b.lo || i >= b.hi) continue;
-          const double* f = b.f.data() + 8 * static_cast<std::size_t>(i - b.lo);
+          double* f = b.f.data() + 8 * static_cast<std::size_t>(i - b.lo);
           for (int c = 0; c < 6; ++c) s[c] += f[c];
+          for (int c = 0; c < 8; ++c) f[c] = 0.0;
         }
         p.fx[i] = s[0];
         p.fy[i] = s[1];
@@ -1720,7 +1758,10 @@ Engine Engine::load_state(const std::string& path) {
     if (m.wall_active[k] && m.wall[k].size() != n)
       throw RuntimeError(path + ": corrupt state file (wall history size)");
   for (std::size_t i = 0; i < n; ++i) m.index[p.id[i]] = i;
-  if (m.list_valid) m.partition();
+  if (m.list_valid) {
+    m.partition();
+    m.find_wall_near(false);
+  }
   return eng;
 }
 

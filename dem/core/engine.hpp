@@ -121,7 +121,8 @@ struct EngineStats {
 /// Implementation of the grain-grain pair kernel (all give bit-identical results).
 enum class PairKernel {
   automatic,  ///< the widest vectorised pass this CPU supports (the default)
-  scalar,     ///< the reference scalar kernel (always used with bonds on)
+  scalar,     ///< the reference scalar kernel (always used with bonds on); asked for, the
+              ///< wall pass visits every grain too (the reference for the near-wall list)
   baseline,   ///< the block pass for baseline x86-64 (SSE2; GCC 12 leaves its pair loop scalar)
   avx2,       ///< the block pass with AVX2 transposes and vector loops
   avx512      ///< the same with AVX-512, and blocks compacted to the pairs in contact

@@ -8,5 +8,8 @@ target_link_libraries(entrain_experiment_hard_tests PRIVATE entrain_dem GTest::g
                       GTest::gtest_main entrain_warnings)
 target_compile_definitions(entrain_experiment_hard_tests PRIVATE
   ENTRAIN_EXP_HARD_CACHE="${CMAKE_CURRENT_BINARY_DIR}/bed-cache")
-gtest_discover_tests(entrain_experiment_hard_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS "hard" TIMEOUT 900)
+# One process for all of them: three cases use the sand bed's threshold, which the test file
+# measures once per process (the threshold search is most of each case's time; per-case
+# processes measured it three times). gtest still reports each case.
+add_test(NAME HardExperiment COMMAND entrain_experiment_hard_tests)
+set_tests_properties(HardExperiment PROPERTIES LABELS "hard" TIMEOUT 2700)
