@@ -12,4 +12,6 @@ target_compile_definitions(entrain_experiment_hard_tests PRIVATE
 # measures once per process (the threshold search is most of each case's time; per-case
 # processes measured it three times). gtest still reports each case.
 add_test(NAME HardExperiment COMMAND entrain_experiment_hard_tests)
-set_tests_properties(HardExperiment PROPERTIES LABELS "hard" TIMEOUT 2700)
+# COST: the longest test of the suite starts first, also in a fresh build tree, which has no
+# measured costs for ctest -j to order by (it would otherwise start among the last).
+set_tests_properties(HardExperiment PROPERTIES LABELS "hard" TIMEOUT 2700 COST 10000)
