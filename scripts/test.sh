@@ -35,13 +35,8 @@ ctest --test-dir build/release -j"$jobs" --timeout 900
 
 if [ "$sanitize" -eq 1 ]; then
   step "sanitizer build (ASan + UBSan)"
-  # -O1 -g1 rather than RelWithDebInfo's -O2 -g: the instrumented build took 546 s instead of
-  # 1269 s on 2 cores (2026-12-16), and the sanitized tests ran as fast (side by side, within 3%).
-  # Stack traces keep their file and line (-g1 is the line tables).
+  # ENTRAIN_SANITIZE compiles at -O1 -g1 whatever the build type (CMakeLists.txt says why).
   cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENTRAIN_SANITIZE=ON \
-        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-        -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-        -DCMAKE_Fortran_FLAGS_RELWITHDEBINFO="-O1 -g1" \
         -DENTRAIN_BUILD_BENCH=OFF >build/sanitize.configure.log 2>&1 \
     || { cat build/sanitize.configure.log; exit 1; }
   cmake --build build/sanitize -j"$jobs"

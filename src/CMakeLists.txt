@@ -63,9 +63,8 @@ if(ENTRAIN_SHARED)
   set_property(TARGET entrain APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/entrain.map)
 endif()
 
-# The sanitizer build of scripts/test.sh compiles at -O1 (half the build time, the DEM and
-# calibration tests as fast); the runtime's sampling loops keep -O2, without which the sanitized
-# 1e8-element hard case ran past its 300 s limit (157 s at -O2).
+# ENTRAIN_SANITIZE compiles at -O1 (CMakeLists.txt); the runtime's sampling loops keep -O2,
+# without which the sanitized 1e8-element hard case ran past its 300 s limit (157 s at -O2).
 if(ENTRAIN_SANITIZE)
   target_compile_options(entrain PRIVATE -O2)
 endif()
