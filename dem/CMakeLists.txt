@@ -25,9 +25,6 @@ target_link_libraries(entrain_dem PUBLIC nlohmann_json::nlohmann_json PRIVATE en
 if(OpenMP_CXX_FOUND)
   target_link_libraries(entrain_dem PUBLIC OpenMP::OpenMP_CXX)
 endif()
-if(ENTRAIN_NATIVE_ARCH)
-  target_compile_options(entrain_dem PRIVATE -march=native)
-endif()
 # sqrt is never called on negative values in the kernels: let it inline without the errno path.
 target_compile_options(entrain_dem PRIVATE -fno-math-errno)
 # The pair kernels: no contraction into FMA, so that the scalar kernel (engine.cpp) and the
@@ -45,6 +42,15 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64|i.86")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/pair_pass_avx512.cpp
     PROPERTIES COMPILE_OPTIONS
     "${ENTRAIN_PAIR_PASS_FLAGS};-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mprefer-vector-width=512")
+endif()
+
+if(ENTRAIN_NATIVE_ARCH)
+  # Every source but the pair passes, whose ISA is their own (above): the baseline copy stays
+  # the portable reference (it has no AVX-512 path to compile). APPEND keeps engine.cpp's
+  # -ffp-contract=off, so the scalar kernel still matches the passes bit for bit.
+  set(ENTRAIN_DEM_NATIVE_SOURCES ${ENTRAIN_DEM_SOURCES})
+  list(FILTER ENTRAIN_DEM_NATIVE_SOURCES EXCLUDE REGEX "core/pair_pass_(baseline|avx2|avx512)\\.cpp$")
+  set_property(SOURCE ${ENTRAIN_DEM_NATIVE_SOURCES} APPEND PROPERTY COMPILE_OPTIONS -march=native)
 endif()
 
 # Commands: one main file per command in app/ (entrain-dem, entrain-experiment, ...).
