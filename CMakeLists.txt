@@ -16,7 +16,7 @@ option(ENTRAIN_INSTALL        "Generate the install target"              ${ENTRA
 option(ENTRAIN_SANITIZE       "Build everything with ASan + UBSan"       OFF)
 option(ENTRAIN_FUZZ           "Build the libFuzzer targets (clang only)" OFF)
 option(ENTRAIN_MPI            "Build calibrate with MPI (OpenMPI)"       OFF)
-option(ENTRAIN_NATIVE_ARCH    "Tune the DEM kernels for this CPU (-march=native)" OFF)
+option(ENTRAIN_NATIVE_ARCH    "-march=native for the DEM sources (the pair passes pick their ISA at run time)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
