@@ -44,6 +44,17 @@ if(ENTRAIN_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# In the sanitized build, the sources that only read and write JSON or command lines (scenes,
+# campaigns, stores, schemes, reports, the command-line front ends) compile at -O0. They run
+# once per file read or written, and at -O1 their template instantiations (nlohmann-json,
+# CLI11) took most of the instrumented build (README, CI). Instrumentation is the same at -O0.
+# Each folder names its own such sources, in the folder that defines their target.
+function(entrain_sanitize_io_sources_at_O0)
+  if(ENTRAIN_SANITIZE)
+    set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -O0)
+  endif()
+endfunction()
+
 if(ENTRAIN_BUILD_FORTRAN)
   include(CheckLanguage)
   check_language(Fortran)

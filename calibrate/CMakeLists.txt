@@ -24,6 +24,9 @@ target_link_libraries(entrain_calibrate
   PRIVATE entrain::entrain entrain_warnings)
 target_compile_definitions(entrain_calibrate PRIVATE
   ENTRAIN_CALIBRATE_VERSION="${PROJECT_VERSION}")
+foreach(io cli campaign store results scheme_writer report)
+  entrain_sanitize_io_sources_at_O0(${CMAKE_CURRENT_SOURCE_DIR}/core/${io}.cpp)
+endforeach()
 if(ENTRAIN_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   target_link_libraries(entrain_calibrate PUBLIC MPI::MPI_CXX)

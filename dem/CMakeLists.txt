@@ -62,3 +62,7 @@ foreach(app_src ${ENTRAIN_DEM_APPS})
   add_executable(entrain-${app_name} ${app_src})
   target_link_libraries(entrain-${app_name} PRIVATE entrain_dem CLI11::CLI11 entrain_warnings)
 endforeach()
+entrain_sanitize_io_sources_at_O0(${ENTRAIN_DEM_APPS}
+  ${CMAKE_CURRENT_SOURCE_DIR}/scene/scene.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/experiment/case_json.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/bed/bed_cache.cpp)

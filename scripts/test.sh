@@ -36,13 +36,26 @@ ctest --test-dir build/release -j"$jobs" --timeout 900
 if [ "$sanitize" -eq 1 ]; then
   step "sanitizer build (ASan + UBSan)"
   # ENTRAIN_SANITIZE compiles at -O1 -g1 whatever the build type (CMakeLists.txt says why).
+  # The hard experiment's beds come from the release tree's cache (tests/hard/experiment/
+  # CMakeLists.txt): the sanitized bed builder runs on the tests' own bed, checked below.
   cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENTRAIN_SANITIZE=ON \
-        -DENTRAIN_BUILD_BENCH=OFF >build/sanitize.configure.log 2>&1 \
+        -DENTRAIN_BUILD_BENCH=OFF \
+        -DENTRAIN_HARD_BED_CACHE="$PWD/build/release/tests/hard/experiment/bed-cache" \
+        >build/sanitize.configure.log 2>&1 \
     || { cat build/sanitize.configure.log; exit 1; }
   cmake --build build/sanitize -j"$jobs"
   step "sanitizer tests"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build/sanitize -j"$jobs" --timeout 1800
+  step "the sanitized build's test bed is the release build's, byte for byte"
+  n=0
+  for f in build/sanitize/tests/experiment/bed-cache/*.state; do
+    [ -e "$f" ] || continue
+    cmp "$f" "build/release/tests/experiment/bed-cache/${f##*/}" || exit 1
+    n=$((n + 1))
+  done
+  [ "$n" -gt 0 ] || { echo "test.sh: the sanitized tree built no test bed to compare" >&2; exit 1; }
+  echo "$n bed state file(s) identical" >&2
 fi
 
 if [ "$fuzz" -eq 1 ] && [ -x scripts/run-fuzz.sh ]; then

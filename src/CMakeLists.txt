@@ -65,9 +65,11 @@ endif()
 
 # ENTRAIN_SANITIZE compiles at -O1 (CMakeLists.txt); the runtime's sampling loops keep -O2,
 # without which the sanitized 1e8-element hard case ran past its 300 s limit (157 s at -O2).
+# The scheme loader parses JSON once per load: -O0 there (CMakeLists.txt says why).
 if(ENTRAIN_SANITIZE)
   target_compile_options(entrain PRIVATE -O2)
 endif()
+entrain_sanitize_io_sources_at_O0(${CMAKE_CURRENT_SOURCE_DIR}/loader.cpp)
 
 # The runtime compiled with libFuzzer coverage and sanitizers, for tests/runtime/fuzz_loader.cpp.
 if(ENTRAIN_FUZZ)

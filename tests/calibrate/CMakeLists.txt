@@ -11,6 +11,7 @@ if(NOT TARGET entrain_calibrate)
 endif()
 
 add_executable(test_calibrate_core test_campaign.cpp test_pipeline.cpp)
+entrain_sanitize_io_sources_at_O0(test_campaign.cpp test_pipeline.cpp)
 target_include_directories(test_calibrate_core PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_calibrate_core PRIVATE ${ENTRAIN_CAL_TEST_DEFS})
 target_link_libraries(test_calibrate_core PRIVATE entrain_calibrate entrain::entrain GTest::gtest_main entrain_warnings)

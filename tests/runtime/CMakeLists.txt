@@ -14,6 +14,7 @@ target_link_libraries(entrain_runtime_tests PRIVATE entrain::entrain GTest::gtes
 target_include_directories(entrain_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(entrain_runtime_tests SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DIR})
 target_compile_options(entrain_runtime_tests PRIVATE -ffp-contract=off)
+entrain_sanitize_io_sources_at_O0(test_loader.cpp)
 target_compile_definitions(entrain_runtime_tests PRIVATE
   ENTRAIN_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
   ENTRAIN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
