@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command (README, CI): installs what is missing, then
-#   1. Release build (-Wall -Wextra, warnings are errors) and the whole ctest suite, hard cases included;
+#   1. Release build (-Wall -Wextra, warnings are errors) and the whole ctest suite, hard cases included,
+#      and a compile of the DEM kernels with -DENTRAIN_NATIVE_ARCH=ON;
 #   2. ASan + UBSan build and the whole suite again (MFEM style: examples are tests, all sanitized);
 #   3. a bounded libFuzzer run of the scheme loader.
 # Usage: scripts/test.sh [--no-sanitize] [--no-fuzz] [--fuzz-seconds N]
@@ -30,6 +31,19 @@ cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DENTRAIN_BUILD_BENCH=ON 
       -DENTRAIN_MPI=ON -DCMAKE_CXX_FLAGS="-Werror" >build/release.configure.log 2>&1 \
   || { cat build/release.configure.log; exit 1; }
 cmake --build build/release -j"$jobs"
+step "native-arch build of the DEM engine's kernels (ENTRAIN_NATIVE_ARCH=ON)"
+# The option mixes -march=native with the pair passes' own ISA flags; compiling those four
+# sources is what it has broken before (docs/perf/dem.md, sixth session). Only compiled here.
+cmake -S . -B build/native -DCMAKE_BUILD_TYPE=Release -DENTRAIN_NATIVE_ARCH=ON \
+      -DCMAKE_CXX_FLAGS="-Werror" >build/native.configure.log 2>&1 \
+  || { cat build/native.configure.log; exit 1; }
+native_objects="core/engine.cpp.o core/pair_pass_baseline.cpp.o core/pair_pass_avx2.cpp.o core/pair_pass_avx512.cpp.o"
+if [ -f build/native/dem/Makefile ]; then
+  # shellcheck disable=SC2086
+  make -C build/native/dem -j"$jobs" $native_objects
+else
+  cmake --build build/native --target entrain_dem -j"$jobs"
+fi
 step "release tests"
 ctest --test-dir build/release -j"$jobs" --timeout 900
 
