@@ -25,18 +25,21 @@ export CTEST_OUTPUT_ON_FAILURE=1
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 
 step() { printf '\n== %s (%s)\n' "$1" "$(date -u +%H:%M:%S)" >&2; }
+# configure TREE CMAKE_ARGS...: configures build/TREE quietly; its log is shown only on failure.
+configure() {
+  local tree=$1; shift
+  cmake -S . -B "build/$tree" "$@" >"build/$tree.configure.log" 2>&1 \
+    || { cat "build/$tree.configure.log"; exit 1; }
+}
 
 step "release build"
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DENTRAIN_BUILD_BENCH=ON \
-      -DENTRAIN_MPI=ON -DCMAKE_CXX_FLAGS="-Werror" >build/release.configure.log 2>&1 \
-  || { cat build/release.configure.log; exit 1; }
+configure release -DCMAKE_BUILD_TYPE=Release -DENTRAIN_BUILD_BENCH=ON -DENTRAIN_MPI=ON \
+          -DCMAKE_CXX_FLAGS="-Werror"
 cmake --build build/release -j"$jobs"
 step "native-arch build of the DEM engine's kernels (ENTRAIN_NATIVE_ARCH=ON)"
 # The option mixes -march=native with the pair passes' own ISA flags; compiling those four
 # sources is what it has broken before (docs/perf/dem.md, sixth session). Only compiled here.
-cmake -S . -B build/native -DCMAKE_BUILD_TYPE=Release -DENTRAIN_NATIVE_ARCH=ON \
-      -DCMAKE_CXX_FLAGS="-Werror" >build/native.configure.log 2>&1 \
-  || { cat build/native.configure.log; exit 1; }
+configure native -DCMAKE_BUILD_TYPE=Release -DENTRAIN_NATIVE_ARCH=ON -DCMAKE_CXX_FLAGS="-Werror"
 native_objects="core/engine.cpp.o core/pair_pass_baseline.cpp.o core/pair_pass_avx2.cpp.o core/pair_pass_avx512.cpp.o"
 if [ -f build/native/dem/Makefile ]; then
   # shellcheck disable=SC2086
@@ -52,11 +55,9 @@ if [ "$sanitize" -eq 1 ]; then
   # ENTRAIN_SANITIZE compiles at -O1 -g1 whatever the build type (CMakeLists.txt says why).
   # The hard experiment's beds come from the release tree's cache (tests/hard/experiment/
   # CMakeLists.txt): the sanitized bed builder runs on the tests' own bed, checked below.
-  cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENTRAIN_SANITIZE=ON \
-        -DENTRAIN_BUILD_BENCH=OFF \
-        -DENTRAIN_HARD_BED_CACHE="$PWD/build/release/tests/hard/experiment/bed-cache" \
-        >build/sanitize.configure.log 2>&1 \
-    || { cat build/sanitize.configure.log; exit 1; }
+  configure sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENTRAIN_SANITIZE=ON \
+            -DENTRAIN_BUILD_BENCH=OFF \
+            -DENTRAIN_HARD_BED_CACHE="$PWD/build/release/tests/hard/experiment/bed-cache"
   cmake --build build/sanitize -j"$jobs"
   step "sanitizer tests"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
