@@ -72,7 +72,10 @@ if(ENTRAIN_BUILD_TESTS)
   enable_testing()
 endif()
 
-# The runtime library that hosts link (issue: runtime). Depends on neither dem/ nor calibrate/.
+# Header-only pieces shared by the parts below (common/).
+add_subdirectory(common)
+
+# The runtime library that hosts link. Depends on neither dem/ nor calibrate/.
 add_subdirectory(src)
 
 if(ENTRAIN_BUILD_TOOLS)
