@@ -35,10 +35,10 @@ target_compile_options(entrain_warnings INTERFACE -Wall -Wextra
   $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
 
 if(ENTRAIN_SANITIZE)
-  # -O1 -g1 come after the build type's flags, so they win: the instrumented build took 546 s
-  # instead of 1269 s at -O2 -g on 2 cores (2026-12-16), the sanitized DEM and calibration tests
-  # ran as fast, and stack traces keep file and line (-g1 is the line tables). The runtime keeps
-  # -O2 (src/CMakeLists.txt).
+  # -O1 -g1 come after the build type's flags, so they win: the instrumented build takes less
+  # than half the time of -O2 -g (docs/perf/dem.md), the sanitized DEM and calibration tests run
+  # as fast, and stack traces keep file and line (-g1 is the line tables). The runtime keeps -O2
+  # (src/CMakeLists.txt).
   add_compile_options(-O1 -g1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The accuracy-cost study of docs/accuracy.md (issue 6): builds entrain-study, runs the presets
+# The accuracy-cost study of docs/accuracy.md: builds entrain-study, runs the presets
 # and the one-factor variations on the fixed small case (sand 200 um, no cohesion), and writes
 # the CSV, the work-precision plot and the Markdown table under OUT (default out/accuracy-study).
 # A killed run resumes where it stopped: rerun the same command.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Distribution error against time per launch vector for the exact and fast transforms (issue 6):
+# Distribution error against time per launch vector for the exact and fast transforms:
 # writes docs/perf/runtime-variants.csv and the log-log plot docs/perf/runtime-variants.png.
 #   scripts/runtime-variants.sh [BUILD_DIR] [MAX_N]   (MAX_N default 10000000, about a minute)
 set -euo pipefail

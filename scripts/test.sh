@@ -38,7 +38,7 @@ configure release -DCMAKE_BUILD_TYPE=Release -DENTRAIN_BUILD_BENCH=ON -DENTRAIN_
 cmake --build build/release -j"$jobs"
 step "native-arch build of the DEM engine's kernels (ENTRAIN_NATIVE_ARCH=ON)"
 # The option mixes -march=native with the pair passes' own ISA flags; compiling those four
-# sources is what it has broken before (docs/perf/dem.md, sixth session). Only compiled here.
+# sources is what it has broken before (docs/perf/dem.md). Only compiled here.
 configure native -DCMAKE_BUILD_TYPE=Release -DENTRAIN_NATIVE_ARCH=ON -DCMAKE_CXX_FLAGS="-Werror"
 native_objects="core/engine.cpp.o core/pair_pass_baseline.cpp.o core/pair_pass_avx2.cpp.o core/pair_pass_avx512.cpp.o"
 if [ -f build/native/dem/Makefile ]; then

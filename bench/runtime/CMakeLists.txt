@@ -1,5 +1,5 @@
-# Runtime benchmarks (issue 2): launch vectors per second against a GSL baseline, and the
-# distribution error of each transform variant (issue 6). GSL serves only these programs.
+# Runtime benchmarks: launch vectors per second against a GSL baseline, and the
+# distribution error of each transform variant. GSL serves only these programs.
 find_package(GSL REQUIRED)
 add_executable(entrain_bench_runtime bench_launch.cpp)
 target_link_libraries(entrain_bench_runtime PRIVATE entrain::entrain benchmark::benchmark GSL::gsl

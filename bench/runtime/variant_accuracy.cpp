@@ -1,4 +1,4 @@
-// Distribution error against cost for the runtime's transform variants (issue 6): for each
+// Distribution error against cost for the runtime's transform variants: for each
 // variant and sample size, the Kolmogorov-Smirnov distance of speed, alpha and beta from the
 // analytic CDFs (GSL) and the CPU time per launch vector, median of 5 repeats in this one run.
 //   entrain_runtime_variants [max_n]   -> CSV on stdout, progress on stderr
