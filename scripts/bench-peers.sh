@@ -5,6 +5,9 @@
 #   scripts/bench-peers.sh [BUILD_DIR]
 #   env: NSETTLE (80000) NSTEPS (20000) REPEATS (3) THREADS ("1 2": entrain thread counts)
 #        PEERS (/work/shared/peers) OUT (bench-peers-out)
+#        BASELINE (unset: a second entrain build, e.g. today's main, run interleaved with BUILD at
+#        every thread count; the table then adds the ratio BUILD / BASELINE per repeat)
+#        SKIP_PEERS (unset: 1 runs the entrain builds only, for an old-vs-new comparison)
 #        WAIT_POLICY (unset: libgomp's default, spin briefly then sleep; "passive" sleeps at once,
 #        which costs a futex wake-up per parallel region: 2 threads ran at 1.2x instead of 1.5x)
 #
@@ -29,13 +32,17 @@ OUT="${OUT:-$ROOT/bench-peers-out}"
 DEM="$BUILD/dem/entrain-dem"
 SCENE="$ROOT/scenes/dem/deposit.json"
 
+SKIP_PEERS="${SKIP_PEERS:-0}"
+BASE_DEM="${BASELINE:+$BASELINE/dem/entrain-dem}"
 for tool in liggghts lmp; do
+  [ "$SKIP_PEERS" = 1 ] && break
   if ! command -v "$tool" > /dev/null; then
     echo "installing $tool (apt-get install -y liggghts lammps)" >&2
     apt-get install -y liggghts lammps > /dev/null
   fi
 done
 [ -x "$DEM" ] || { echo "no $DEM: build first (cmake --build $BUILD --target entrain-dem)" >&2; exit 2; }
+[ -z "$BASE_DEM" ] || [ -x "$BASE_DEM" ] || { echo "no $BASE_DEM (BASELINE)" >&2; exit 2; }
 [ -f "$PEERS/liggghts/deposit.in" ] || { echo "no peer inputs in $PEERS" >&2; exit 2; }
 mkdir -p "$OUT"
 
@@ -54,6 +61,7 @@ liggghts_cpu_rate() {  # log, file with "user sys" CPU seconds of the whole proc
     END {share = t[NR] / tot; print s[NR] * n[NR] / (c * share)}'
 }
 
+median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {if (NR % 2) print a[(NR+1)/2]; else print (a[NR/2] + a[NR/2+1]) / 2}'; }
 declare -A RATES CPURATES
 run_one() {  # name, repeat
   local name="$1" k="$2" log="$OUT/$1.$2.log"
@@ -67,9 +75,10 @@ run_one() {  # name, repeat
                  -in deposit.in -log none -echo none) > "$log" 2>&1
               RATES[$name]+="$(peer_rate "$log") "
               CPURATES[$name]+="$(lammps_cpu_rate "$log") " ;;
-    entrain-*) local t="${name#entrain-}"; t="${t%t}"
-              env ${WAIT_POLICY:+OMP_WAIT_POLICY=$WAIT_POLICY} "$DEM" "$SCENE" --threads "$t" --steps $((NSETTLE + NSTEPS)) \
-                 --timed-steps "$NSTEPS" --out "$OUT/entrain-$t" --quiet > "$log" 2>&1
+    entrain-*|base-*) local t="${name#*-}" bin="$DEM"; t="${t%t}"
+              [ "${name%%-*}" = base ] && bin="$BASE_DEM"
+              env ${WAIT_POLICY:+OMP_WAIT_POLICY=$WAIT_POLICY} "$bin" "$SCENE" --threads "$t" --steps $((NSETTLE + NSTEPS)) \
+                 --timed-steps "$NSTEPS" --out "$OUT/$name" --quiet > "$log" 2>&1
               RATES[$name]+="$(grep '^timed phase:' "$log" | awk '{print $(NF-1)}') "
               CPURATES[$name]+="$(grep -h '^timed phase' "$log" | awk '/^timed phase:/ {ps = $3 * $6} /^timed phase cpu:/ {c = $4} END {print ps / c}') " ;;
   esac
@@ -78,19 +87,31 @@ run_one() {  # name, repeat
 }
 
 CODES="liggghts lammps"
-for t in $THREADS; do CODES="$CODES entrain-${t}t"; done
+[ "$SKIP_PEERS" = 1 ] && CODES=""
+for t in $THREADS; do
+  CODES="$CODES entrain-${t}t"
+  [ -n "$BASE_DEM" ] && CODES="$CODES base-${t}t"
+done
 echo "bench-peers: NSETTLE=$NSETTLE NSTEPS=$NSTEPS REPEATS=$REPEATS on $(nproc) cores, $(date -u +%FT%TZ)" >&2
 for k in $(seq 1 "$REPEATS"); do
   for c in $CODES; do run_one "$c" "$k"; done
 done
 
-median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {if (NR % 2) print a[(NR+1)/2]; else print (a[NR/2] + a[NR/2+1]) / 2}'; }
 echo "code median_particle_steps_per_s all_repeats"
 declare -A MED
 for c in $CODES; do
   MED[$c]="$(echo "${RATES[$c]}" | median)"
   printf "%-12s %.4g   %s\n" "$c" "${MED[$c]}" "${RATES[$c]}"
 done
+for t in $THREADS; do
+  [ -n "$BASE_DEM" ] || break
+  ratios=$(paste <(echo "${RATES[entrain-${t}t]}" | tr ' ' '\n' | grep -v '^$') \
+                 <(echo "${RATES[base-${t}t]}" | tr ' ' '\n' | grep -v '^$') |
+           awk '{printf "%.3f ", $1 / $2}')
+  printf "ratio BUILD / BASELINE (%d thread(s)): median %.3f, per repeat %s\n" "$t" \
+    "$(echo "$ratios" | median)" "$ratios"
+done
+[ "$SKIP_PEERS" = 1 ] && exit 0
 best_peer=$(awk -v a="${MED[liggghts]}" -v b="${MED[lammps]}" 'BEGIN {print (a > b) ? a : b}')
 for t in $THREADS; do
   awk -v e="${MED[entrain-${t}t]}" -v p="$best_peer" -v t="$t" \
