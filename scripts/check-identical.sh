@@ -7,6 +7,8 @@
 # Usage: scripts/check-identical.sh OLD_BUILD NEW_BUILD [--quick] [dem|experiment|campaign ...]
 #   --quick: the deposit scene runs 20000 steps instead of 100000 (a development check).
 # Writes under ${CHECK_OUT:-out/check-identical}/{old,new}; exits 1 on the first difference.
+# CHECK_OLD=DIR keeps the old build's outputs in DIR and reuses those of a finished earlier run
+# with the same arguments (the old build does not change, so it need not run twice).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -ge 2 ] || { echo "usage: $0 OLD_BUILD NEW_BUILD [--quick] [dem|experiment|campaign ...]" >&2; exit 2; }
@@ -21,7 +23,9 @@ for a in "$@"; do
 done
 [ ${#parts[@]} -gt 0 ] || parts=(dem experiment campaign)
 out=${CHECK_OUT:-out/check-identical}
+old_out=${CHECK_OLD:-}
 rm -rf "$out"; mkdir -p "$out"
+if [ -n "$old_out" ]; then mkdir -p "$old_out"; old_out=$(realpath "$old_out"); ln -s "$old_out" "$out/old"; fi
 steps=100000; [ "$quick" -eq 1 ] && steps=20000
 
 # deposit_scene THREADS DIR: the deposit scene with a state file and no progress.
@@ -61,6 +65,15 @@ for part in "${parts[@]}"; do
   for side in old new; do
     bin=$old; [ "$side" = new ] && bin=$new
     d="$out/$side"; mkdir -p "$d"
+    done_mark="$d/.$part-$steps.done"
+    if [ "$side" = old ] && [ -n "$old_out" ] && [ -e "$done_mark" ]; then continue; fi
+    if [ "$side" = old ] && [ -n "$old_out" ]; then
+      case "$part" in
+        dem) rm -rf "$d/deposit-"* "$d/smoke" ;;
+        experiment) rm -rf "$d/experiment" "$d/experiment.json" "$d/bed-cache" ;;
+        campaign) rm -rf "$d/quick" ;;
+      esac
+    fi
     case "$part" in
       dem)
         for t in 1 2; do
@@ -75,6 +88,7 @@ for part in "${parts[@]}"; do
       campaign)
         "$bin/calibrate/entrain-calibrate" run --out "$d/quick" --progress-interval 600 --no-report >/dev/null 2>&1 ;;
     esac
+    [ "$side" = old ] && [ -n "$old_out" ] && touch "$done_mark"
   done
   case "$part" in
     dem)
