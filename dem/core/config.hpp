@@ -6,20 +6,23 @@
 #include <cstdint>
 #include <string>
 
+#include "common/constants.hpp"
+#include "common/range.hpp"
 #include "dem/core/vec3.hpp"
 
 namespace entrain::dem {
 
-/// Contact material (one per engine; grains may differ in size). Seed Table 1 defaults.
+/// Contact material (one per engine; grains may differ in size). Seed Table 1 defaults. The
+/// allowed range of each field is the project's one rule for it (common/field_ranges.hpp).
 struct Material {
-  double density_kg_m3 = 2650.0;     ///< rho_p, (0, 1e5]
-  double youngs_modulus_Pa = 1.0e6;  ///< E in k_n = pi d E / 4 (Eq. 4), (0, 1e12]
-  double stiffness_ratio = 3.0;      ///< k* = k_n / k_s (Eq. 5), [1, 100]
-  double friction = 0.3;             ///< mu, Coulomb cap mu |F_n| (Eq. 5), [0, 10]
+  double density_kg_m3 = 2650.0;     ///< rho_p
+  double youngs_modulus_Pa = 1.0e6;  ///< E in k_n = pi d E / 4 (Eq. 4)
+  double stiffness_ratio = 3.0;      ///< k* = k_n / k_s (Eq. 5)
+  double friction = 0.3;             ///< mu, Coulomb cap mu |F_n| (Eq. 5)
   /// beta_n, damping ratio of the normal dashpot: c_n = 2 beta_n sqrt(m_eff k_n)
-  /// (docs/physics.md, the reading of gamma_n in Eq. 4), [0, 1)
+  /// (docs/physics.md, the reading of gamma_n in Eq. 4)
   double damping_normal = 0.2;
-  /// beta_s, damping ratio of the tangential dashpot: c_s = 2 beta_s sqrt(m_eff k_s), [0, 1)
+  /// beta_s, damping ratio of the tangential dashpot: c_s = 2 beta_s sqrt(m_eff k_s)
   double damping_tangential = 0.2;
 };
 
@@ -75,8 +78,8 @@ struct EngineConfig {
   Box box;
   Effects effects;
   TimeStepRule time_step;
-  Vec3 gravity_m_s2{0.0, 0.0, -9.8};
-  /// Bond strength F_Phi in newtons (tension and shear limit, Eq. 4-5). >= 0; used when
+  Vec3 gravity_m_s2{0.0, 0.0, -common::kGravity_m_s2};
+  /// Bond strength F_Phi in newtons (tension and shear limit, Eq. 4-5); used when
   /// effects.bonds is on.
   double bond_strength_N = 0.0;
   /// Neighbour skin in m (pairs are listed within r_i + r_j + skin); 0 means 0.1 * max diameter.
@@ -85,6 +88,21 @@ struct EngineConfig {
   /// runs with the same thread count.
   int threads = 1;
 };
+
+/// The allowed values of the engine's own settings (the material's are in
+/// common/field_ranges.hpp). validate_config and the scene parser both check these.
+namespace config_ranges {
+/// TimeStepRule::fraction; up to 1 when the rule is forced.
+inline constexpr common::Range kTimeStepFraction =
+    common::Range::open_closed(0.0, TimeStepRule::max_fraction);
+inline constexpr common::Range kForcedTimeStepFraction = common::Range::open_closed(0.0, 1.0);
+inline constexpr common::Range kTimeStep_s = common::Range::open_closed(0.0, 1.0);
+/// Largest |gravity_m_s2|.
+inline constexpr double kMaxGravity_m_s2 = 1e4;
+inline constexpr common::Range kBondStrength_N = common::Range::closed(0.0, 1e6);
+inline constexpr common::Range kSkin_m = common::Range::closed(0.0, 1.0);
+inline constexpr int kMaxThreads = 1024;
+}  // namespace config_ranges
 
 /// Throws ConfigError naming the first invalid field ("material.friction must be in [0, 10],
 /// got -1").
