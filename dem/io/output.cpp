@@ -102,6 +102,17 @@ nlohmann::json to_json(const Summary& s) {
           {"pairs_listed", s.pairs_listed}};
 }
 
+nlohmann::json to_json(const BrokenBond& b) {
+  const char* mode = b.mode == BondBreak::tension ? "tension" : b.mode == BondBreak::shear ? "shear" : "separation";
+  return {{"id_a", b.id_a},
+          {"id_b", b.id_b},
+          {"position_m", {b.position_m.x, b.position_m.y, b.position_m.z}},
+          {"time_s", b.time_s},
+          {"step", b.step},
+          {"mode", mode},
+          {"force_N", b.force_N}};
+}
+
 SummaryCsv::SummaryCsv(const std::string& path) : f_(path), path_(path) {
   if (!f_) throw RuntimeError("cannot open " + path + " for writing");
   f_ << "step,time_s,grains,kinetic_energy_J,rotational_energy_J,elastic_energy_J,"

@@ -38,6 +38,9 @@ struct Summary {
 
 Summary summarize(const Engine& e);
 nlohmann::json to_json(const Summary& s);
+/// {"id_a", "id_b", "position_m", "time_s", "step", "mode", "force_N"}; mode is "tension",
+/// "shear" or "separation".
+nlohmann::json to_json(const BrokenBond& b);
 
 /// CSV with a header line; one row per add().
 class SummaryCsv {

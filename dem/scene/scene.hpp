@@ -1,8 +1,10 @@
 // JSON scene parsing and validation for the DEM engine. Every function takes the JSON value and
 // the JSON pointer at which it sits (for messages such as
 // "/material/friction: must be in [0, 10], got -1"); unknown keys are errors naming the key.
-// The parts (material, box, effects, time step, generator) are exposed for other commands
-// (entrain-experiment) that embed them in their own scene files.
+// Physical fields are checked against the project's one range per field
+// (common/field_ranges.hpp). The parts (material, box, effects, time step, generator) and the
+// field readers (dem/scene/json_fields.hpp) are exposed for other commands (entrain-experiment)
+// that embed them in their own scene files.
 //
 // Scene layout (all keys optional unless marked):
 // {
@@ -37,42 +39,15 @@
 
 #include "dem/core/config.hpp"
 #include "dem/core/engine.hpp"
+#include "dem/scene/generator.hpp"
+#include "dem/scene/json_fields.hpp"
 
 namespace entrain::dem {
-
-/// Throws ConfigError "<pointer>: unknown key \"k\" (allowed: a, b, c)" for any key of obj not
-/// in allowed; also if obj is not an object.
-void check_keys(const nlohmann::json& obj, const std::string& pointer,
-                const std::vector<std::string>& allowed);
-
-/// Number at obj[key] (or def when absent), checked in [lo, hi]; message names pointer/key.
-double get_number(const nlohmann::json& obj, const std::string& pointer, const std::string& key,
-                  double def, double lo, double hi);
-bool get_bool(const nlohmann::json& obj, const std::string& pointer, const std::string& key,
-              bool def);
-/// 3-vector [x, y, z] of finite numbers.
-Vec3 get_vec3(const nlohmann::json& obj, const std::string& pointer, const std::string& key,
-              Vec3 def);
 
 Material parse_material(const nlohmann::json& j, const std::string& pointer);
 Box parse_box(const nlohmann::json& j, const std::string& pointer);
 Effects parse_effects(const nlohmann::json& j, const std::string& pointer);
 TimeStepRule parse_time_step(const nlohmann::json& j, const std::string& pointer);
-
-struct GeneratorSpec {
-  enum class Kind { random, lattice } kind = Kind::random;
-  std::int64_t count = 0;
-  double diameter_min_m = 0.0, diameter_max_m = 0.0;  ///< uniform in [min, max]
-  Vec3 region_lo_m, region_hi_m;
-  std::uint64_t seed = 1;
-  double spacing_m = 0.0;  ///< lattice spacing (0: 1.1 * max diameter)
-  double jitter_m = 0.0;   ///< lattice: uniform random offset per axis in [-jitter, jitter]
-  Vec3 velocity_m_s;
-};
-GeneratorSpec parse_generator(const nlohmann::json& j, const std::string& pointer);
-/// Non-overlapping grains (random: sequential insertion with overlap rejection; throws
-/// ConfigError if the region cannot hold count grains after many tries).
-std::vector<GrainInit> generate_grains(const GeneratorSpec& g);
 
 struct BondSetup {
   bool enabled = false;
