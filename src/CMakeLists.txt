@@ -1,5 +1,6 @@
-# libentrain: the runtime library hosts link (issue 2). Private dependencies: nlohmann-json and
-# Random123, both header-only; nothing GPL is linked (GSL serves only tests and benchmarks).
+# libentrain: the runtime library hosts link. Private dependencies: nlohmann-json, Random123 and
+# the project's common/ headers, all header-only; nothing GPL is linked (GSL serves only tests
+# and benchmarks).
 option(ENTRAIN_SHARED "Build libentrain as a shared library" ON)
 
 find_package(nlohmann_json 3.2 REQUIRED)
@@ -51,6 +52,7 @@ target_include_directories(entrain SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DI
 # -fopenmp-simd only honours the simd pragmas; it links no OpenMP runtime.
 target_compile_options(entrain PRIVATE -ffp-contract=off -fno-trapping-math -fopenmp-simd -fno-math-errno)
 target_link_libraries(entrain PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                                      $<BUILD_INTERFACE:entrain_common>
                                       $<BUILD_INTERFACE:entrain_warnings>)
 if(NOT ENTRAIN_SHARED)
   # A static libentrain brings its C++ runtime needs to C and Fortran hosts.
@@ -80,7 +82,8 @@ if(ENTRAIN_FUZZ)
   target_include_directories(entrain_fuzz_runtime SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DIR})
   target_compile_options(entrain_fuzz_runtime PRIVATE -ffp-contract=off -fno-trapping-math
     -fopenmp-simd -fno-math-errno -fsanitize=fuzzer-no-link,address,undefined)
-  target_link_libraries(entrain_fuzz_runtime PRIVATE nlohmann_json::nlohmann_json entrain_warnings)
+  target_link_libraries(entrain_fuzz_runtime PRIVATE nlohmann_json::nlohmann_json entrain_common
+                        entrain_warnings)
   # The fuzzer (scripts/run-fuzz.sh); defined here so a fuzz build needs no test dependencies.
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ENTRAIN_FUZZ needs clang (libFuzzer); configure with CXX=clang++")

@@ -12,6 +12,7 @@
 #include "src/physics.hpp"
 #include "src/sampler.hpp"
 #include "src/scheme_internal.hpp"
+#include "src/scheme_ranges.hpp"
 
 using entrain::detail::Failure;
 
@@ -62,15 +63,19 @@ entrain_status check_material(const entrain_scheme* s, int material, entrain_err
 
 bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
 
+// A host's constants obey the rules of a scheme file's (src/scheme_ranges.hpp).
 entrain_status check_constants(const entrain_constants* c, entrain_error* err) {
+  namespace ranges = entrain::detail::scheme_ranges;
   if (!c) return ENTRAIN_OK;
-  if (!(finite_positive(c->gravity_m_s2) && c->gravity_m_s2 <= 100.0))
-    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "constants.gravity_m_s2 must be in (0, 100] m/s^2");
-  if (!(finite_positive(c->air_density_kg_m3) && c->air_density_kg_m3 <= 100.0))
-    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "constants.air_density_kg_m3 must be in (0, 100] kg/m^3");
-  if (!(finite_positive(c->air_kinematic_viscosity_m2_s) && c->air_kinematic_viscosity_m2_s <= 1.0))
+  auto bad = [&](const char* field, const entrain::common::Range& r, const char* unit) {
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
-                  "constants.air_kinematic_viscosity_m2_s must be in (0, 1] m^2/s");
+                  std::string("constants.") + field + " must be in " + r.str() + " " + unit);
+  };
+  if (!ranges::kGravity_m_s2.contains(c->gravity_m_s2)) return bad("gravity_m_s2", ranges::kGravity_m_s2, "m/s^2");
+  if (!ranges::kAirDensity_kg_m3.contains(c->air_density_kg_m3))
+    return bad("air_density_kg_m3", ranges::kAirDensity_kg_m3, "kg/m^3");
+  if (!ranges::kAirKinematicViscosity_m2_s.contains(c->air_kinematic_viscosity_m2_s))
+    return bad("air_kinematic_viscosity_m2_s", ranges::kAirKinematicViscosity_m2_s, "m^2/s");
   return ENTRAIN_OK;
 }
 

@@ -1,142 +1,100 @@
 // Scheme loader: parses a scheme document (docs/scheme-format.md) with nlohmann-json (private),
 // validates every field and converts each accepted parameterization to the internal form.
+// Fields are read with the shared helpers of common/json_fields.hpp; their FieldError becomes
+// a Failure carrying the runtime's status code (include/entrain/status.def) and the pointer.
 #include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <functional>
 #include <initializer_list>
 #include <limits>
-#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "common/constants.hpp"
+#include "common/json_fields.hpp"
 #include "src/scheme_internal.hpp"
+#include "src/scheme_ranges.hpp"
 
 namespace entrain::detail {
 namespace {
 
 using json = nlohmann::json;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using common::child_pointer;
+using common::format_number;
+using common::json_type_name;
+using common::Range;
+namespace ranges = scheme_ranges;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 [[noreturn]] void fail(entrain_status code, const std::string& pointer, const std::string& msg) {
   throw Failure{code, pointer, msg};
 }
 
-// RFC 6901 escaping of one reference token.
-std::string token(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+entrain_status status_of(common::FieldProblem problem) {
+  switch (problem) {
+    case common::FieldProblem::unknown_field: return ENTRAIN_ERR_UNKNOWN_FIELD;
+    case common::FieldProblem::missing_field: return ENTRAIN_ERR_MISSING_FIELD;
+    case common::FieldProblem::wrong_type: return ENTRAIN_ERR_WRONG_TYPE;
+    case common::FieldProblem::not_finite: return ENTRAIN_ERR_NOT_FINITE;
+    case common::FieldProblem::out_of_range: return ENTRAIN_ERR_OUT_OF_RANGE;
+    case common::FieldProblem::unknown_value: return ENTRAIN_ERR_UNKNOWN_VALUE;
   }
-  return out;
+  return ENTRAIN_ERR_INTERNAL;
 }
 
-std::string child(const std::string& ptr, const std::string& key) { return ptr + "/" + token(key); }
-
-const char* type_name(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned: return "an integer";
-    case json::value_t::number_float: return "a number";
-    default: return "an unsupported value";
+// Runs a reader of common/json_fields.hpp. Its FieldError becomes a Failure: the status code of
+// the problem, the pointer, and the message led by `what` (the field as the format names it).
+template <class F>
+decltype(auto) reading(const std::string& what, F&& f) {
+  try {
+    return f();
+  } catch (const common::FieldError& e) {
+    fail(status_of(e.problem()), e.where(), what.empty() ? e.message() : what + ": " + e.message());
   }
 }
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-// An interval with open or closed ends, printed the way the docs print it.
-struct Range {
-  double lo, hi;
-  bool lo_closed, hi_closed;
-  bool contains(double v) const {
-    return (lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi);
-  }
-  std::string str() const {
-    return std::string(lo_closed ? "[" : "(") + fmt(lo) + ", " + fmt(hi) + (hi_closed ? "]" : ")");
-  }
-};
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
+// Objects are checked here rather than by common::check_keys, which names the root "/": the
+// pointer of the document itself is "".
 void expect_object(const json& j, const std::string& ptr, const char* what) {
   if (!j.is_object())
     fail(ENTRAIN_ERR_WRONG_TYPE, ptr,
-         std::string("expected ") + what + " (a JSON object), found " + type_name(j));
+         std::string("expected ") + what + " (a JSON object), found " + json_type_name(j));
 }
 
-void check_keys(const json& j, const std::string& ptr, std::initializer_list<const char*> allowed) {
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || it.key() == a;
-    if (!ok) {
-      std::string list;
-      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-      fail(ENTRAIN_ERR_UNKNOWN_FIELD, child(ptr, it.key()),
-           "unknown field '" + it.key() + "'; allowed here: " + list);
-    }
-  }
+void check_keys(const json& j, const std::string& ptr, std::initializer_list<std::string_view> allowed) {
+  reading("", [&] { common::check_keys(j, ptr, allowed); });
 }
 
 const json& need(const json& obj, const std::string& ptr, const char* key, const std::string& what) {
-  auto it = obj.find(key);
-  if (it == obj.end())
-    fail(ENTRAIN_ERR_MISSING_FIELD, child(ptr, key),
-         std::string("missing required field '") + key + "': expected " + what);
-  return *it;
+  return reading("", [&]() -> const json& { return common::required(obj, ptr, key, what); });
 }
 
-double number_value(const json& j, const std::string& ptr, const Range& r, const std::string& what) {
-  if (!j.is_number())
-    fail(ENTRAIN_ERR_WRONG_TYPE, ptr, "expected " + what + " (a number), found " + type_name(j));
-  double v = j.get<double>();
-  if (!std::isfinite(v))
-    fail(ENTRAIN_ERR_NOT_FINITE, ptr, "expected a finite number for " + what + ", found " + fmt(v));
-  if (!r.contains(v))
-    fail(ENTRAIN_ERR_OUT_OF_RANGE, ptr,
-         what + " must lie in " + r.str() + ", found " + fmt(v));
-  return v;
+double number_at(const json& j, const std::string& ptr, const Range& r, const std::string& what) {
+  return reading(what, [&] { return common::number_value(j, ptr, r); });
 }
 
 double number(const json& obj, const std::string& ptr, const char* key, const Range& r,
               const std::string& what) {
-  return number_value(need(obj, ptr, key, what + " in " + r.str()), child(ptr, key), r, what);
+  return number_at(need(obj, ptr, key, what + " in " + r.str()), child_pointer(ptr, key), r, what);
 }
 
 std::string string_field(const json& obj, const std::string& ptr, const char* key,
                          const std::string& what) {
   const json& j = need(obj, ptr, key, what);
-  if (!j.is_string())
-    fail(ENTRAIN_ERR_WRONG_TYPE, child(ptr, key),
-         "expected " + what + " (a string), found " + type_name(j));
-  return j.get<std::string>();
+  return reading("", [&] { return common::string_value(j, child_pointer(ptr, key), what); });
 }
 
+// Index among `allowed` of the required string field `key`.
 int choice(const json& obj, const std::string& ptr, const char* key,
-           std::initializer_list<const char*> allowed) {
+           std::initializer_list<std::string_view> allowed) {
   std::string list;
-  for (const char* a : allowed) list += std::string(list.empty() ? "\"" : ", \"") + a + "\"";
-  std::string s = string_field(obj, ptr, key, "one of " + list);
-  int i = 0;
-  for (const char* a : allowed) {
-    if (s == a) return i;
-    ++i;
-  }
-  fail(ENTRAIN_ERR_UNKNOWN_VALUE, child(ptr, key),
-       "'" + s + "' is not allowed for '" + key + "'; expected one of " + list);
+  for (std::string_view a : allowed) ((list += list.empty() ? "\"" : ", \"") += a) += "\"";
+  const json& j = need(obj, ptr, key, "one of " + list);
+  return reading(key, [&] { return common::choice_value(j, child_pointer(ptr, key), allowed); });
 }
 
 // A fitted value: a number or {"value", "ci95": [lo, hi], "n"}; records what is known.
@@ -146,47 +104,50 @@ class Fits {
 
   double get(const json& obj, const std::string& ptr, const char* key, const Range& r,
              const std::string& what) {
-    const std::string p = child(ptr, key);
+    const std::string p = child_pointer(ptr, key);
     const json& j = need(obj, ptr, key, what + " in " + r.str() + " (a number or {\"value\", \"ci95\", \"n\"})");
     entrain_fit_info info{kNaN, kNaN, kNaN, 0};
     if (j.is_object()) {
       check_keys(j, p, {"value", "ci95", "n"});
       info.value = number(j, p, "value", r, what);
       auto ci = j.find("ci95");
-      if (ci != j.end()) {
-        const std::string cp = child(p, "ci95");
-        if (!ci->is_array() || ci->size() != 2)
-          fail(ENTRAIN_ERR_WRONG_TYPE, cp, "expected ci95 as an array of two numbers [lo, hi], found " +
-                                               std::string(type_name(*ci)));
-        const Range any{-kInf, kInf, false, false};
-        info.ci95_lo = number_value((*ci)[0], cp + "/0", any, "the lower 95% bound");
-        info.ci95_hi = number_value((*ci)[1], cp + "/1", any, "the upper 95% bound");
-        if (!(info.ci95_lo <= info.value && info.value <= info.ci95_hi))
-          fail(ENTRAIN_ERR_OUT_OF_RANGE, cp,
-               "ci95 must satisfy lo <= value <= hi, found [" + fmt(info.ci95_lo) + ", " +
-                   fmt(info.ci95_hi) + "] around " + fmt(info.value));
-      }
+      if (ci != j.end()) read_ci95(*ci, child_pointer(p, "ci95"), info);
       auto n = j.find("n");
-      if (n != j.end()) {
-        const std::string np = child(p, "n");
-        if (!n->is_number_integer())
-          fail(ENTRAIN_ERR_WRONG_TYPE, np, "expected the sample count n as an integer >= 1, found " +
-                                               std::string(type_name(*n)));
-        const bool bad = n->is_number_unsigned()
-                             ? (n->get<uint64_t>() == 0 || n->get<uint64_t>() > uint64_t(INT64_MAX))
-                             : n->get<int64_t>() < 1;
-        if (bad)
-          fail(ENTRAIN_ERR_OUT_OF_RANGE, np, "the sample count n must be an integer >= 1");
-        info.n = n->get<int64_t>();
-      }
+      if (n != j.end()) info.n = sample_count(*n, child_pointer(p, "n"));
     } else {
-      info.value = number_value(j, p, r, what);
+      info.value = number_at(j, p, r, what);
     }
     m_.fits[p.substr(base_.size())] = info;
     return info.value;
   }
 
  private:
+  // [lo, hi] around the value.
+  static void read_ci95(const json& ci, const std::string& cp, entrain_fit_info& info) {
+    if (!ci.is_array() || ci.size() != 2)
+      fail(ENTRAIN_ERR_WRONG_TYPE, cp, "expected ci95 as an array of two numbers [lo, hi], found " +
+                                           std::string(json_type_name(ci)));
+    const Range any = Range{-kInf, kInf, false, false};
+    info.ci95_lo = number_at(ci[0], cp + "/0", any, "the lower 95% bound");
+    info.ci95_hi = number_at(ci[1], cp + "/1", any, "the upper 95% bound");
+    if (!(info.ci95_lo <= info.value && info.value <= info.ci95_hi))
+      fail(ENTRAIN_ERR_OUT_OF_RANGE, cp,
+           "ci95 must satisfy lo <= value <= hi, found [" + format_number(info.ci95_lo) + ", " +
+               format_number(info.ci95_hi) + "] around " + format_number(info.value));
+  }
+
+  // The sample count n, an integer >= 1 that fits int64_t.
+  static int64_t sample_count(const json& n, const std::string& np) {
+    if (!n.is_number_integer())
+      fail(ENTRAIN_ERR_WRONG_TYPE, np, "expected the sample count n as an integer >= 1, found " +
+                                           std::string(json_type_name(n)));
+    const bool bad = n.is_number_unsigned()
+                         ? (n.get<uint64_t>() == 0 || n.get<uint64_t>() > uint64_t(INT64_MAX))
+                         : n.get<int64_t>() < 1;
+    if (bad) fail(ENTRAIN_ERR_OUT_OF_RANGE, np, "the sample count n must be an integer >= 1");
+    return n.get<int64_t>();
+  }
+
   Material& m_;
   std::string base_;
 };
@@ -198,159 +159,189 @@ bool valid_material_name(const std::string& s) {
   return true;
 }
 
+// The object `key` of the material at `ptr`, with its pointer.
+struct Section {
+  const json& o;
+  std::string ptr;
+};
+
+Section section(const json& material, const std::string& ptr, const char* key, const std::string& need_what,
+                const char* what) {
+  const std::string p = child_pointer(ptr, key);
+  const json& o = need(material, ptr, key, need_what);
+  expect_object(o, p, what);
+  return {o, p};
+}
+
+void parse_constants(const json& j, const std::string& ptr, entrain_material_params& p) {
+  const Section s = section(j, ptr, "constants", "an object with the material's constants", "the constants");
+  check_keys(s.o, s.ptr, {"particle_density_kg_m3", "air_density_kg_m3", "gravity_m_s2",
+                          "air_kinematic_viscosity_m2_s"});
+  p.constants.air_density_kg_m3 =
+      number(s.o, s.ptr, "air_density_kg_m3", ranges::kAirDensity_kg_m3, "the air density (kg/m^3)");
+  p.particle_density_kg_m3 = number(s.o, s.ptr, "particle_density_kg_m3", ranges::kParticleDensity_kg_m3,
+                                    "the particle density (kg/m^3, above the air density)");
+  if (!(p.particle_density_kg_m3 > p.constants.air_density_kg_m3))
+    fail(ENTRAIN_ERR_OUT_OF_RANGE, child_pointer(s.ptr, "particle_density_kg_m3"),
+         "the particle density (kg/m^3) must exceed the air density " +
+             format_number(p.constants.air_density_kg_m3) + ", found " +
+             format_number(p.particle_density_kg_m3));
+  p.constants.gravity_m_s2 = number(s.o, s.ptr, "gravity_m_s2", ranges::kGravity_m_s2, "g (m/s^2)");
+  p.constants.air_kinematic_viscosity_m2_s =
+      number(s.o, s.ptr, "air_kinematic_viscosity_m2_s", ranges::kAirKinematicViscosity_m2_s,
+             "the air kinematic viscosity (m^2/s)");
+}
+
+// Eq. 12: A_N in the square-root form (the squared form's value and bounds converted).
+void parse_threshold(const json& j, const std::string& ptr, Material& m, Fits& fits) {
+  const Section t = section(j, ptr, "threshold", "an object {\"law\", \"A_N\"}", "the threshold law");
+  check_keys(t.o, t.ptr, {"law", "A_N"});
+  choice(t.o, t.ptr, "law", {"shao_lu_2000"});
+  const std::string a = child_pointer(t.ptr, "A_N");
+  const json& an = need(t.o, t.ptr, "A_N", "an object {\"form\", \"value\"}");
+  expect_object(an, a, "A_N");
+  check_keys(an, a, {"form", "value", "ci95", "n"});
+  const int form = choice(an, a, "form", {"sqrt", "squared"});
+  // The fitted value sits in the A_N object itself next to "form".
+  json value_only = an;
+  value_only.erase("form");
+  json holder = json::object();
+  holder["A_N"] = value_only;
+  double v = fits.get(holder, t.ptr, "A_N", ranges::kA_N, "A_N");
+  if (form == 1) {  // squared form stores A_N^2
+    v = std::sqrt(v);
+    entrain_fit_info& fi = m.fits["/threshold/A_N"];
+    fi.value = v;
+    fi.ci95_lo = std::sqrt(fi.ci95_lo);
+    fi.ci95_hi = std::sqrt(fi.ci95_hi);
+  }
+  m.p.A_N_sqrt = v;
+}
+
+void parse_cohesion(const json& j, const std::string& ptr, entrain_material_params& p) {
+  const Section c = section(j, ptr, "cohesion", "an object {\"rule\", ...}", "the cohesion rule");
+  const int rule = choice(c.o, c.ptr, "rule", {"F_phi_over_d", "gamma_constant"});
+  p.cohesion_rule = rule;
+  if (rule == 0) {
+    check_keys(c.o, c.ptr, {"rule", "default_F_phi_over_weight"});
+    p.default_F_phi_over_weight = number(c.o, c.ptr, "default_F_phi_over_weight", ranges::kDefaultFphiOverWeight,
+                                         "the default F_phi in units of the grain weight");
+  } else {
+    check_keys(c.o, c.ptr, {"rule", "gamma_N_m"});
+    p.gamma_N_m = number(c.o, c.ptr, "gamma_N_m", ranges::kGamma_N_m, "gamma (N/m)");
+  }
+}
+
+// Eq. 13.
+void parse_rate(const json& j, const std::string& ptr, entrain_material_params& p, Fits& fits) {
+  const Section r = section(j, ptr, "rate", "an object {\"law\", \"xi\"}", "the rate law");
+  check_keys(r.o, r.ptr, {"law", "xi"});
+  choice(r.o, r.ptr, "law", {"shao_2008"});
+  p.xi = fits.get(r.o, r.ptr, "xi", ranges::kXi, "xi");
+}
+
+// The spread of the take-off speed, converted to the internal rules: 0 (lognormal median line
+// a + b u* and sigma_ln), 1 or 2 (mean or median line with a constant std, converted per u*).
+void parse_speed_spread(const json& o, const std::string& s, bool mean, entrain_material_params& p,
+                        Fits& fits) {
+  const Section sp = section(o, s, "spread", "an object {\"rule\", ...}", "the speed spread rule");
+  const int rule =
+      choice(sp.o, sp.ptr, "rule", {"constant_sigma_ln", "std_proportional_to_mean", "constant_std"});
+  if (rule == 2) {
+    check_keys(sp.o, sp.ptr, {"rule", "std_m_s"});
+    p.speed_std_m_s = fits.get(sp.o, sp.ptr, "std_m_s", ranges::kSpeedStd_m_s, "the speed std (m/s)");
+    p.speed_rule = mean ? 1 : 2;
+    p.speed_sigma_ln = kNaN;
+    p.speed_median_a_m_s = kNaN;
+    p.speed_median_b = kNaN;
+    return;
+  }
+  double sigma;
+  double median_over_location;
+  if (rule == 0) {
+    check_keys(sp.o, sp.ptr, {"rule", "sigma_ln"});
+    sigma = fits.get(sp.o, sp.ptr, "sigma_ln", ranges::kSigmaLn, "sigma_ln");
+    median_over_location = mean ? std::exp(-0.5 * sigma * sigma) : 1.0;
+  } else {
+    check_keys(sp.o, sp.ptr, {"rule", "std_over_mean"});
+    const double c = fits.get(sp.o, sp.ptr, "std_over_mean", ranges::kStdOverMean, "std/mean");
+    sigma = std::sqrt(std::log1p(c * c));
+    median_over_location = mean ? 1.0 / std::sqrt(1.0 + c * c) : 1.0;
+  }
+  p.speed_rule = 0;
+  p.speed_sigma_ln = sigma;
+  p.speed_median_a_m_s = p.speed_a_m_s * median_over_location;
+  p.speed_median_b = p.speed_b * median_over_location;
+}
+
+// Eq. 14: the lognormal take-off speed, its location a + b u* and its spread.
+void parse_takeoff_speed(const json& j, const std::string& ptr, entrain_material_params& p, Fits& fits) {
+  const Section s = section(j, ptr, "takeoff_speed",
+                            "an object {\"distribution\", \"location\", \"spread\"}", "the take-off speed law");
+  check_keys(s.o, s.ptr, {"distribution", "location", "spread"});
+  choice(s.o, s.ptr, "distribution", {"lognormal"});
+  const Section l = section(s.o, s.ptr, "location", "an object {\"statistic\", \"a_m_s\", \"b\"}",
+                            "the speed location law");
+  check_keys(l.o, l.ptr, {"statistic", "a_m_s", "b"});
+  const bool mean = choice(l.o, l.ptr, "statistic", {"median", "mean"}) == 1;
+  const double a = fits.get(l.o, l.ptr, "a_m_s", ranges::kSpeedLine, "the intercept a (m/s)");
+  const double b = fits.get(l.o, l.ptr, "b", ranges::kSpeedLine, "the slope b");
+  p.speed_a_m_s = a;
+  p.speed_b = b;
+  parse_speed_spread(s.o, s.ptr, mean, p, fits);
+  if (a <= 0.0 && b <= 0.0)
+    fail(ENTRAIN_ERR_OUT_OF_RANGE, l.ptr,
+         "the speed location a + b u* must be positive for some u* >= 0; found a = " + format_number(a) +
+             ", b = " + format_number(b));
+}
+
+// Eq. 14: the lognormal take-off angle alpha, as median and sigma_ln or as mean and std.
+void parse_takeoff_angle(const json& j, const std::string& ptr, entrain_material_params& p, Fits& fits) {
+  const Section s = section(j, ptr, "takeoff_angle_alpha",
+                            "an object {\"distribution\", \"parameterization\", ...}", "the alpha law");
+  choice(s.o, s.ptr, "distribution", {"lognormal"});
+  const int par = choice(s.o, s.ptr, "parameterization", {"median_sigma_ln", "mean_std"});
+  if (par == 0) {
+    check_keys(s.o, s.ptr, {"distribution", "parameterization", "median_deg", "sigma_ln"});
+    p.alpha_median_rad = common::kRadPerDegree *
+                         fits.get(s.o, s.ptr, "median_deg", ranges::kAlpha_deg, "the alpha median (deg)");
+    p.alpha_sigma_ln = fits.get(s.o, s.ptr, "sigma_ln", ranges::kSigmaLn, "the alpha sigma_ln");
+  } else {
+    check_keys(s.o, s.ptr, {"distribution", "parameterization", "mean_deg", "std_deg"});
+    const double m = fits.get(s.o, s.ptr, "mean_deg", ranges::kAlpha_deg, "the alpha mean (deg)");
+    const double sd = fits.get(s.o, s.ptr, "std_deg", ranges::kAngleStd_deg, "the alpha std (deg)");
+    const double c = sd / m;
+    p.alpha_sigma_ln = std::sqrt(std::log1p(c * c));
+    p.alpha_median_rad = common::kRadPerDegree * m / std::sqrt(1.0 + c * c);
+  }
+}
+
+// Eq. 15: the normal lateral angle beta.
+void parse_lateral_angle(const json& j, const std::string& ptr, entrain_material_params& p, Fits& fits) {
+  const Section s = section(j, ptr, "lateral_angle_beta",
+                            "an object {\"distribution\", \"mean_deg\", \"std_deg\"}", "the beta law");
+  check_keys(s.o, s.ptr, {"distribution", "mean_deg", "std_deg"});
+  choice(s.o, s.ptr, "distribution", {"normal"});
+  p.beta_mean_rad =
+      common::kRadPerDegree * fits.get(s.o, s.ptr, "mean_deg", ranges::kBetaMean_deg, "the beta mean (deg)");
+  p.beta_std_rad =
+      common::kRadPerDegree * fits.get(s.o, s.ptr, "std_deg", ranges::kAngleStd_deg, "the beta std (deg)");
+}
+
 Material parse_material(const std::string& name, const json& j, const std::string& ptr) {
   Material m;
   m.name = name;
-  entrain_material_params& p = m.p;
   Fits fits(m, ptr);
   expect_object(j, ptr, "a material");
   check_keys(j, ptr, {"constants", "threshold", "cohesion", "rate", "takeoff_speed",
                       "takeoff_angle_alpha", "lateral_angle_beta"});
-
-  {  // constants
-    const std::string c = child(ptr, "constants");
-    const json& o = need(j, ptr, "constants", "an object with the material's constants");
-    expect_object(o, c, "the constants");
-    check_keys(o, c, {"particle_density_kg_m3", "air_density_kg_m3", "gravity_m_s2",
-                      "air_kinematic_viscosity_m2_s"});
-    p.constants.air_density_kg_m3 =
-        number(o, c, "air_density_kg_m3", {0, 100, false, true}, "the air density (kg/m^3)");
-    p.particle_density_kg_m3 =
-        number(o, c, "particle_density_kg_m3", {p.constants.air_density_kg_m3, 1e5, false, true},
-               "the particle density (kg/m^3, above the air density)");
-    p.constants.gravity_m_s2 = number(o, c, "gravity_m_s2", {0, 100, false, true}, "g (m/s^2)");
-    p.constants.air_kinematic_viscosity_m2_s =
-        number(o, c, "air_kinematic_viscosity_m2_s", {0, 1, false, true},
-               "the air kinematic viscosity (m^2/s)");
-  }
-  {  // threshold, Eq. 12
-    const std::string t = child(ptr, "threshold");
-    const json& o = need(j, ptr, "threshold", "an object {\"law\", \"A_N\"}");
-    expect_object(o, t, "the threshold law");
-    check_keys(o, t, {"law", "A_N"});
-    choice(o, t, "law", {"shao_lu_2000"});
-    const std::string a = child(t, "A_N");
-    const json& an = need(o, t, "A_N", "an object {\"form\", \"value\"}");
-    expect_object(an, a, "A_N");
-    check_keys(an, a, {"form", "value", "ci95", "n"});
-    int form = choice(an, a, "form", {"sqrt", "squared"});
-    // The fitted value sits in the A_N object itself next to "form".
-    json value_only = an;
-    value_only.erase("form");
-    json holder = json::object();
-    holder["A_N"] = value_only;
-    double v = fits.get(holder, t, "A_N", {0, 10, false, true}, "A_N");
-    if (form == 1) {  // squared form stores A_N^2
-      v = std::sqrt(v);
-      entrain_fit_info& fi = m.fits["/threshold/A_N"];
-      fi.value = v;
-      fi.ci95_lo = std::sqrt(fi.ci95_lo);
-      fi.ci95_hi = std::sqrt(fi.ci95_hi);
-    }
-    p.A_N_sqrt = v;
-  }
-  {  // cohesion
-    const std::string c = child(ptr, "cohesion");
-    const json& o = need(j, ptr, "cohesion", "an object {\"rule\", ...}");
-    expect_object(o, c, "the cohesion rule");
-    int rule = choice(o, c, "rule", {"F_phi_over_d", "gamma_constant"});
-    p.cohesion_rule = rule;
-    if (rule == 0) {
-      check_keys(o, c, {"rule", "default_F_phi_over_weight"});
-      p.default_F_phi_over_weight = number(o, c, "default_F_phi_over_weight", {0, 1e6, true, true},
-                                           "the default F_phi in units of the grain weight");
-    } else {
-      check_keys(o, c, {"rule", "gamma_N_m"});
-      p.gamma_N_m = number(o, c, "gamma_N_m", {0, 1, true, true}, "gamma (N/m)");
-    }
-  }
-  {  // rate, Eq. 13
-    const std::string r = child(ptr, "rate");
-    const json& o = need(j, ptr, "rate", "an object {\"law\", \"xi\"}");
-    expect_object(o, r, "the rate law");
-    check_keys(o, r, {"law", "xi"});
-    choice(o, r, "law", {"shao_2008"});
-    p.xi = fits.get(o, r, "xi", {0, 10, false, true}, "xi");
-  }
-  {  // take-off speed, Eq. 14
-    const std::string s = child(ptr, "takeoff_speed");
-    const json& o = need(j, ptr, "takeoff_speed", "an object {\"distribution\", \"location\", \"spread\"}");
-    expect_object(o, s, "the take-off speed law");
-    check_keys(o, s, {"distribution", "location", "spread"});
-    choice(o, s, "distribution", {"lognormal"});
-    const std::string l = child(s, "location");
-    const json& lo = need(o, s, "location", "an object {\"statistic\", \"a_m_s\", \"b\"}");
-    expect_object(lo, l, "the speed location law");
-    check_keys(lo, l, {"statistic", "a_m_s", "b"});
-    const bool mean = choice(lo, l, "statistic", {"median", "mean"}) == 1;
-    const Range any{-1e3, 1e3, true, true};
-    const double a = fits.get(lo, l, "a_m_s", any, "the intercept a (m/s)");
-    const double b = fits.get(lo, l, "b", any, "the slope b");
-    const std::string sp = child(s, "spread");
-    const json& so = need(o, s, "spread", "an object {\"rule\", ...}");
-    expect_object(so, sp, "the speed spread rule");
-    const int rule = choice(so, sp, "rule",
-                            {"constant_sigma_ln", "std_proportional_to_mean", "constant_std"});
-    p.speed_a_m_s = a;
-    p.speed_b = b;
-    if (rule == 0 || rule == 1) {
-      double sigma;
-      double median_over_location;
-      if (rule == 0) {
-        check_keys(so, sp, {"rule", "sigma_ln"});
-        sigma = fits.get(so, sp, "sigma_ln", {0, 5, false, true}, "sigma_ln");
-        median_over_location = mean ? std::exp(-0.5 * sigma * sigma) : 1.0;
-      } else {
-        check_keys(so, sp, {"rule", "std_over_mean"});
-        const double c = fits.get(so, sp, "std_over_mean", {0, 100, false, true}, "std/mean");
-        sigma = std::sqrt(std::log1p(c * c));
-        median_over_location = mean ? 1.0 / std::sqrt(1.0 + c * c) : 1.0;
-      }
-      p.speed_rule = 0;
-      p.speed_sigma_ln = sigma;
-      p.speed_median_a_m_s = a * median_over_location;
-      p.speed_median_b = b * median_over_location;
-    } else {
-      check_keys(so, sp, {"rule", "std_m_s"});
-      p.speed_std_m_s = fits.get(so, sp, "std_m_s", {0, 1e3, false, true}, "the speed std (m/s)");
-      p.speed_rule = mean ? 1 : 2;
-      p.speed_sigma_ln = kNaN;
-      p.speed_median_a_m_s = kNaN;
-      p.speed_median_b = kNaN;
-    }
-    if (a <= 0.0 && b <= 0.0)
-      fail(ENTRAIN_ERR_OUT_OF_RANGE, l,
-           "the speed location a + b u* must be positive for some u* >= 0; found a = " + fmt(a) +
-               ", b = " + fmt(b));
-  }
-  {  // take-off angle alpha, Eq. 14
-    const std::string s = child(ptr, "takeoff_angle_alpha");
-    const json& o = need(j, ptr, "takeoff_angle_alpha", "an object {\"distribution\", \"parameterization\", ...}");
-    expect_object(o, s, "the alpha law");
-    choice(o, s, "distribution", {"lognormal"});
-    const int par = choice(o, s, "parameterization", {"median_sigma_ln", "mean_std"});
-    if (par == 0) {
-      check_keys(o, s, {"distribution", "parameterization", "median_deg", "sigma_ln"});
-      p.alpha_median_rad = kDeg * fits.get(o, s, "median_deg", {0, 90, false, false}, "the alpha median (deg)");
-      p.alpha_sigma_ln = fits.get(o, s, "sigma_ln", {0, 5, false, true}, "the alpha sigma_ln");
-    } else {
-      check_keys(o, s, {"distribution", "parameterization", "mean_deg", "std_deg"});
-      const double m = fits.get(o, s, "mean_deg", {0, 90, false, false}, "the alpha mean (deg)");
-      const double sd = fits.get(o, s, "std_deg", {0, 1e3, false, true}, "the alpha std (deg)");
-      const double c = sd / m;
-      p.alpha_sigma_ln = std::sqrt(std::log1p(c * c));
-      p.alpha_median_rad = kDeg * m / std::sqrt(1.0 + c * c);
-    }
-  }
-  {  // lateral angle beta, Eq. 15
-    const std::string s = child(ptr, "lateral_angle_beta");
-    const json& o = need(j, ptr, "lateral_angle_beta", "an object {\"distribution\", \"mean_deg\", \"std_deg\"}");
-    expect_object(o, s, "the beta law");
-    check_keys(o, s, {"distribution", "mean_deg", "std_deg"});
-    choice(o, s, "distribution", {"normal"});
-    p.beta_mean_rad = kDeg * fits.get(o, s, "mean_deg", {-90, 90, false, false}, "the beta mean (deg)");
-    p.beta_std_rad = kDeg * fits.get(o, s, "std_deg", {0, 1e3, false, true}, "the beta std (deg)");
-  }
+  parse_constants(j, ptr, m.p);
+  parse_threshold(j, ptr, m, fits);
+  parse_cohesion(j, ptr, m.p);
+  parse_rate(j, ptr, m.p, fits);
+  parse_takeoff_speed(j, ptr, m.p, fits);
+  parse_takeoff_angle(j, ptr, m.p, fits);
+  parse_lateral_angle(j, ptr, m.p, fits);
   return m;
 }
 
@@ -413,16 +404,18 @@ class PathTracker {
   std::string name_of_next() const {
     if (frames_.empty()) return "";
     const Frame& f = frames_.back();
-    return "/" + (f.array ? std::to_string(f.count) : token(f.key));
+    return f.array ? "/" + std::to_string(f.count) : child_pointer("", f.key);
   }
   std::vector<Frame> frames_;
 };
 
-Scheme parse_scheme(const char* data, size_t size) {
-  json doc;
+namespace {
+
+// The document as JSON; a syntax error or a number beyond the double range is a Failure.
+json parse_json(const char* data, size_t size) {
   PathTracker tracker;
   try {
-    doc = json::parse(data, data + size, std::ref(tracker));
+    return json::parse(data, data + size, std::ref(tracker));
   } catch (const json::out_of_range&) {
     // The lexer refuses numbers beyond the double range (406): an infinity in the file.
     throw Failure{ENTRAIN_ERR_NOT_FINITE, tracker.current(),
@@ -438,78 +431,92 @@ Scheme parse_scheme(const char* data, size_t size) {
                 (colon == std::string::npos ? what : what.substr(colon + 2));
     throw f;
   }
+}
 
-  expect_object(doc, "", "a scheme document");
-  check_keys(doc, "", {"format", "version", "name", "description", "provenance", "notes", "materials"});
-  {
-    std::string format = string_field(doc, "", "format", "\"" ENTRAIN_SCHEME_FORMAT_NAME "\"");
-    if (format != ENTRAIN_SCHEME_FORMAT_NAME)
-      fail(ENTRAIN_ERR_UNKNOWN_FORMAT, "/format",
-           "format '" + format + "' is not \"" ENTRAIN_SCHEME_FORMAT_NAME "\"");
-  }
-  {
-    const json& v = need(doc, "", "version", "an integer version");
-    if (!v.is_number_integer())
-      fail(ENTRAIN_ERR_WRONG_TYPE, "/version",
-           std::string("expected the format version as an integer, found ") + type_name(v));
-    const bool neg = v.is_number_integer() && !v.is_number_unsigned() && v.get<int64_t>() < 0;
-    if (neg || v.get<uint64_t>() < ENTRAIN_SCHEME_FORMAT_VERSION_MIN ||
-        v.get<uint64_t>() > ENTRAIN_SCHEME_FORMAT_VERSION_MAX)
-      fail(ENTRAIN_ERR_UNKNOWN_VERSION, "/version",
-           "format version " + v.dump() + " is not supported; this library reads versions " +
-               std::to_string(ENTRAIN_SCHEME_FORMAT_VERSION_MIN) + " to " +
-               std::to_string(ENTRAIN_SCHEME_FORMAT_VERSION_MAX));
-  }
-  Scheme s;
+void check_format_and_version(const json& doc) {
+  const std::string format = string_field(doc, "", "format", "\"" ENTRAIN_SCHEME_FORMAT_NAME "\"");
+  if (format != ENTRAIN_SCHEME_FORMAT_NAME)
+    fail(ENTRAIN_ERR_UNKNOWN_FORMAT, "/format", "format '" + format + "' is not \"" ENTRAIN_SCHEME_FORMAT_NAME "\"");
+  const json& v = need(doc, "", "version", "an integer version");
+  if (!v.is_number_integer())
+    fail(ENTRAIN_ERR_WRONG_TYPE, "/version",
+         std::string("expected the format version as an integer, found ") + json_type_name(v));
+  const bool neg = !v.is_number_unsigned() && v.get<int64_t>() < 0;
+  if (neg || v.get<uint64_t>() < ENTRAIN_SCHEME_FORMAT_VERSION_MIN ||
+      v.get<uint64_t>() > ENTRAIN_SCHEME_FORMAT_VERSION_MAX)
+    fail(ENTRAIN_ERR_UNKNOWN_VERSION, "/version",
+         "format version " + v.dump() + " is not supported; this library reads versions " +
+             std::to_string(ENTRAIN_SCHEME_FORMAT_VERSION_MIN) + " to " +
+             std::to_string(ENTRAIN_SCHEME_FORMAT_VERSION_MAX));
+}
+
+// name, and the optional description and notes.
+void parse_header(const json& doc, Scheme& s) {
   s.name = string_field(doc, "", "name", "the scheme's name, a non-empty string");
   if (s.name.empty()) fail(ENTRAIN_ERR_OUT_OF_RANGE, "/name", "the scheme's name must not be empty");
   if (doc.contains("description") && !doc["description"].is_string())
     fail(ENTRAIN_ERR_WRONG_TYPE, "/description",
-         std::string("expected a string, found ") + type_name(doc["description"]));
+         std::string("expected a string, found ") + json_type_name(doc["description"]));
   if (doc.contains("notes")) {
     const json& n = doc["notes"];
     if (!n.is_array())
-      fail(ENTRAIN_ERR_WRONG_TYPE, "/notes", std::string("expected an array of strings, found ") + type_name(n));
+      fail(ENTRAIN_ERR_WRONG_TYPE, "/notes", std::string("expected an array of strings, found ") + json_type_name(n));
     for (size_t i = 0; i < n.size(); ++i)
       if (!n[i].is_string())
         fail(ENTRAIN_ERR_WRONG_TYPE, "/notes/" + std::to_string(i),
-             std::string("expected a string, found ") + type_name(n[i]));
+             std::string("expected a string, found ") + json_type_name(n[i]));
   }
-  {
-    const json& pv = need(doc, "", "provenance", "an object {\"producer\", \"date\", \"settings\", \"seeds\"}");
-    expect_object(pv, "/provenance", "the provenance");
-    check_keys(pv, "/provenance", {"producer", "date", "settings", "seeds"});
-    s.producer = string_field(pv, "/provenance", "producer", "what produced the file (a string)");
-    std::string date = string_field(pv, "/provenance", "date", "an ISO 8601 date (a string)");
-    if (date.size() < 10 || date[4] != '-' || date[7] != '-')
-      fail(ENTRAIN_ERR_OUT_OF_RANGE, "/provenance/date",
-           "expected an ISO 8601 date YYYY-MM-DD[Thh:mm:ssZ], found '" + date + "'");
-    if (pv.contains("settings") && !pv["settings"].is_object())
-      fail(ENTRAIN_ERR_WRONG_TYPE, "/provenance/settings",
-           std::string("expected an object, found ") + type_name(pv["settings"]));
-    if (pv.contains("seeds")) {
-      const json& sd = pv["seeds"];
-      if (!sd.is_array())
-        fail(ENTRAIN_ERR_WRONG_TYPE, "/provenance/seeds",
-             std::string("expected an array of non-negative integers, found ") + type_name(sd));
-      for (size_t i = 0; i < sd.size(); ++i)
-        if (!sd[i].is_number_unsigned())
-          fail(sd[i].is_number_integer() ? ENTRAIN_ERR_OUT_OF_RANGE : ENTRAIN_ERR_WRONG_TYPE,
-               "/provenance/seeds/" + std::to_string(i),
-               std::string("expected a non-negative integer seed, found ") + sd[i].dump());
-    }
+}
+
+void parse_provenance(const json& doc, Scheme& s) {
+  const std::string p = "/provenance";
+  const json& pv = need(doc, "", "provenance", "an object {\"producer\", \"date\", \"settings\", \"seeds\"}");
+  expect_object(pv, p, "the provenance");
+  check_keys(pv, p, {"producer", "date", "settings", "seeds"});
+  s.producer = string_field(pv, p, "producer", "what produced the file (a string)");
+  const std::string date = string_field(pv, p, "date", "an ISO 8601 date (a string)");
+  if (date.size() < 10 || date[4] != '-' || date[7] != '-')
+    fail(ENTRAIN_ERR_OUT_OF_RANGE, "/provenance/date",
+         "expected an ISO 8601 date YYYY-MM-DD[Thh:mm:ssZ], found '" + date + "'");
+  if (pv.contains("settings") && !pv["settings"].is_object())
+    fail(ENTRAIN_ERR_WRONG_TYPE, "/provenance/settings",
+         std::string("expected an object, found ") + json_type_name(pv["settings"]));
+  if (pv.contains("seeds")) {
+    const json& sd = pv["seeds"];
+    if (!sd.is_array())
+      fail(ENTRAIN_ERR_WRONG_TYPE, "/provenance/seeds",
+           std::string("expected an array of non-negative integers, found ") + json_type_name(sd));
+    for (size_t i = 0; i < sd.size(); ++i)
+      if (!sd[i].is_number_unsigned())
+        fail(sd[i].is_number_integer() ? ENTRAIN_ERR_OUT_OF_RANGE : ENTRAIN_ERR_WRONG_TYPE,
+             "/provenance/seeds/" + std::to_string(i),
+             std::string("expected a non-negative integer seed, found ") + sd[i].dump());
   }
+}
+
+void parse_materials(const json& doc, Scheme& s) {
   const json& mats = need(doc, "", "materials", "an object with one entry per material");
   expect_object(mats, "/materials", "the materials");
-  if (mats.empty())
-    fail(ENTRAIN_ERR_OUT_OF_RANGE, "/materials", "expected at least one material");
+  if (mats.empty()) fail(ENTRAIN_ERR_OUT_OF_RANGE, "/materials", "expected at least one material");
   for (auto it = mats.begin(); it != mats.end(); ++it) {
-    const std::string ptr = child("/materials", it.key());
+    const std::string ptr = child_pointer("/materials", it.key());
     if (!valid_material_name(it.key()))
-      fail(ENTRAIN_ERR_OUT_OF_RANGE, ptr,
-           "material name '" + it.key() + "' must be 1-63 characters of [a-z0-9_-]");
+      fail(ENTRAIN_ERR_OUT_OF_RANGE, ptr, "material name '" + it.key() + "' must be 1-63 characters of [a-z0-9_-]");
     s.materials.push_back(parse_material(it.key(), it.value(), ptr));
   }
+}
+
+}  // namespace
+
+Scheme parse_scheme(const char* data, size_t size) {
+  const json doc = parse_json(data, size);
+  expect_object(doc, "", "a scheme document");
+  check_keys(doc, "", {"format", "version", "name", "description", "provenance", "notes", "materials"});
+  check_format_and_version(doc);
+  Scheme s;
+  parse_header(doc, s);
+  parse_provenance(doc, s);
+  parse_materials(doc, s);
   return s;
 }
 

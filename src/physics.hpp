@@ -3,13 +3,18 @@
 
 #include <cmath>
 
+#include "common/constants.hpp"
 #include "entrain/entrain.h"
 
 namespace entrain::detail {
 
-constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 
-// Grain weight G = m g with m = rho_p pi d^3 / 6 (the unit of F_phi, seed Table 2).
+// Grain weight G = m g with m = rho_p pi d^3 / 6 (the unit of F_phi, seed Table 2). This is the
+// runtime's own evaluation order, rho_p (pi / 6) d d d g, not common::sphere_mass_kg's
+// (rho pi d d d / 6): the two round differently for about half of all inputs, and thresholds
+// and counts with a weight-based cohesion carry these bits (tests/runtime/test_physics.cpp
+// pins them).
 inline double grain_weight_N(double rho_p, double d, double g) {
   return rho_p * (kPi / 6.0) * d * d * d * g;
 }

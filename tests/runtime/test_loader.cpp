@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/constants.hpp"
 #include "entrain/entrain.h"
 
 namespace {
@@ -32,7 +33,7 @@ struct Loaded {
 };
 
 const std::string kDefaultPath = ENTRAIN_SOURCE_DIR "/schemes/jia-wang-table3.json";
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = entrain::common::kRadPerDegree;
 
 // Replace the first occurrence of `from` in the default scheme text.
 std::string mutate(const std::string& from, const std::string& to) {

@@ -6,11 +6,12 @@
 #include <sstream>
 #include <string>
 
+#include "common/constants.hpp"
 #include "entrain/entrain.h"
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using entrain::common::kPi;
 
 class Physics : public ::testing::Test {
  protected:
@@ -60,6 +61,24 @@ TEST_F(Physics, CohesionKindsAgree) {
   EXPECT_NEAR(ut(snow, d, ENTRAIN_COHESION_GAMMA_N_M, 20.0 * G / d), a, 1e-14 * a);
   EXPECT_GT(a, ut(snow, d));  // cohesion raises the threshold
   EXPECT_DOUBLE_EQ(ut(snow, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 0.0), ut(snow, d));
+}
+
+// The exact bits of thresholds with a weight-based cohesion, as the runtime has always computed
+// them: the grain weight is evaluated as rho_p (pi / 6) d d d g (src/physics.hpp); another
+// order of the same product moves the last bit for about half of all inputs.
+TEST_F(Physics, WeightCohesionThresholdBitsAreStable) {
+  struct Pinned {
+    int material;
+    double d_m, u_t;
+  };
+  const Pinned pinned[] = {
+      {0, 0x1.3a92a30553261p-13, 0x1.cc5dbc62b7e2fp-1}, {0, 0x1.a36e2eb1c432dp-13, 0x1.09cae2d9d07d7p+0},
+      {0, 0x1.450efdc9c4da9p-12, 0x1.4ae8b5c77c61ep+0}, {0, 0x1.f212d77318fc5p-12, 0x1.999d21495041bp+0},
+      {1, 0x1.3a92a30553261p-13, 0x1.0dc4d53387beep-1}, {1, 0x1.a36e2eb1c432dp-13, 0x1.378094b19fd3ep-1},
+      {1, 0x1.450efdc9c4da9p-12, 0x1.83d133d646ecp-1},  {1, 0x1.f212d77318fc5p-12, 0x1.e00ea716ba647p-1},
+  };
+  for (const Pinned& p : pinned)
+    EXPECT_EQ(ut(p.material, p.d_m, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 37.5), p.u_t) << p.material << " " << p.d_m;
 }
 
 TEST_F(Physics, HostConstantsAreUsed) {

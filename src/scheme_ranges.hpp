@@ -1,0 +1,37 @@
+// The allowed values of a scheme's fields (docs/scheme-format.md, the tables of each section):
+// one place for the loader and for the C API, which checks the constants a host passes with
+// the same rules. Not installed.
+#pragma once
+
+#include "common/field_ranges.hpp"
+#include "common/range.hpp"
+
+namespace entrain::detail::scheme_ranges {
+
+using common::Range;
+
+// constants. The particle density must also exceed the air density (checked where both are
+// known).
+inline constexpr Range kParticleDensity_kg_m3 = common::ranges::kDensity_kg_m3;
+inline constexpr Range kAirDensity_kg_m3 = Range::open_closed(0.0, 100.0);
+inline constexpr Range kGravity_m_s2 = Range::open_closed(0.0, 100.0);
+inline constexpr Range kAirKinematicViscosity_m2_s = common::ranges::kKinematicViscosity_m2_s;
+
+// threshold (Eq. 12), cohesion, rate (Eq. 13).
+inline constexpr Range kA_N = Range::open_closed(0.0, 10.0);
+inline constexpr Range kDefaultFphiOverWeight = Range::closed(0.0, 1e6);
+inline constexpr Range kGamma_N_m = Range::closed(0.0, 1.0);
+inline constexpr Range kXi = Range::open_closed(0.0, 10.0);
+
+// take-off speed (Eq. 14): the location a + b u* and the spread rules.
+inline constexpr Range kSpeedLine = Range::closed(-1e3, 1e3);
+inline constexpr Range kSigmaLn = Range::open_closed(0.0, 5.0);
+inline constexpr Range kStdOverMean = Range::open_closed(0.0, 100.0);
+inline constexpr Range kSpeedStd_m_s = Range::open_closed(0.0, 1e3);
+
+// take-off angle alpha (Eq. 14) and lateral angle beta (Eq. 15), in degrees.
+inline constexpr Range kAlpha_deg = Range{0.0, 90.0, false, false};
+inline constexpr Range kBetaMean_deg = Range{-90.0, 90.0, false, false};
+inline constexpr Range kAngleStd_deg = Range::open_closed(0.0, 1e3);
+
+}  // namespace entrain::detail::scheme_ranges
