@@ -1,4 +1,4 @@
-# GoogleTest suite of the runtime library (issue 2). GSL (GPL) serves only these tests.
+# GoogleTest suite of the runtime library. GSL (GPL) serves only these tests.
 find_package(GSL REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -1,9 +1,9 @@
-# Hard cases of the runtime (issue 6): every test carries the label "hard".
+# Hard cases of the runtime: every test carries the label "hard".
 add_executable(entrain_hard_runtime test_hard_runtime.cpp)
 target_link_libraries(entrain_hard_runtime PRIVATE entrain::entrain GTest::gtest_main entrain_warnings)
 target_compile_definitions(entrain_hard_runtime PRIVATE ENTRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The limit only catches a hang. Sanitized, the 1e8-element case took 175-186 s on a 2-core
-# machine of 2026-12-16 (28 s in release), too close to 300 s for a slower CI machine.
+# The limit only catches a hang. Sanitized, the 1e8-element case takes about 6 times as long as
+# in release (some 3 minutes on 2 cores), too close to 300 s for a slower CI machine.
 if(ENTRAIN_SANITIZE)
   set(ENTRAIN_HARD_RUNTIME_TIMEOUT 900)
 else()

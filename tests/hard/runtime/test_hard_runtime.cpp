@@ -1,4 +1,4 @@
-// Runtime hard cases (issue 6): u* just above threshold, 0, negative, NaN and huge; widths near
+// Runtime hard cases: u* just above threshold, 0, negative, NaN and huge; widths near
 // zero and at their maximum; a batch of 1e8 elements. Each asserts that no NaN or Inf escapes
 // unreported (every output is finite, or NaN and counted) and the physical expectation.
 #include <gtest/gtest.h>
