@@ -211,6 +211,47 @@ contains
     end do
   end function
 
+  ! The decimal digits of n.
+  function int_text(n) result(s)
+    integer, intent(in) :: n
+    character(len=:), allocatable :: s
+    character(len=24) :: buf
+    write(buf, '(i0)') n
+    s = trim(buf)
+  end function
+
+  ! An error found by this module's own checks, reported as the C API reports its errors: the
+  ! code, the message (cut to the buffer), no pointer and no position.
+  subroutine set_error(err, code, message)
+    type(entrain_error_t), intent(inout) :: err
+    integer(c_int), intent(in) :: code
+    character(len=*), intent(in) :: message
+    integer :: i, n
+    err%code = code
+    err%line = 0
+    err%column = 0
+    err%json_pointer = c_null_char
+    err%message = c_null_char
+    n = min(len(message), size(err%message) - 1)
+    do i = 1, n
+      err%message(i) = message(i:i)
+    end do
+  end subroutine
+
+  ! ENTRAIN_OK when an array argument has the expected size; otherwise
+  ! ENTRAIN_ERR_INVALID_ARGUMENT with a message naming it and both sizes.
+  function same_size(name, actual, expected, err) result(st)
+    character(len=*), intent(in) :: name
+    integer, intent(in) :: actual, expected
+    type(entrain_error_t), intent(inout) :: err
+    integer(c_int) :: st
+    st = ENTRAIN_OK
+    if (actual == expected) return
+    st = ENTRAIN_ERR_INVALID_ARGUMENT
+    call set_error(err, st, name // " has size " // int_text(actual) // "; expected the size of u_star, " // &
+        int_text(expected))
+  end function
+
   function entrain_version_string() result(s)
     character(len=:), allocatable :: s
     s = c_string(c_version())
@@ -352,7 +393,9 @@ contains
     if (present(id_stride1)) b%id_stride1 = id_stride1
     if (any(shape(counts) /= shape(u_star))) then
       st = ENTRAIN_ERR_INVALID_ARGUMENT
-      err%code = st
+      call set_error(err, st, "counts has shape (" // int_text(size(counts, 1)) // ", " // &
+          int_text(size(counts, 2)) // "); expected the shape of u_star, (" // &
+          int_text(size(u_star, 1)) // ", " // int_text(size(u_star, 2)) // ")")
       return
     end if
     st = c_entrain_sample_counts(scheme, material, options, seed, step, b, &
@@ -377,11 +420,11 @@ contains
     type(entrain_batch_t) :: b
     integer :: n
     n = size(u_star)
-    if (size(diameter_m) /= n .or. size(u) /= n .or. size(v) /= n .or. size(w) /= n) then
-      st = ENTRAIN_ERR_INVALID_ARGUMENT
-      err%code = st
-      return
-    end if
+    st = same_size("diameter_m", size(diameter_m), n, err)
+    if (st == ENTRAIN_OK) st = same_size("u", size(u), n, err)
+    if (st == ENTRAIN_OK) st = same_size("v", size(v), n, err)
+    if (st == ENTRAIN_OK) st = same_size("w", size(w), n, err)
+    if (st /= ENTRAIN_OK) return
     b = entrain_batch_t(int(n, c_size_t), 1_c_size_t, id_base, 1_c_int64_t, 0_c_int64_t)
     st = c_entrain_sample_launch(scheme, material, options, seed, step, b, &
         entrain_view_t(c_loc(u_star), 1, 0), entrain_view_t(c_loc(diameter_m), 1, 0), &

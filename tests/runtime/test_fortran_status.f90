@@ -48,6 +48,7 @@ program test_fortran_status
     print *, "threshold", ut
     failures = failures + 1
   end if
+  call check_size_errors(s)
   call entrain_scheme_free(s)
   if (failures /= 0) then
     print *, failures, "failures"
@@ -56,6 +57,42 @@ program test_fortran_status
   print *, "Fortran status codes match status.def:", n
 
 contains
+
+  ! The array wrappers refuse mismatched sizes with ENTRAIN_ERR_INVALID_ARGUMENT and a message
+  ! naming the argument and the expected size.
+  subroutine check_size_errors(s)
+    type(c_ptr), intent(in) :: s
+    type(entrain_options_t) :: opts
+    type(entrain_error_t) :: e
+    real(c_double), target :: us(5), dd(3), u(5), v(5), w(5), field(3, 4), counts(3, 5)
+    real(c_double), target :: d, area
+    integer(c_size_t) :: n_bad
+    us = 0.5_c_double
+    dd = 2.0e-4_c_double
+    field = 0.5_c_double
+    d = 2.0e-4_c_double
+    area = 1.0e-4_c_double
+    call expect(entrain_launch_1d(s, 0, opts, 1_c_int32_t, 0_c_int32_t, 0_c_int64_t, us, dd, u, v, w, &
+        n_bad, e), e, "diameter_m has size 3; expected the size of u_star, 5")
+    call expect(entrain_launch_1d(s, 0, opts, 1_c_int32_t, 0_c_int32_t, 0_c_int64_t, us, us, u, v, &
+        w(1:4), n_bad, e), e, "w has size 4; expected the size of u_star, 5")
+    call expect(entrain_counts_2d(s, 0, opts, 1_c_int32_t, 0_c_int32_t, field, d, area, 1.0e-3_c_double, &
+        counts, n_bad, e), e, "counts has shape (3, 5); expected the shape of u_star, (3, 4)")
+  end subroutine
+
+  subroutine expect(st, e, message)
+    integer(c_int), intent(in) :: st
+    type(entrain_error_t), intent(in) :: e
+    character(len=*), intent(in) :: message
+    if (st /= ENTRAIN_ERR_INVALID_ARGUMENT .or. e%code /= ENTRAIN_ERR_INVALID_ARGUMENT) then
+      print *, "size mismatch gave status", st, ", error code", e%code
+      failures = failures + 1
+    end if
+    if (entrain_error_message(e) /= message) then
+      print *, "size mismatch message: '", entrain_error_message(e), "', expected '", message, "'"
+      failures = failures + 1
+    end if
+  end subroutine
 
   subroutine check(code, name)
     integer(c_int), intent(in) :: code
