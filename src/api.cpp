@@ -1,12 +1,13 @@
 // The C API (include/entrain/entrain.h): argument checks, error reporting, dispatch. No call
 // lets an exception, an abort or a print escape to the caller.
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <filesystem>
 #include <new>
-#include <sstream>
 #include <string>
+#include <system_error>
 
 #include "entrain/entrain.h"
 #include "src/physics.hpp"
@@ -85,6 +86,28 @@ std::string fmt(double v) {
   return buf;
 }
 
+// The bytes of a scheme file; a Failure with ENTRAIN_ERR_IO naming the path and the reason when
+// it cannot be opened or read. A directory is refused before it is opened: on POSIX systems
+// the open succeeds and only the read fails.
+std::string read_file(const char* path) {
+  auto io_failure = [&](const char* what, const std::string& reason) {
+    return Failure{ENTRAIN_ERR_IO, "", std::string("cannot ") + what + " scheme file '" + path + "': " + reason};
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw io_failure("read", "is a directory");
+  std::FILE* f = std::fopen(path, "rb");
+  if (!f) throw io_failure("open", std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  const bool failed = std::ferror(f) != 0;
+  const int error = errno;
+  std::fclose(f);
+  if (failed) throw io_failure("read", std::strerror(error));
+  return text;
+}
+
 entrain_status load(const char* data, size_t size, entrain_scheme** out, entrain_error* err) {
   return guarded(err, [&]() -> entrain_status {
     auto* h = new entrain_scheme{entrain::detail::parse_scheme(data, size)};
@@ -146,12 +169,7 @@ entrain_status entrain_scheme_load_file(const char* path, entrain_scheme** out, 
   *out = nullptr;
   if (!path) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "path is NULL");
   return guarded(err, [&]() -> entrain_status {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) return report(err, ENTRAIN_ERR_IO, std::string("cannot open scheme file '") + path + "'");
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    if (f.bad()) return report(err, ENTRAIN_ERR_IO, std::string("cannot read scheme file '") + path + "'");
-    const std::string text = ss.str();
+    const std::string text = read_file(path);
     return load(text.data(), text.size(), out, err);
   });
 }

@@ -253,6 +253,14 @@ TEST(LoaderErrors, FileErrors) {
   EXPECT_EQ(entrain_scheme_load_file("/nonexistent/scheme.json", &s, &e), ENTRAIN_ERR_IO);
   EXPECT_EQ(s, nullptr);
   EXPECT_NE(std::string(e.message).find("/nonexistent/scheme.json"), std::string::npos);
+  // A directory opens on POSIX systems and fails only when read: still an I/O error.
+  s = reinterpret_cast<entrain_scheme*>(1);
+  EXPECT_EQ(entrain_scheme_load_file(ENTRAIN_TEST_DATA_DIR, &s, &e), ENTRAIN_ERR_IO);
+  EXPECT_EQ(s, nullptr);
+  EXPECT_EQ(e.code, ENTRAIN_ERR_IO);
+  EXPECT_EQ(e.line, 0);
+  EXPECT_NE(std::string(e.message).find(ENTRAIN_TEST_DATA_DIR), std::string::npos) << e.message;
+  EXPECT_NE(std::string(e.message).find("is a directory"), std::string::npos) << e.message;
   EXPECT_EQ(entrain_scheme_load_file(nullptr, &s, &e), ENTRAIN_ERR_NULL_ARGUMENT);
   EXPECT_EQ(entrain_scheme_load_file("x", nullptr, &e), ENTRAIN_ERR_NULL_ARGUMENT);
   EXPECT_EQ(entrain_scheme_load_buffer(nullptr, 3, &s, &e), ENTRAIN_ERR_NULL_ARGUMENT);
