@@ -109,11 +109,12 @@ endif()
 if(ENTRAIN_INSTALL)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
+  # The include directory of the installed target is its INSTALL_INTERFACE above (an INCLUDES
+  # DESTINATION here would list it a second time).
   install(TARGETS entrain EXPORT entrainTargets
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(FILES ${PROJECT_SOURCE_DIR}/include/entrain/entrain.h
                 ${PROJECT_SOURCE_DIR}/include/entrain/entrain.hpp
                 ${PROJECT_SOURCE_DIR}/include/entrain/status.def

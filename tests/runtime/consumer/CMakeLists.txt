@@ -2,6 +2,13 @@
 cmake_minimum_required(VERSION 3.16)
 project(entrain_consumer LANGUAGES C CXX)
 find_package(entrain 0.1 REQUIRED)
+# The exported target names each include directory once.
+get_target_property(entrain_includes entrain::entrain INTERFACE_INCLUDE_DIRECTORIES)
+set(entrain_unique_includes ${entrain_includes})
+list(REMOVE_DUPLICATES entrain_unique_includes)
+if(NOT entrain_includes STREQUAL entrain_unique_includes)
+  message(FATAL_ERROR "entrain::entrain lists an include directory twice: ${entrain_includes}")
+endif()
 option(CONSUMER_SANITIZE "the installed library was built with ASan + UBSan" OFF)
 if(CONSUMER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined)
