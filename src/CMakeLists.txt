@@ -2,6 +2,8 @@
 # the project's common/ headers, all header-only; nothing GPL is linked (GSL serves only tests
 # and benchmarks).
 option(ENTRAIN_SHARED "Build libentrain as a shared library" ON)
+# Before the target: its INSTALL_INTERFACE include directory is CMAKE_INSTALL_INCLUDEDIR.
+include(GNUInstallDirs)
 
 find_package(nlohmann_json 3.2 REQUIRED)
 find_path(ENTRAIN_RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
@@ -107,7 +109,6 @@ if(ENTRAIN_BUILD_FORTRAN)
 endif()
 
 if(ENTRAIN_INSTALL)
-  include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   # The include directory of the installed target is its INSTALL_INTERFACE above (an INCLUDES
   # DESTINATION here would list it a second time).

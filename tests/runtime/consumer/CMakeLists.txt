@@ -2,8 +2,11 @@
 cmake_minimum_required(VERSION 3.16)
 project(entrain_consumer LANGUAGES C CXX)
 find_package(entrain 0.1 REQUIRED)
-# The exported target names each include directory once.
+# The exported target names its include directory, once.
 get_target_property(entrain_includes entrain::entrain INTERFACE_INCLUDE_DIRECTORIES)
+if(NOT entrain_includes)
+  message(FATAL_ERROR "entrain::entrain names no include directory")
+endif()
 set(entrain_unique_includes ${entrain_includes})
 list(REMOVE_DUPLICATES entrain_unique_includes)
 if(NOT entrain_includes STREQUAL entrain_unique_includes)
