@@ -450,6 +450,14 @@ void check_format_and_version(const json& doc) {
              std::to_string(ENTRAIN_SCHEME_FORMAT_VERSION_MAX));
 }
 
+// `j` at `ptr` must be an array (ENTRAIN_ERR_WRONG_TYPE otherwise); check(element, pointer)
+// is called on each element in turn.
+template <class Check>
+void each_element(const json& j, const std::string& ptr, const char* expected, Check&& check) {
+  if (!j.is_array()) fail(ENTRAIN_ERR_WRONG_TYPE, ptr, std::string("expected ") + expected + ", found " + json_type_name(j));
+  for (size_t i = 0; i < j.size(); ++i) check(j[i], ptr + "/" + std::to_string(i));
+}
+
 // name, and the optional description and notes.
 void parse_header(const json& doc, Scheme& s) {
   s.name = string_field(doc, "", "name", "the scheme's name, a non-empty string");
@@ -457,15 +465,10 @@ void parse_header(const json& doc, Scheme& s) {
   if (doc.contains("description") && !doc["description"].is_string())
     fail(ENTRAIN_ERR_WRONG_TYPE, "/description",
          std::string("expected a string, found ") + json_type_name(doc["description"]));
-  if (doc.contains("notes")) {
-    const json& n = doc["notes"];
-    if (!n.is_array())
-      fail(ENTRAIN_ERR_WRONG_TYPE, "/notes", std::string("expected an array of strings, found ") + json_type_name(n));
-    for (size_t i = 0; i < n.size(); ++i)
-      if (!n[i].is_string())
-        fail(ENTRAIN_ERR_WRONG_TYPE, "/notes/" + std::to_string(i),
-             std::string("expected a string, found ") + json_type_name(n[i]));
-  }
+  if (doc.contains("notes"))
+    each_element(doc["notes"], "/notes", "an array of strings", [](const json& e, const std::string& ep) {
+      if (!e.is_string()) fail(ENTRAIN_ERR_WRONG_TYPE, ep, std::string("expected a string, found ") + json_type_name(e));
+    });
 }
 
 void parse_provenance(const json& doc, Scheme& s) {
@@ -481,17 +484,13 @@ void parse_provenance(const json& doc, Scheme& s) {
   if (pv.contains("settings") && !pv["settings"].is_object())
     fail(ENTRAIN_ERR_WRONG_TYPE, "/provenance/settings",
          std::string("expected an object, found ") + json_type_name(pv["settings"]));
-  if (pv.contains("seeds")) {
-    const json& sd = pv["seeds"];
-    if (!sd.is_array())
-      fail(ENTRAIN_ERR_WRONG_TYPE, "/provenance/seeds",
-           std::string("expected an array of non-negative integers, found ") + json_type_name(sd));
-    for (size_t i = 0; i < sd.size(); ++i)
-      if (!sd[i].is_number_unsigned())
-        fail(sd[i].is_number_integer() ? ENTRAIN_ERR_OUT_OF_RANGE : ENTRAIN_ERR_WRONG_TYPE,
-             "/provenance/seeds/" + std::to_string(i),
-             std::string("expected a non-negative integer seed, found ") + sd[i].dump());
-  }
+  if (pv.contains("seeds"))
+    each_element(pv["seeds"], "/provenance/seeds", "an array of non-negative integers",
+                 [](const json& e, const std::string& ep) {
+                   if (!e.is_number_unsigned())
+                     fail(e.is_number_integer() ? ENTRAIN_ERR_OUT_OF_RANGE : ENTRAIN_ERR_WRONG_TYPE, ep,
+                          std::string("expected a non-negative integer seed, found ") + e.dump());
+                 });
 }
 
 void parse_materials(const json& doc, Scheme& s) {
