@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "common/constants.hpp"
+
 #if defined(__GNUC__)
 #define ENTRAIN_FM_INLINE __attribute__((always_inline)) inline
 #else
@@ -251,8 +253,11 @@ ENTRAIN_FM_INLINE void sincos_quarter_pi_t(const T& y, T& s, T& c) {
   c = 1.0 + z * q;
 }
 
-constexpr double kHalfPi = 1.57079632679489661923;
-constexpr double kQuarterPi = 0.78539816339744830962;
+// pi/2 and pi/4: scaling by a power of two is exact, so these are the doubles nearest to them.
+constexpr double kHalfPi = 0.5 * common::kPi;
+constexpr double kQuarterPi = 0.25 * common::kPi;
+static_assert(kHalfPi == 1.57079632679489661923 && kQuarterPi == 0.78539816339744830962,
+              "pi/2 and pi/4 as the nearest doubles");
 
 // sin x and cos x for |x| <= pi/2: |x| > pi/4 uses the complement pi/2 - |x| (exact by
 // Sterbenz), so small angles keep their relative accuracy.
