@@ -72,7 +72,8 @@ entrain_status check_constants(const entrain_constants* c, entrain_error* err) {
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
                   std::string("constants.") + field + " must be in " + r.str() + " " + unit);
   };
-  if (!ranges::kGravity_m_s2.contains(c->gravity_m_s2)) return bad("gravity_m_s2", ranges::kGravity_m_s2, "m/s^2");
+  if (!ranges::kGravity_m_s2.contains(c->gravity_m_s2))
+    return bad("gravity_m_s2", ranges::kGravity_m_s2, "m/s^2");
   if (!ranges::kAirDensity_kg_m3.contains(c->air_density_kg_m3))
     return bad("air_density_kg_m3", ranges::kAirDensity_kg_m3, "kg/m^3");
   if (!ranges::kAirKinematicViscosity_m2_s.contains(c->air_kinematic_viscosity_m2_s))

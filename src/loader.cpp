@@ -105,7 +105,8 @@ class Fits {
   double get(const json& obj, const std::string& ptr, const char* key, const Range& r,
              const std::string& what) {
     const std::string p = child_pointer(ptr, key);
-    const json& j = need(obj, ptr, key, what + " in " + r.str() + " (a number or {\"value\", \"ci95\", \"n\"})");
+    const json& j =
+        need(obj, ptr, key, what + " in " + r.str() + " (a number or {\"value\", \"ci95\", \"n\"})");
     entrain_fit_info info{kNaN, kNaN, kNaN, 0};
     if (j.is_object()) {
       check_keys(j, p, {"value", "ci95", "n"});
@@ -224,8 +225,9 @@ void parse_cohesion(const json& j, const std::string& ptr, entrain_material_para
   p.cohesion_rule = rule;
   if (rule == 0) {
     check_keys(c.o, c.ptr, {"rule", "default_F_phi_over_weight"});
-    p.default_F_phi_over_weight = number(c.o, c.ptr, "default_F_phi_over_weight", ranges::kDefaultFphiOverWeight,
-                                         "the default F_phi in units of the grain weight");
+    p.default_F_phi_over_weight =
+        number(c.o, c.ptr, "default_F_phi_over_weight", ranges::kDefaultFphiOverWeight,
+               "the default F_phi in units of the grain weight");
   } else {
     check_keys(c.o, c.ptr, {"rule", "gamma_N_m"});
     p.gamma_N_m = number(c.o, c.ptr, "gamma_N_m", ranges::kGamma_N_m, "gamma (N/m)");
@@ -276,8 +278,8 @@ void parse_speed_spread(const json& o, const std::string& s, bool mean, entrain_
 
 // Eq. 14: the lognormal take-off speed, its location a + b u* and its spread.
 void parse_takeoff_speed(const json& j, const std::string& ptr, entrain_material_params& p, Fits& fits) {
-  const Section s = section(j, ptr, "takeoff_speed",
-                            "an object {\"distribution\", \"location\", \"spread\"}", "the take-off speed law");
+  const Section s = section(j, ptr, "takeoff_speed", "an object {\"distribution\", \"location\", \"spread\"}",
+                            "the take-off speed law");
   check_keys(s.o, s.ptr, {"distribution", "location", "spread"});
   choice(s.o, s.ptr, "distribution", {"lognormal"});
   const Section l = section(s.o, s.ptr, "location", "an object {\"statistic\", \"a_m_s\", \"b\"}",
@@ -436,7 +438,8 @@ json parse_json(const char* data, size_t size) {
 void check_format_and_version(const json& doc) {
   const std::string format = string_field(doc, "", "format", "\"" ENTRAIN_SCHEME_FORMAT_NAME "\"");
   if (format != ENTRAIN_SCHEME_FORMAT_NAME)
-    fail(ENTRAIN_ERR_UNKNOWN_FORMAT, "/format", "format '" + format + "' is not \"" ENTRAIN_SCHEME_FORMAT_NAME "\"");
+    fail(ENTRAIN_ERR_UNKNOWN_FORMAT, "/format",
+         "format '" + format + "' is not \"" ENTRAIN_SCHEME_FORMAT_NAME "\"");
   const json& v = need(doc, "", "version", "an integer version");
   if (!v.is_number_integer())
     fail(ENTRAIN_ERR_WRONG_TYPE, "/version",
@@ -454,7 +457,8 @@ void check_format_and_version(const json& doc) {
 // is called on each element in turn.
 template <class Check>
 void each_element(const json& j, const std::string& ptr, const char* expected, Check&& check) {
-  if (!j.is_array()) fail(ENTRAIN_ERR_WRONG_TYPE, ptr, std::string("expected ") + expected + ", found " + json_type_name(j));
+  if (!j.is_array())
+    fail(ENTRAIN_ERR_WRONG_TYPE, ptr, std::string("expected ") + expected + ", found " + json_type_name(j));
   for (size_t i = 0; i < j.size(); ++i) check(j[i], ptr + "/" + std::to_string(i));
 }
 
@@ -467,7 +471,8 @@ void parse_header(const json& doc, Scheme& s) {
          std::string("expected a string, found ") + json_type_name(doc["description"]));
   if (doc.contains("notes"))
     each_element(doc["notes"], "/notes", "an array of strings", [](const json& e, const std::string& ep) {
-      if (!e.is_string()) fail(ENTRAIN_ERR_WRONG_TYPE, ep, std::string("expected a string, found ") + json_type_name(e));
+      if (!e.is_string())
+        fail(ENTRAIN_ERR_WRONG_TYPE, ep, std::string("expected a string, found ") + json_type_name(e));
     });
 }
 
@@ -500,7 +505,8 @@ void parse_materials(const json& doc, Scheme& s) {
   for (auto it = mats.begin(); it != mats.end(); ++it) {
     const std::string ptr = child_pointer("/materials", it.key());
     if (!valid_material_name(it.key()))
-      fail(ENTRAIN_ERR_OUT_OF_RANGE, ptr, "material name '" + it.key() + "' must be 1-63 characters of [a-z0-9_-]");
+      fail(ENTRAIN_ERR_OUT_OF_RANGE, ptr,
+           "material name '" + it.key() + "' must be 1-63 characters of [a-z0-9_-]");
     s.materials.push_back(parse_material(it.key(), it.value(), ptr));
   }
 }

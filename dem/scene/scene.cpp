@@ -101,7 +101,8 @@ std::vector<GrainInit> scene_grains(const json& j) {
     const json& g = j["grains"];
     if (!g.is_array())
       throw ConfigError(std::string("/grains: expected an array, found ") + common::json_type_name(g));
-    for (std::size_t k = 0; k < g.size(); ++k) grains.push_back(parse_grain(g[k], "/grains/" + std::to_string(k)));
+    for (std::size_t k = 0; k < g.size(); ++k)
+      grains.push_back(parse_grain(g[k], "/grains/" + std::to_string(k)));
   }
   if (j.contains("generator")) {
     const auto gen = generate_grains(parse_generator(j["generator"], "/generator"));
@@ -146,7 +147,8 @@ Material parse_material(const json& j, const std::string& pointer) {
              {"density_kg_m3", "youngs_modulus_Pa", "stiffness_ratio", "friction", "damping_normal",
               "damping_tangential"});
   Material m;
-  m.density_kg_m3 = get_number(j, pointer, "density_kg_m3", m.density_kg_m3, ranges::kDensity_kg_m3, "kg/m^3");
+  m.density_kg_m3 =
+      get_number(j, pointer, "density_kg_m3", m.density_kg_m3, ranges::kDensity_kg_m3, "kg/m^3");
   m.youngs_modulus_Pa =
       get_number(j, pointer, "youngs_modulus_Pa", m.youngs_modulus_Pa, ranges::kYoungsModulus_Pa, "Pa");
   m.stiffness_ratio = get_number(j, pointer, "stiffness_ratio", m.stiffness_ratio, ranges::kStiffnessRatio);
