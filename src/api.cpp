@@ -1,17 +1,19 @@
 // The C API (include/entrain/entrain.h): argument checks, error reporting, dispatch. No call
 // lets an exception, an abort or a print escape to the caller.
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <filesystem>
 #include <new>
-#include <sstream>
 #include <string>
+#include <system_error>
 
 #include "entrain/entrain.h"
 #include "src/physics.hpp"
 #include "src/sampler.hpp"
 #include "src/scheme_internal.hpp"
+#include "src/scheme_ranges.hpp"
 
 using entrain::detail::Failure;
 
@@ -62,15 +64,20 @@ entrain_status check_material(const entrain_scheme* s, int material, entrain_err
 
 bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
 
+// A host's constants obey the rules of a scheme file's (src/scheme_ranges.hpp).
 entrain_status check_constants(const entrain_constants* c, entrain_error* err) {
+  namespace ranges = entrain::detail::scheme_ranges;
   if (!c) return ENTRAIN_OK;
-  if (!(finite_positive(c->gravity_m_s2) && c->gravity_m_s2 <= 100.0))
-    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "constants.gravity_m_s2 must be in (0, 100] m/s^2");
-  if (!(finite_positive(c->air_density_kg_m3) && c->air_density_kg_m3 <= 100.0))
-    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "constants.air_density_kg_m3 must be in (0, 100] kg/m^3");
-  if (!(finite_positive(c->air_kinematic_viscosity_m2_s) && c->air_kinematic_viscosity_m2_s <= 1.0))
+  auto bad = [&](const char* field, const entrain::common::Range& r, const char* unit) {
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
-                  "constants.air_kinematic_viscosity_m2_s must be in (0, 1] m^2/s");
+                  std::string("constants.") + field + " must be in " + r.str() + " " + unit);
+  };
+  if (!ranges::kGravity_m_s2.contains(c->gravity_m_s2))
+    return bad("gravity_m_s2", ranges::kGravity_m_s2, "m/s^2");
+  if (!ranges::kAirDensity_kg_m3.contains(c->air_density_kg_m3))
+    return bad("air_density_kg_m3", ranges::kAirDensity_kg_m3, "kg/m^3");
+  if (!ranges::kAirKinematicViscosity_m2_s.contains(c->air_kinematic_viscosity_m2_s))
+    return bad("air_kinematic_viscosity_m2_s", ranges::kAirKinematicViscosity_m2_s, "m^2/s");
   return ENTRAIN_OK;
 }
 
@@ -78,6 +85,28 @@ std::string fmt(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
+}
+
+// The bytes of a scheme file; a Failure with ENTRAIN_ERR_IO naming the path and the reason when
+// it cannot be opened or read. A directory is refused before it is opened: on POSIX systems
+// the open succeeds and only the read fails.
+std::string read_file(const char* path) {
+  auto io_failure = [&](const char* what, const std::string& reason) {
+    return Failure{ENTRAIN_ERR_IO, "", std::string("cannot ") + what + " scheme file '" + path + "': " + reason};
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw io_failure("read", "is a directory");
+  std::FILE* f = std::fopen(path, "rb");
+  if (!f) throw io_failure("open", std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  const bool failed = std::ferror(f) != 0;
+  const int error = errno;
+  std::fclose(f);
+  if (failed) throw io_failure("read", std::strerror(error));
+  return text;
 }
 
 entrain_status load(const char* data, size_t size, entrain_scheme** out, entrain_error* err) {
@@ -141,12 +170,7 @@ entrain_status entrain_scheme_load_file(const char* path, entrain_scheme** out, 
   *out = nullptr;
   if (!path) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "path is NULL");
   return guarded(err, [&]() -> entrain_status {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) return report(err, ENTRAIN_ERR_IO, std::string("cannot open scheme file '") + path + "'");
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    if (f.bad()) return report(err, ENTRAIN_ERR_IO, std::string("cannot read scheme file '") + path + "'");
-    const std::string text = ss.str();
+    const std::string text = read_file(path);
     return load(text.data(), text.size(), out, err);
   });
 }
