@@ -6,6 +6,10 @@
 #include <map>
 #include <sstream>
 
+#include "calibrate/core/campaign_ranges.hpp"
+#include "common/hash.hpp"
+#include "common/json_fields.hpp"
+
 namespace entrain::cal {
 namespace {
 
@@ -27,45 +31,13 @@ std::string short_num(double v) {
   throw CampaignError("campaign " + (pointer.empty() ? std::string("/") : pointer) + ": " + msg);
 }
 
-void check_keys(const json& obj, const std::string& ptr, const std::vector<std::string>& allowed) {
-  if (!obj.is_object()) fail(ptr, "must be an object");
-  for (auto it = obj.begin(); it != obj.end(); ++it) {
-    bool ok = false;
-    for (const auto& a : allowed) ok = ok || a == it.key();
-    if (!ok) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(ptr + "/" + it.key(), "unknown field (allowed: " + list + ")");
-    }
-  }
-}
-
-double get_num(const json& v, const std::string& ptr, double lo, double hi, bool lo_open,
-               const std::string& unit = "") {
-  if (!v.is_number()) fail(ptr, "must be a number");
-  const double x = v.get<double>();
-  const bool below = lo_open ? !(x > lo) : !(x >= lo);
-  if (!std::isfinite(x) || below || !(x <= hi))
-    fail(ptr, "must be in " + std::string(lo_open ? "(" : "[") + short_num(lo) + ", " + short_num(hi) +
-                  "]" + (unit.empty() ? "" : " " + unit) + ", got " + short_num(x));
-  return x;
-}
-
-std::int64_t get_int(const json& v, const std::string& ptr, std::int64_t lo, std::int64_t hi) {
-  if (!v.is_number_integer()) fail(ptr, "must be an integer");
-  const std::int64_t x = v.get<std::int64_t>();
-  if (x < lo || x > hi)
-    fail(ptr, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
-  return x;
-}
-
-std::vector<double> get_list(const json& v, const std::string& ptr, double lo, double hi,
-                             bool lo_open, const std::string& unit) {
+std::vector<double> get_list(const json& v, const std::string& ptr, const common::Range& range,
+                             const std::string& unit) {
   if (!v.is_array() || v.empty()) fail(ptr, "must be a non-empty array of numbers");
   if (v.size() > 1000) fail(ptr, "must hold at most 1000 values");
   std::vector<double> out;
   for (std::size_t i = 0; i < v.size(); ++i) {
-    const double x = get_num(v[i], ptr + "/" + std::to_string(i), lo, hi, lo_open, unit);
+    const double x = common::number_value(v[i], ptr + "/" + std::to_string(i), range, unit);
     for (double y : out)
       if (y == x) fail(ptr + "/" + std::to_string(i), "duplicate value " + short_num(x));
     out.push_back(x);
@@ -73,8 +45,15 @@ std::vector<double> get_list(const json& v, const std::string& ptr, double lo, d
   return out;
 }
 
+// An unsigned 64-bit seed: any integer in [0, 2^64 - 1].
+std::uint64_t seed_value(const json& v, const std::string& ptr) {
+  if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<std::int64_t>() < 0))
+    fail(ptr, "must be an integer in [0, 2^64 - 1]");
+  return v.get<std::uint64_t>();
+}
+
 std::vector<AccuracyPreset> make_presets() {
-  // docs/calibration.md explains each choice; issue 6 measures what they cost and give.
+  // docs/calibration.md explains each choice; the accuracy study (docs/accuracy.md) measures what they cost and give.
   AccuracyPreset quick;
   quick.name = "quick";
   quick.dt_fraction = 0.1;
@@ -136,27 +115,32 @@ const std::vector<AccuracyPreset>& presets() {
 }
 
 void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
-  check_keys(o, ptr, {"dt_fraction", "box_x_d", "box_y_d", "box_z_d", "grains_per_d2",
-                      "threshold_window_s", "rate_duration_s", "rate_transient_s", "rate_max_erosion_d",
-                      "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol"});
-  if (o.contains("dt_fraction")) p.dt_fraction = get_num(o["dt_fraction"], ptr + "/dt_fraction", 0.0, 0.2, true);
-  if (o.contains("box_x_d")) p.box_x_d = get_num(o["box_x_d"], ptr + "/box_x_d", 3.0, 1000.0, false, "d");
-  if (o.contains("box_y_d")) p.box_y_d = get_num(o["box_y_d"], ptr + "/box_y_d", 3.0, 1000.0, false, "d");
-  if (o.contains("box_z_d")) p.box_z_d = get_num(o["box_z_d"], ptr + "/box_z_d", 3.0, 1000.0, false, "d");
-  if (o.contains("grains_per_d2")) p.grains_per_d2 = get_num(o["grains_per_d2"], ptr + "/grains_per_d2", 0.0, 100.0, true);
-  if (o.contains("threshold_window_s")) p.threshold_window_s = get_num(o["threshold_window_s"], ptr + "/threshold_window_s", 0.0, 100.0, true, "s");
-  if (o.contains("rate_duration_s")) p.rate_duration_s = get_num(o["rate_duration_s"], ptr + "/rate_duration_s", 0.0, 100.0, true, "s");
-  if (o.contains("rate_transient_s")) p.rate_transient_s = get_num(o["rate_transient_s"], ptr + "/rate_transient_s", 0.0, 100.0, false, "s");
+  namespace r = preset_ranges;
+  common::check_keys(o, ptr, {"dt_fraction", "box_x_d", "box_y_d", "box_z_d", "grains_per_d2",
+                              "threshold_window_s", "rate_duration_s", "rate_transient_s", "rate_max_erosion_d",
+                              "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol"});
+  auto number = [&](const char* key, double& to, const common::Range& range, const char* unit) {
+    to = common::get_number_or(o, ptr, key, to, range, unit);
+  };
+  number("dt_fraction", p.dt_fraction, r::kDtFraction, "");
+  number("box_x_d", p.box_x_d, r::kBox_d, "d");
+  number("box_y_d", p.box_y_d, r::kBox_d, "d");
+  number("box_z_d", p.box_z_d, r::kBox_d, "d");
+  number("grains_per_d2", p.grains_per_d2, r::kGrainsPerD2, "");
+  number("threshold_window_s", p.threshold_window_s, r::kWindow_s, "s");
+  number("rate_duration_s", p.rate_duration_s, r::kWindow_s, "s");
+  number("rate_transient_s", p.rate_transient_s, r::kTransient_s, "s");
   if (o.contains("rate_max_erosion_d")) {
-    p.rate_max_erosion_d = get_num(o["rate_max_erosion_d"], ptr + "/rate_max_erosion_d", 0.0, 1000.0, false, "d");
-    if (p.rate_max_erosion_d > 0.0 && p.rate_max_erosion_d < 0.25)
+    number("rate_max_erosion_d", p.rate_max_erosion_d, r::kMaxErosion_d, "d");
+    if (p.rate_max_erosion_d > 0.0 && p.rate_max_erosion_d < r::kMinErosion_d)
       fail(ptr + "/rate_max_erosion_d", "must be 0 (never) or in [0.25, 1000] d, got " + short_num(p.rate_max_erosion_d));
   }
-  if (o.contains("h0_d")) p.h0_d = get_num(o["h0_d"], ptr + "/h0_d", 1.0, 1000.0, true, "d");
-  if (o.contains("repeats")) p.repeats = static_cast<int>(get_int(o["repeats"], ptr + "/repeats", 1, 1000));
-  if (o.contains("frozen_depth_d")) p.frozen_depth_d = get_num(o["frozen_depth_d"], ptr + "/frozen_depth_d", 0.0, 100.0, false, "d");
-  if (o.contains("insert_height_d")) p.insert_height_d = get_num(o["insert_height_d"], ptr + "/insert_height_d", 0.0, 1000.0, false, "d");
-  if (o.contains("threshold_rel_tol")) p.threshold_rel_tol = get_num(o["threshold_rel_tol"], ptr + "/threshold_rel_tol", 0.0, 1.0, true);
+  number("h0_d", p.h0_d, r::kH0_d, "d");
+  if (o.contains("repeats"))
+    p.repeats = static_cast<int>(common::integer_value(o["repeats"], ptr + "/repeats", r::kRepeatsMin, r::kRepeatsMax));
+  number("frozen_depth_d", p.frozen_depth_d, r::kFrozenDepth_d, "d");
+  number("insert_height_d", p.insert_height_d, r::kInsertHeight_d, "d");
+  number("threshold_rel_tol", p.threshold_rel_tol, r::kThresholdRelTol, "");
   if (p.rate_transient_s >= p.rate_duration_s)
     fail(ptr + "/rate_transient_s", "must be below rate_duration_s = " + short_num(p.rate_duration_s) + " s, got " + short_num(p.rate_transient_s));
   if (p.h0_d >= p.box_z_d)
@@ -176,15 +160,14 @@ MaterialSpec parse_material(const json& v, const std::string& ptr) {
     m.density_kg_m3 = it->second;
     return m;
   }
-  check_keys(v, ptr, {"name", "density_kg_m3"});
-  if (!v.contains("name") || !v["name"].is_string()) fail(ptr + "/name", "required string");
-  m.name = v["name"].get<std::string>();
+  common::check_keys(v, ptr, {"name", "density_kg_m3"});
+  m.name = common::string_value(common::required(v, ptr, "name", "a string"), ptr + "/name");
   if (m.name.empty() || m.name.size() > 63) fail(ptr + "/name", "must be 1 to 63 characters");
   for (char ch : m.name)
     if (!((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-'))
       fail(ptr + "/name", "must use only [a-z0-9_-], got \"" + m.name + "\"");
-  if (!v.contains("density_kg_m3")) fail(ptr + "/density_kg_m3", "required number in (1.225, 1e5] kg/m^3");
-  m.density_kg_m3 = get_num(v["density_kg_m3"], ptr + "/density_kg_m3", 1.225, 1e5, true, "kg/m^3");
+  m.density_kg_m3 = common::get_number(v, ptr, "density_kg_m3", common::ranges::kDensity_kg_m3, "kg/m^3");
+  check_grain_density(ptr + "/density_kg_m3", m.density_kg_m3);
   return m;
 }
 
@@ -195,16 +178,96 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser: well-spread seeds
   return x ^ (x >> 31);
 }
 
-}  // namespace
-
-std::uint64_t fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
+// format, version, name, description.
+void parse_header(const json& j, Campaign& c) {
+  if (!j.contains("format") || j["format"] != "entrain-campaign")
+    fail("/format", "must be \"entrain-campaign\"");
+  common::integer_value(common::required(j, "", "version", "the integer 1"), "/version", 1, 1);
+  if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty())
+    fail("/name", "required non-empty string");
+  c.name = j["name"].get<std::string>();
+  for (char ch : c.name)
+    if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' || ch == '.'))
+      fail("/name", "must use only letters, digits, '.', '_' and '-' (it names the output directory), got \"" + c.name + "\"");
+  if (j.contains("description")) c.description = common::string_value(j["description"], "/description");
 }
+
+// materials, diameters_um, cohesions_G: the grid of cases.
+void parse_grid(const json& j, Campaign& c) {
+  if (!j.contains("materials") || !j["materials"].is_array() || j["materials"].empty())
+    fail("/materials", "required non-empty array (sand, snow, or {name, density_kg_m3})");
+  for (std::size_t i = 0; i < j["materials"].size(); ++i) {
+    MaterialSpec m = parse_material(j["materials"][i], "/materials/" + std::to_string(i));
+    for (const auto& o : c.materials)
+      if (o.name == m.name) fail("/materials/" + std::to_string(i), "duplicate material \"" + m.name + "\"");
+    c.materials.push_back(m);
+  }
+  if (!j.contains("diameters_um")) fail("/diameters_um", "required array of diameters in " + case_ranges::kDiameter_um.str() + " um");
+  c.diameters_um = get_list(j["diameters_um"], "/diameters_um", case_ranges::kDiameter_um, "um");
+  for (double d : c.diameters_um) c.diameters_m.push_back(d / 1e6);
+  if (!j.contains("cohesions_G"))
+    fail("/cohesions_G", "required array of F_Phi in units of G, each in " + case_ranges::kCohesion_G.str());
+  c.cohesions_G = get_list(j["cohesions_G"], "/cohesions_G", case_ranges::kCohesion_G, "G");
+}
+
+void parse_u_star(const json& j, Campaign& c) {
+  if (!j.contains("u_star")) fail("/u_star", "required object {relative_to_threshold: [...]} or {absolute_m_s: [...]}");
+  const json& u = j["u_star"];
+  common::check_keys(u, "/u_star", {"relative_to_threshold", "absolute_m_s"});
+  if (u.size() != 1) fail("/u_star", "must hold exactly one of relative_to_threshold, absolute_m_s");
+  if (u.contains("relative_to_threshold")) {
+    c.u_star.mode = UStarRule::Mode::relative;
+    c.u_star.values = get_list(u["relative_to_threshold"], "/u_star/relative_to_threshold", case_ranges::kUStarFactor, "x u*t");
+  } else {
+    c.u_star.mode = UStarRule::Mode::absolute;
+    c.u_star.values = get_list(u["absolute_m_s"], "/u_star/absolute_m_s", case_ranges::kUStarAbsolute_m_s, "m/s");
+  }
+}
+
+// accuracy (a preset name, or a preset with overrides) and repeats, which overrides the preset's.
+void parse_accuracy(const json& j, Campaign& c) {
+  if (!j.contains("accuracy")) fail("/accuracy", "required: a preset name (quick, standard, production, reference) or {preset, overrides}");
+  if (j["accuracy"].is_string()) {
+    c.accuracy = preset_by_name(j["accuracy"].get<std::string>());
+  } else {
+    const json& a = j["accuracy"];
+    common::check_keys(a, "/accuracy", {"preset", "overrides"});
+    if (!a.contains("preset") || !a["preset"].is_string())
+      fail("/accuracy/preset", "required: one of quick, standard, production, reference");
+    c.accuracy = preset_by_name(a["preset"].get<std::string>());
+    if (a.contains("overrides")) apply_overrides(c.accuracy, a["overrides"], "/accuracy/overrides");
+  }
+  c.repeats = c.accuracy.repeats;
+  if (j.contains("repeats"))
+    c.repeats = static_cast<int>(common::integer_value(j["repeats"], "/repeats", preset_ranges::kRepeatsMin,
+                                                       preset_ranges::kRepeatsMax));
+  c.accuracy.repeats = c.repeats;
+}
+
+void parse_fit(const json& f, Campaign& c) {
+  common::check_keys(f, "/fit", {"bootstrap_replicates", "bootstrap_seed"});
+  if (f.contains("bootstrap_replicates"))
+    c.fit.bootstrap_replicates =
+        static_cast<int>(common::integer_value(f["bootstrap_replicates"], "/fit/bootstrap_replicates", 0, 100000));
+  if (f.contains("bootstrap_seed")) c.fit.bootstrap_seed = seed_value(f["bootstrap_seed"], "/fit/bootstrap_seed");
+}
+
+Campaign parse_campaign_fields(const json& j) {
+  common::check_keys(j, "", {"format", "version", "name", "description", "materials", "diameters_um",
+                             "cohesions_G", "u_star", "repeats", "seed", "accuracy", "fit"});
+  Campaign c;
+  parse_header(j, c);
+  parse_grid(j, c);
+  parse_u_star(j, c);
+  parse_accuracy(j, c);
+  if (j.contains("seed")) c.seed = seed_value(j["seed"], "/seed");
+  if (j.contains("fit")) parse_fit(j["fit"], c);
+  const std::size_t n = c.materials.size() * c.diameters_m.size() * c.cohesions_G.size() * static_cast<std::size_t>(c.repeats);
+  if (n > 1000000) fail("", "the campaign has " + std::to_string(n) + " cases; at most 1000000 are allowed");
+  return c;
+}
+
+}  // namespace
 
 const AccuracyPreset& preset_by_name(const std::string& name) {
   for (const auto& p : presets())
@@ -239,83 +302,11 @@ nlohmann::json preset_to_json(const AccuracyPreset& p) {
 }
 
 Campaign parse_campaign(const json& j) {
-  check_keys(j, "", {"format", "version", "name", "description", "materials", "diameters_um",
-                     "cohesions_G", "u_star", "repeats", "seed", "accuracy", "fit"});
-  if (!j.contains("format") || j["format"] != "entrain-campaign")
-    fail("/format", "must be \"entrain-campaign\"");
-  if (!j.contains("version")) fail("/version", "required integer 1");
-  if (get_int(j["version"], "/version", 1, 1) != 1) fail("/version", "must be 1");
-  Campaign c;
-  if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty())
-    fail("/name", "required non-empty string");
-  c.name = j["name"].get<std::string>();
-  for (char ch : c.name)
-    if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' || ch == '.'))
-      fail("/name", "must use only letters, digits, '.', '_' and '-' (it names the output directory), got \"" + c.name + "\"");
-  if (j.contains("description")) {
-    if (!j["description"].is_string()) fail("/description", "must be a string");
-    c.description = j["description"].get<std::string>();
+  try {
+    return parse_campaign_fields(j);
+  } catch (const common::FieldError& e) {
+    fail(e.where(), e.message());
   }
-  if (!j.contains("materials") || !j["materials"].is_array() || j["materials"].empty())
-    fail("/materials", "required non-empty array (sand, snow, or {name, density_kg_m3})");
-  for (std::size_t i = 0; i < j["materials"].size(); ++i) {
-    MaterialSpec m = parse_material(j["materials"][i], "/materials/" + std::to_string(i));
-    for (const auto& o : c.materials)
-      if (o.name == m.name) fail("/materials/" + std::to_string(i), "duplicate material \"" + m.name + "\"");
-    c.materials.push_back(m);
-  }
-  if (!j.contains("diameters_um")) fail("/diameters_um", "required array of diameters in [10, 10000] um");
-  c.diameters_um = get_list(j["diameters_um"], "/diameters_um", 10.0, 10000.0, false, "um");
-  for (double d : c.diameters_um) c.diameters_m.push_back(d / 1e6);
-  if (!j.contains("cohesions_G")) fail("/cohesions_G", "required array of F_Phi in units of G, each in [0, 10000]");
-  c.cohesions_G = get_list(j["cohesions_G"], "/cohesions_G", 0.0, 1e4, false, "G");
-  if (!j.contains("u_star")) fail("/u_star", "required object {relative_to_threshold: [...]} or {absolute_m_s: [...]}");
-  {
-    const json& u = j["u_star"];
-    check_keys(u, "/u_star", {"relative_to_threshold", "absolute_m_s"});
-    if (u.size() != 1) fail("/u_star", "must hold exactly one of relative_to_threshold, absolute_m_s");
-    if (u.contains("relative_to_threshold")) {
-      c.u_star.mode = UStarRule::Mode::relative;
-      c.u_star.values = get_list(u["relative_to_threshold"], "/u_star/relative_to_threshold", 1.0, 100.0, true, "x u*t");
-    } else {
-      c.u_star.mode = UStarRule::Mode::absolute;
-      c.u_star.values = get_list(u["absolute_m_s"], "/u_star/absolute_m_s", 0.0, 100.0, true, "m/s");
-    }
-  }
-  if (!j.contains("accuracy")) fail("/accuracy", "required: a preset name (quick, standard, production, reference) or {preset, overrides}");
-  if (j["accuracy"].is_string()) {
-    c.accuracy = preset_by_name(j["accuracy"].get<std::string>());
-  } else {
-    const json& a = j["accuracy"];
-    check_keys(a, "/accuracy", {"preset", "overrides"});
-    if (!a.contains("preset") || !a["preset"].is_string())
-      fail("/accuracy/preset", "required: one of quick, standard, production, reference");
-    c.accuracy = preset_by_name(a["preset"].get<std::string>());
-    if (a.contains("overrides")) apply_overrides(c.accuracy, a["overrides"], "/accuracy/overrides");
-  }
-  c.repeats = c.accuracy.repeats;
-  if (j.contains("repeats")) c.repeats = static_cast<int>(get_int(j["repeats"], "/repeats", 1, 1000));
-  c.accuracy.repeats = c.repeats;
-  if (j.contains("seed")) {
-    if (!j["seed"].is_number_integer() || (!j["seed"].is_number_unsigned() && j["seed"].get<std::int64_t>() < 0))
-      fail("/seed", "must be an integer in [0, 2^64 - 1]");
-    c.seed = j["seed"].get<std::uint64_t>();
-  }
-  if (j.contains("fit")) {
-    const json& f = j["fit"];
-    check_keys(f, "/fit", {"bootstrap_replicates", "bootstrap_seed"});
-    if (f.contains("bootstrap_replicates"))
-      c.fit.bootstrap_replicates = static_cast<int>(get_int(f["bootstrap_replicates"], "/fit/bootstrap_replicates", 0, 100000));
-    if (f.contains("bootstrap_seed")) {
-      const json& bs = f["bootstrap_seed"];
-      if (!bs.is_number_integer() || (!bs.is_number_unsigned() && bs.get<std::int64_t>() < 0))
-        fail("/fit/bootstrap_seed", "must be an integer in [0, 2^64 - 1]");
-      c.fit.bootstrap_seed = f["bootstrap_seed"].get<std::uint64_t>();
-    }
-  }
-  const std::size_t n = c.materials.size() * c.diameters_m.size() * c.cohesions_G.size() * static_cast<std::size_t>(c.repeats);
-  if (n > 1000000) fail("", "the campaign has " + std::to_string(n) + " cases; at most 1000000 are allowed");
-  return c;
 }
 
 Campaign load_campaign(const std::string& path) {
@@ -363,7 +354,7 @@ std::string campaign_hash(const Campaign& c) {
   // version are never mixed in either.
   const std::string s = "entrain-calibration-results-v1\n" + campaign_to_json(c).dump();
   char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(s)));
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(common::fnv1a64(s)));
   return buf;
 }
 
@@ -383,8 +374,8 @@ std::vector<CaseSpec> enumerate_cases(const Campaign& c) {
           const std::string dstr = short_num(c.diameters_um[di]);
           s.bed_key = m.name + "-d" + dstr + "um-r" + std::to_string(r);
           s.id = m.name + "-d" + dstr + "um-c" + short_num(coh) + "G-r" + std::to_string(r);
-          s.bed_seed = mix(fnv1a64(std::to_string(c.seed) + "|bed|" + m.name + "|" + num(d) + "|" + std::to_string(r)));
-          s.run_seed = mix(fnv1a64(std::to_string(c.seed) + "|run|" + s.id));
+          s.bed_seed = mix(common::fnv1a64(std::to_string(c.seed) + "|bed|" + m.name + "|" + num(d) + "|" + std::to_string(r)));
+          s.run_seed = mix(common::fnv1a64(std::to_string(c.seed) + "|run|" + s.id));
           out.push_back(s);
         }
   return out;

@@ -17,7 +17,8 @@ class CampaignError : public std::invalid_argument {
   explicit CampaignError(const std::string& what) : std::invalid_argument(what) {}
 };
 
-// One documented accuracy preset (issue 6): each field is one knob of what accuracy costs.
+// One documented accuracy preset (docs/calibration.md, docs/accuracy.md): each field is one
+// knob of what accuracy costs.
 struct AccuracyPreset {
   std::string name;                 // quick | standard | production | reference
   double dt_fraction = 0.05;        // dt / contact time t_c, (0, 0.2]
@@ -104,7 +105,5 @@ std::vector<CaseSpec> enumerate_cases(const Campaign& c);
 
 // The embedded quick campaign of README's main command (docs/calibration.md).
 nlohmann::json quick_campaign_json();
-
-std::uint64_t fnv1a64(const std::string& s);
 
 }  // namespace entrain::cal

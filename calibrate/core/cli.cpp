@@ -5,14 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
-#include <tuple>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <set>
 #include <thread>
 
+#include "calibrate/core/estimate.hpp"
 #include "calibrate/core/report.hpp"
 #include "calibrate/core/scheme_writer.hpp"
 
@@ -178,98 +178,207 @@ int default_threads(const MpiSession& mpi) {
   return std::max(1, hw / std::max(1, local));
 }
 
-// Cost model from measured cases: per (material, d) the bed build, and per (material, d,
-// cohesion) the threshold search and the rate runs per u* level; a target case takes the
-// nearest measured diameter of its material, its cost interpolated linearly in cohesion.
-// Wall time on P cores: the beds are the scheduling units (a worker runs all cases of one
-// bed), so the time is at least the total over P and at least the longest bed.
-int estimate_campaign(const ResultStore& sample, const Campaign& target, int cores) {
-  const auto results = sample.load_all();
-  if (results.empty()) {
-    std::fprintf(stderr, "estimate: no finished cases in \"%s\"\n", sample.dir().c_str());
+// The values of every subcommand's options (each subcommand sets those it has).
+struct Options {
+  std::string campaign_path, out_dir, shard_text, bed_cache, target_path;
+  std::vector<std::string> merge_inputs;
+  bool quick = false, no_report = false, allow_incomplete = false;
+  int threads = 0;
+  int cores = 2;
+  double progress_s = 5.0;
+};
+
+struct Subcommands {
+  CLI::App *run, *merge, *fit, *report, *status, *estimate, *presets, *campaign;
+};
+
+Subcommands add_subcommands(CLI::App& app, Options& o) {
+  Subcommands s{};
+  s.run = app.add_subcommand("run", "run (or resume) a campaign; fits and reports when it is complete");
+  s.run->add_option("campaign", o.campaign_path, "campaign JSON file (campaigns/*.json); none: the embedded quick campaign");
+  s.run->add_flag("--quick", o.quick, "the embedded quick campaign (sand 200 um, a few minutes on 2 cores); the default");
+  s.run->add_option("--out", o.out_dir, "result directory (default: calibration-<name>-<hash8>)");
+  s.run->add_option("--threads", o.threads, "worker threads, one case each (default: cores / local MPI ranks)")->check(CLI::Range(1, 4096));
+  s.run->add_option("--shard", o.shard_text, "run only shard i of N (0-based, e.g. 0/4); merge the shards later");
+  s.run->add_option("--progress-interval", o.progress_s, "seconds between progress lines on stderr")->check(CLI::Range(0.05, 3600.0));
+  s.run->add_flag("--no-report", o.no_report, "write the scheme but not the report");
+  s.run->add_option("--bed-cache", o.bed_cache, "directory of reusable DEM beds (default: <out>/bed-cache; may be shared by campaigns)");
+
+  s.merge = app.add_subcommand("merge", "combine shard result directories into one; fits and reports when complete");
+  s.merge->add_option("--out", o.out_dir, "merged result directory")->required();
+  s.merge->add_option("inputs", o.merge_inputs, "shard result directories")->required();
+  s.merge->add_flag("--no-report", o.no_report, "write the scheme but not the report");
+
+  s.fit = app.add_subcommand("fit", "fit the saved results and write <out>/scheme.json");
+  s.fit->add_option("--out", o.out_dir, "result directory")->required();
+  s.fit->add_flag("--allow-incomplete", o.allow_incomplete, "fit even if cases are missing (marked in the scheme)");
+  s.fit->add_flag("--no-report", o.no_report, "do not write the report");
+
+  s.report = app.add_subcommand("report", "figures (PNG + CSV) and the Markdown summary from the saved results");
+  s.report->add_option("--out", o.out_dir, "result directory")->required();
+  s.report->add_flag("--allow-incomplete", o.allow_incomplete, "report even if cases are missing");
+
+  s.status = app.add_subcommand("status", "how many cases of a result directory are finished");
+  s.status->add_option("--out", o.out_dir, "result directory")->required();
+
+  s.estimate = app.add_subcommand("estimate", "project the wall time of a campaign from the measured cases of a sample run");
+  s.estimate->add_option("--out", o.out_dir, "result directory of the sample run (same preset)")->required();
+  s.estimate->add_option("--target", o.target_path, "the campaign to estimate (e.g. campaigns/jia-wang-table2.json)")->required();
+  s.estimate->add_option("--cores", o.cores, "cores of the target machine")->check(CLI::Range(1, 1000000));
+
+  s.presets = app.add_subcommand("presets", "print the accuracy presets (JSON)");
+  s.campaign = app.add_subcommand("campaign", "print the embedded quick campaign (JSON)");
+  return s;
+}
+
+int print_presets(const MpiSession& mpi) {
+  json j = json::array();
+  for (const auto& n : preset_names()) j.push_back(preset_to_json(preset_by_name(n)));
+  if (mpi.rank() == 0) std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
+int print_status(const std::string& out_dir) {
+  const ResultStore s = ResultStore::open_existing(out_dir);
+  std::vector<std::string> problems;
+  const auto fin = s.finished(&problems);
+  const auto all = enumerate_cases(s.campaign());
+  std::cout << "campaign \"" << s.campaign().name << "\" (hash " << s.hash() << "): " << fin.size() << "/"
+            << all.size() << " cases finished\n";
+  for (const auto& p : problems) std::cout << "unreadable: " << p << "\n";
+  return 0;
+}
+
+// The report from the saved results and the scheme already written (fitted first if none is).
+int report_command(const std::string& out_dir, Finalize fin, const std::string& program) {
+  const ResultStore s = ResultStore::open_existing(out_dir);
+  const std::string sp = (fs::path(out_dir) / "scheme.json").string();
+  if (!fs::exists(sp)) {
+    fin.report = true;
+    return finalize(s, fin, program);
+  }
+  std::vector<fit::BedRecord> beds;
+  for (const auto& r : s.load_all()) beds.push_back(to_bed_record(r));
+  const auto sf = fit::fit_scheme(beds, fit_options_of(s.campaign()));
+  const ReportSummary rs = write_report(s, sf, json::parse(read_file(sp)), (fs::path(out_dir) / "report").string());
+  for (const auto& w : rs.warnings) std::fprintf(stderr, "%s: warning: %s\n", program.c_str(), w.c_str());
+  std::fprintf(stderr, "%s: report written to %s\n", program.c_str(), rs.summary_path.c_str());
+  return 0;
+}
+
+// Copies the finished cases of the shard directories into one store, then fits it.
+int merge_command(const Options& o, const Finalize& fin, const std::string& program) {
+  std::vector<ResultStore> ins;
+  for (const auto& d : o.merge_inputs) ins.push_back(ResultStore::open_existing(d));
+  for (const auto& s : ins)
+    if (s.hash() != ins.front().hash())
+      throw StoreError("cannot merge \"" + s.dir() + "\" (campaign hash " + s.hash() + ") with \"" +
+                       ins.front().dir() + "\" (hash " + ins.front().hash() + "): different campaigns");
+  const ResultStore target = ResultStore::open_or_create(o.out_dir, ins.front().campaign());
+  std::size_t copied = 0, present = 0;
+  for (const auto& s : ins)
+    for (const auto& id : s.finished()) {
+      if (target.has(id)) {
+        ++present;
+        continue;
+      }
+      target.save(s.load(id));
+      ++copied;
+    }
+  std::fprintf(stderr, "%s: merged %zu case results into %s (%zu already there)\n", program.c_str(), copied,
+               o.out_dir.c_str(), present);
+  return finalize(target, fin, program);
+}
+
+// Rank 0 creates the store; the others open it once it exists (shared file system). Every rank
+// takes part in each collective, so a failing rank never leaves the others waiting. Null when
+// any rank failed.
+std::unique_ptr<ResultStore> open_store_on_every_rank(const MpiSession& mpi, const std::string& out_dir,
+                                                      const Campaign& c, const std::string& who) {
+  std::unique_ptr<ResultStore> store;
+  auto open = [&]() -> long {
+    try {
+      store = std::make_unique<ResultStore>(ResultStore::open_or_create(out_dir, c));
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
+      return 1;
+    }
+  };
+  if (mpi.sum(mpi.rank() == 0 ? open() : 0) > 0) return nullptr;
+  if (mpi.sum(mpi.rank() != 0 ? open() : 0) > 0) return nullptr;
+  return store;
+}
+
+// Runs this process's cases of the campaign; rank 0 fits and reports once every case is in.
+int run_command(Options o, Finalize fin, const MpiSession& mpi, const RunnerFactory& make_runner,
+                const std::string& program) {
+  const Campaign c = campaign_from_args(o.campaign_path, o.quick);
+  fin.campaign_path = o.campaign_path;
+  const Partition shard = o.shard_text.empty() ? Partition{} : parse_shard(o.shard_text);
+  if (o.out_dir.empty()) o.out_dir = default_store_dir(c);
+  std::string who = program;
+  if (mpi.size() > 1) who += " rank " + std::to_string(mpi.rank()) + "/" + std::to_string(mpi.size());
+  if (shard.count > 1) who += " shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  const std::unique_ptr<ResultStore> store = open_store_on_every_rank(mpi, o.out_dir, c, who);
+  if (!store) return 1;
+  const auto all = enumerate_cases(c);
+  const auto mine = select_cases(all, shard, Partition{mpi.rank(), mpi.size()});
+  RunnerContext ctx{o.out_dir, o.bed_cache.empty() ? (fs::path(o.out_dir) / "bed-cache").string() : o.bed_cache};
+  auto runner = make_runner(c, ctx);
+  ExecOptions eo;
+  eo.threads = o.threads > 0 ? o.threads : default_threads(mpi);
+  eo.progress_interval_s = o.progress_s;
+  eo.on_progress = [&](const ExecProgress& p) { print_progress(p, who); };
+  std::fprintf(stderr, "[%s] campaign \"%s\" (hash %s, preset %s): %zu cases in all, %zu here, %d threads, runner %s, results in %s\n",
+               who.c_str(), c.name.c_str(), store->hash().c_str(), c.accuracy.name.c_str(), all.size(), mine.size(),
+               eo.threads, runner->name().c_str(), o.out_dir.c_str());
+  const ExecSummary sum = execute(c, mine, *store, *runner, eo);
+  for (const auto& e : sum.errors) std::fprintf(stderr, "[%s] case failed: %s\n", who.c_str(), e.c_str());
+  std::fprintf(stderr, "[%s] %zu cases run, %zu resumed, %zu failed in %s\n", who.c_str(), sum.done,
+               sum.already_done, sum.failed, duration_text(sum.wall_s).c_str());
+  mpi.barrier();
+  const long failed = mpi.sum(static_cast<long>(sum.failed));
+  if (failed > 0) {
+    if (mpi.rank() == 0)
+      std::fprintf(stderr, "%s: %ld cases failed; fix the cause and rerun the same command to retry them "
+                   "(finished cases are kept)\n", program.c_str(), failed);
     return 1;
   }
-  std::printf("Projection from %zu measured cases in %s (preset %s). Per (material, d, cohesion), repeat 0:\n\n", results.size(),
-              sample.dir().c_str(), sample.campaign().accuracy.name.c_str());
-  if (preset_to_json(sample.campaign().accuracy) != preset_to_json(target.accuracy))
-    std::fprintf(stderr, "estimate: warning: the sample ran preset %s, the target uses %s (with its overrides); "
-                 "the projection assumes the sample's cost\n", sample.campaign().accuracy.name.c_str(), target.accuracy.name.c_str());
-  struct Acc { double sum = 0; int n = 0; double mean() const { return n ? sum / n : 0.0; } };
-  std::map<std::pair<std::string, double>, Acc> bed;
-  std::map<std::tuple<std::string, double, double>, std::pair<Acc, Acc>> phase;  // threshold, rate per u*
-  // CPU seconds where recorded (a loaded machine inflates wall time), else wall seconds.
-  const bool cpu = std::all_of(results.begin(), results.end(), [](const CaseResult& r) { return r.cpu_s > 0.0; });
-  for (const auto& r : results) {
-    const double bs = cpu ? r.bed_cpu_s : r.bed_wall_s, ts = cpu ? r.threshold_cpu_s : r.threshold_wall_s,
-                 rs = cpu ? r.rates_cpu_s : r.rates_wall_s;
-    if (!r.bed_from_cache) { bed[{r.material, r.diameter_m}].sum += bs; bed[{r.material, r.diameter_m}].n++; }
-    auto& ph = phase[{r.material, r.diameter_m, r.cohesion_G}];
-    ph.first.sum += ts;
-    ph.first.n++;
-    if (!r.rates.empty()) { ph.second.sum += rs / r.rates.size(); ph.second.n++; }
+  if (mpi.rank() != 0) return 0;
+  if (store->finished().size() < all.size()) {
+    std::fprintf(stderr, "[%s] %zu of %zu cases of the campaign are in %s; run the other shards, then "
+                 "`%s merge --out <dir> <shard dirs>`\n", who.c_str(), store->finished().size(), all.size(),
+                 o.out_dir.c_str(), program.c_str());
+    return 0;
   }
-  std::printf("Cost measure: %s.\n\n", cpu ? "CPU seconds of each case's thread" : "wall seconds (no CPU times recorded)");
-  auto nearest = [](double want, const std::vector<double>& have) {
-    double best = have.front();
-    for (double h : have) if (std::abs(std::log(std::max(h, 1e-9) / std::max(want, 1e-9))) < std::abs(std::log(std::max(best, 1e-9) / std::max(want, 1e-9)))) best = h;
-    return best;
-  };
-  std::map<std::string, double> sample_density;
-  for (const auto& r : results) sample_density[r.material] = r.density_kg_m3;
-  const std::size_t nu = target.u_star.values.size();
-  double total = 0, longest = 0;
-  std::size_t ncases = 0;
-  std::map<std::string, double> bed_cost;
-  std::printf("| material | d (um) | cohesion (G) | sample used (material, d, G) | scale | bed build (s) | threshold (s) | rates (s, %zu u*) | case (s) |\n|---|---|---|---|---|---|---|---|---|\n", nu);
-  for (const auto& c : enumerate_cases(target)) {
-    // The sample of the same material, else the one of the nearest density.
-    std::string mat = c.material.name;
-    if (!sample_density.count(mat)) {
-      double best = 1e300;
-      for (const auto& [m, rho] : sample_density)
-        if (std::abs(std::log(rho / c.material.density_kg_m3)) < best) {
-          best = std::abs(std::log(rho / c.material.density_kg_m3));
-          mat = m;
-        }
-    }
-    std::vector<double> ds, cs;
-    for (const auto& [k, a] : phase) if (std::get<0>(k) == mat) ds.push_back(std::get<1>(k));
-    const double d = nearest(c.diameter_m, ds);
-    for (const auto& [k, a] : phase) if (std::get<0>(k) == mat && std::get<1>(k) == d) cs.push_back(std::get<2>(k));
-    // Cohesion: linear between the measured levels that bracket it (0 G is a level like any
-    // other), the nearest level outside them.
-    std::sort(cs.begin(), cs.end());
-    const auto above = std::upper_bound(cs.begin(), cs.end(), c.cohesion_G);
-    const double coh_lo = above == cs.begin() ? cs.front() : *(above - 1);
-    const double coh_hi = above == cs.begin() || above == cs.end() ? coh_lo : *above;
-    const double wt = coh_hi > coh_lo ? (c.cohesion_G - coh_lo) / (coh_hi - coh_lo) : 0.0;
-    const auto& pl = phase[{mat, d, coh_lo}];
-    const auto& ph_hi = phase[{mat, d, coh_hi}];
-    const double thr_s = (1.0 - wt) * pl.first.mean() + wt * ph_hi.first.mean();
-    const double rate_s = (1.0 - wt) * pl.second.mean() + wt * ph_hi.second.mean();
-    char used[96];
-    if (wt > 0.0) std::snprintf(used, sizeof used, "%g-%g", coh_lo, coh_hi);
-    else std::snprintf(used, sizeof used, "%g", coh_lo);
-    // Same box, grains and windows in seconds: the cost scales with the steps, 1/dt, and
-    // dt ~ t_c = pi d sqrt(rho_p / (3 E)) (Eq. 4 with k_n = pi d E / 4).
-    const double scale = (d / c.diameter_m) * std::sqrt(sample_density[mat] / c.material.density_kg_m3);
-    const double b = (bed.count({mat, d}) ? bed[{mat, d}].mean() : 0.0) * scale;
-    const bool first_of_bed = !bed_cost.count(c.bed_key);
-    const double thr = thr_s * scale, rates = rate_s * nu * scale;
-    const double cost = (first_of_bed ? b : 0.0) + thr + rates;
-    bed_cost[c.bed_key] += cost;
-    total += cost;
-    ++ncases;
-    if (c.repeat == 0)
-      std::printf("| %s | %g | %g | %s, %g, %s | %.3f | %.1f | %.1f | %.1f | %.1f |\n", c.material.name.c_str(), c.diameter_m * 1e6,
-                  c.cohesion_G, mat.c_str(), d * 1e6, used, scale, b, thr, rates, cost);
+  return finalize(*store, fin, program);
+}
+
+// The parsed subcommand. Rank 0 alone prints and writes, except that `status` prints on every
+// rank, `fit` opens the store on every rank, and in `run` every rank runs its share of the cases.
+int dispatch(const Subcommands& cmd, const Options& o, const MpiSession& mpi, const RunnerFactory& make_runner,
+             const std::string& program) {
+  if (cmd.presets->parsed()) return print_presets(mpi);
+  if (cmd.campaign->parsed()) {
+    if (mpi.rank() == 0) std::cout << quick_campaign_json().dump(2) << "\n";
+    return 0;
   }
-  for (const auto& [k, v] : bed_cost) longest = std::max(longest, v);
-  const double wall = std::max(total / cores, longest);
-  std::printf("\ntarget \"%s\": %zu cases on %zu beds, %.0f core-s (%.2f core-h) in all; on %d cores about %.0f s (%.2f h); "
-              "longest bed %.0f s.\n", target.name.c_str(), ncases, bed_cost.size(), total, total / 3600.0, cores, wall,
-              wall / 3600.0, longest);
-  return 0;
+  if (cmd.estimate->parsed()) {
+    if (mpi.rank() != 0) return 0;
+    return estimate_campaign(ResultStore::open_existing(o.out_dir), load_campaign(o.target_path), o.cores);
+  }
+  if (cmd.status->parsed()) return print_status(o.out_dir);
+  Finalize fin;
+  fin.report = !o.no_report;
+  fin.allow_incomplete = o.allow_incomplete;
+  if (cmd.fit->parsed()) {
+    const ResultStore s = ResultStore::open_existing(o.out_dir);
+    return mpi.rank() == 0 ? finalize(s, fin, program) : 0;
+  }
+  if (cmd.report->parsed()) return mpi.rank() == 0 ? report_command(o.out_dir, fin, program) : 0;
+  if (cmd.merge->parsed()) return mpi.rank() == 0 ? merge_command(o, fin, program) : 0;
+  return run_command(o, fin, mpi, make_runner, program);
 }
 
 }  // namespace
@@ -278,190 +387,16 @@ int cli_main(int argc, char** argv, const RunnerFactory& make_runner, const std:
   MpiSession mpi(argc, argv);
   CLI::App app{"entrain-calibrate: DEM entrainment campaigns -> fitted scheme with intervals, figures, report"};
   app.require_subcommand(1);
-
-  std::string campaign_path, out_dir, shard_text;
-  bool quick = false, no_report = false, allow_incomplete = false;
-  int threads = 0;
-  double progress_s = 5.0;
-
-  auto* run = app.add_subcommand("run", "run (or resume) a campaign; fits and reports when it is complete");
-  run->add_option("campaign", campaign_path, "campaign JSON file (campaigns/*.json); none: the embedded quick campaign");
-  run->add_flag("--quick", quick, "the embedded quick campaign (sand 200 um, a few minutes on 2 cores); the default");
-  run->add_option("--out", out_dir, "result directory (default: calibration-<name>-<hash8>)");
-  run->add_option("--threads", threads, "worker threads, one case each (default: cores / local MPI ranks)")->check(CLI::Range(1, 4096));
-  run->add_option("--shard", shard_text, "run only shard i of N (0-based, e.g. 0/4); merge the shards later");
-  run->add_option("--progress-interval", progress_s, "seconds between progress lines on stderr")->check(CLI::Range(0.05, 3600.0));
-  run->add_flag("--no-report", no_report, "write the scheme but not the report");
-  std::string bed_cache;
-  run->add_option("--bed-cache", bed_cache, "directory of reusable DEM beds (default: <out>/bed-cache; may be shared by campaigns)");
-
-  std::vector<std::string> merge_inputs;
-  auto* merge = app.add_subcommand("merge", "combine shard result directories into one; fits and reports when complete");
-  merge->add_option("--out", out_dir, "merged result directory")->required();
-  merge->add_option("inputs", merge_inputs, "shard result directories")->required();
-  merge->add_flag("--no-report", no_report, "write the scheme but not the report");
-
-  auto* fitc = app.add_subcommand("fit", "fit the saved results and write <out>/scheme.json");
-  fitc->add_option("--out", out_dir, "result directory")->required();
-  fitc->add_flag("--allow-incomplete", allow_incomplete, "fit even if cases are missing (marked in the scheme)");
-  fitc->add_flag("--no-report", no_report, "do not write the report");
-
-  auto* rep = app.add_subcommand("report", "figures (PNG + CSV) and the Markdown summary from the saved results");
-  rep->add_option("--out", out_dir, "result directory")->required();
-  rep->add_flag("--allow-incomplete", allow_incomplete, "report even if cases are missing");
-
-  auto* status = app.add_subcommand("status", "how many cases of a result directory are finished");
-  status->add_option("--out", out_dir, "result directory")->required();
-
-  std::string target_path;
-  int cores = 2;
-  auto* estimate = app.add_subcommand("estimate", "project the wall time of a campaign from the measured cases of a sample run");
-  estimate->add_option("--out", out_dir, "result directory of the sample run (same preset)")->required();
-  estimate->add_option("--target", target_path, "the campaign to estimate (e.g. campaigns/jia-wang-table2.json)")->required();
-  estimate->add_option("--cores", cores, "cores of the target machine")->check(CLI::Range(1, 1000000));
-
-  auto* presets = app.add_subcommand("presets", "print the accuracy presets (JSON)");
-  auto* camp = app.add_subcommand("campaign", "print the embedded quick campaign (JSON)");
-
+  Options o;
+  const Subcommands cmd = add_subcommands(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (mpi.rank() == 0) return app.exit(e);
     return e.get_exit_code();
   }
-
   try {
-    if (presets->parsed()) {
-      json j = json::array();
-      for (const auto& n : preset_names()) j.push_back(preset_to_json(preset_by_name(n)));
-      if (mpi.rank() == 0) std::cout << j.dump(2) << "\n";
-      return 0;
-    }
-    if (camp->parsed()) {
-      if (mpi.rank() == 0) std::cout << quick_campaign_json().dump(2) << "\n";
-      return 0;
-    }
-    if (estimate->parsed()) {
-      if (mpi.rank() != 0) return 0;
-      return estimate_campaign(ResultStore::open_existing(out_dir), load_campaign(target_path), cores);
-    }
-    if (status->parsed()) {
-      const ResultStore s = ResultStore::open_existing(out_dir);
-      std::vector<std::string> problems;
-      const auto fin = s.finished(&problems);
-      const auto all = enumerate_cases(s.campaign());
-      std::cout << "campaign \"" << s.campaign().name << "\" (hash " << s.hash() << "): " << fin.size() << "/"
-                << all.size() << " cases finished\n";
-      for (const auto& p : problems) std::cout << "unreadable: " << p << "\n";
-      return 0;
-    }
-    Finalize fin;
-    fin.report = !no_report;
-    fin.allow_incomplete = allow_incomplete;
-    if (fitc->parsed()) {
-      const ResultStore s = ResultStore::open_existing(out_dir);
-      return mpi.rank() == 0 ? finalize(s, fin, program) : 0;
-    }
-    if (rep->parsed()) {
-      if (mpi.rank() != 0) return 0;
-      const ResultStore s = ResultStore::open_existing(out_dir);
-      const std::string sp = (fs::path(out_dir) / "scheme.json").string();
-      if (!fs::exists(sp)) {
-        fin.report = true;
-        return finalize(s, fin, program);
-      }
-      std::vector<fit::BedRecord> beds;
-      for (const auto& r : s.load_all()) beds.push_back(to_bed_record(r));
-      const auto sf = fit::fit_scheme(beds, fit_options_of(s.campaign()));
-      const ReportSummary rs = write_report(s, sf, json::parse(read_file(sp)), (fs::path(out_dir) / "report").string());
-      for (const auto& w : rs.warnings) std::fprintf(stderr, "%s: warning: %s\n", program.c_str(), w.c_str());
-      std::fprintf(stderr, "%s: report written to %s\n", program.c_str(), rs.summary_path.c_str());
-      return 0;
-    }
-    if (merge->parsed()) {
-      if (mpi.rank() != 0) return 0;
-      std::vector<ResultStore> ins;
-      for (const auto& d : merge_inputs) ins.push_back(ResultStore::open_existing(d));
-      for (const auto& s : ins)
-        if (s.hash() != ins.front().hash())
-          throw StoreError("cannot merge \"" + s.dir() + "\" (campaign hash " + s.hash() + ") with \"" +
-                           ins.front().dir() + "\" (hash " + ins.front().hash() + "): different campaigns");
-      const ResultStore target = ResultStore::open_or_create(out_dir, ins.front().campaign());
-      std::size_t copied = 0, present = 0;
-      for (const auto& s : ins)
-        for (const auto& id : s.finished()) {
-          if (target.has(id)) {
-            ++present;
-            continue;
-          }
-          target.save(s.load(id));
-          ++copied;
-        }
-      std::fprintf(stderr, "%s: merged %zu case results into %s (%zu already there)\n", program.c_str(), copied,
-                   out_dir.c_str(), present);
-      return finalize(target, fin, program);
-    }
-    // run
-    const Campaign c = campaign_from_args(campaign_path, quick);
-    fin.campaign_path = campaign_path;
-    const Partition shard = shard_text.empty() ? Partition{} : parse_shard(shard_text);
-    if (out_dir.empty()) out_dir = default_store_dir(c);
-    std::string who = program;
-    if (mpi.size() > 1) who += " rank " + std::to_string(mpi.rank()) + "/" + std::to_string(mpi.size());
-    if (shard.count > 1) who += " shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
-    // Rank 0 creates the store; the others open it once it exists (shared file system).
-    long open_failed = 0;
-    std::unique_ptr<ResultStore> store;
-    if (mpi.rank() == 0) {
-      try {
-        store = std::make_unique<ResultStore>(ResultStore::open_or_create(out_dir, c));
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
-        open_failed = 1;
-      }
-    }
-    if (mpi.sum(open_failed) > 0) return 1;
-    if (mpi.rank() != 0) {
-      try {
-        store = std::make_unique<ResultStore>(ResultStore::open_or_create(out_dir, c));
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
-        open_failed = 1;
-      }
-    }
-    // Every rank takes part in each collective, so a failing rank never leaves the others waiting.
-    if (mpi.sum(open_failed) > 0) return 1;
-    const auto all = enumerate_cases(c);
-    const auto mine = select_cases(all, shard, Partition{mpi.rank(), mpi.size()});
-    RunnerContext ctx{out_dir, bed_cache.empty() ? (fs::path(out_dir) / "bed-cache").string() : bed_cache};
-    auto runner = make_runner(c, ctx);
-    ExecOptions eo;
-    eo.threads = threads > 0 ? threads : default_threads(mpi);
-    eo.progress_interval_s = progress_s;
-    eo.on_progress = [&](const ExecProgress& p) { print_progress(p, who); };
-    std::fprintf(stderr, "[%s] campaign \"%s\" (hash %s, preset %s): %zu cases in all, %zu here, %d threads, runner %s, results in %s\n",
-                 who.c_str(), c.name.c_str(), store->hash().c_str(), c.accuracy.name.c_str(), all.size(), mine.size(),
-                 eo.threads, runner->name().c_str(), out_dir.c_str());
-    const ExecSummary sum = execute(c, mine, *store, *runner, eo);
-    for (const auto& e : sum.errors) std::fprintf(stderr, "[%s] case failed: %s\n", who.c_str(), e.c_str());
-    std::fprintf(stderr, "[%s] %zu cases run, %zu resumed, %zu failed in %s\n", who.c_str(), sum.done,
-                 sum.already_done, sum.failed, duration_text(sum.wall_s).c_str());
-    mpi.barrier();
-    const long failed = mpi.sum(static_cast<long>(sum.failed));
-    if (failed > 0) {
-      if (mpi.rank() == 0)
-        std::fprintf(stderr, "%s: %ld cases failed; fix the cause and rerun the same command to retry them "
-                     "(finished cases are kept)\n", program.c_str(), failed);
-      return 1;
-    }
-    if (mpi.rank() != 0) return 0;
-    if (store->finished().size() < all.size()) {
-      std::fprintf(stderr, "[%s] %zu of %zu cases of the campaign are in %s; run the other shards, then "
-                   "`%s merge --out <dir> <shard dirs>`\n", who.c_str(), store->finished().size(), all.size(),
-                   out_dir.c_str(), program.c_str());
-      return 0;
-    }
-    return finalize(*store, fin, program);
+    return dispatch(cmd, o, mpi, make_runner, program);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", program.c_str(), e.what());
     return 1;

@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <set>
 #include <thread>
 
 namespace entrain::cal {
@@ -58,24 +59,22 @@ std::vector<CaseSpec> select_cases(const std::vector<CaseSpec>& all, Partition s
   return deal(deal(all, shard), rank);
 }
 
-ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases,
-                    const ResultStore& store, CaseRunner& runner, const ExecOptions& options) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  ExecSummary sum;
-  sum.total = cases.size();
+namespace {
 
-  const std::set<std::string> finished = store.finished();
-  // A group lists its bed's cases in campaign order; the finished ones stay in it (marked), so
-  // that the cases after them get the thresholds they found (CaseSpec::same_bed_thresholds).
-  struct GroupCase {
-    CaseSpec spec;
-    bool finished = false;
-  };
-  std::vector<std::vector<GroupCase>> case_groups;
-  std::size_t remaining = 0;
+// A bed's cases in campaign order; the finished ones stay in it (marked), so that the cases
+// after them get the thresholds they found (CaseSpec::same_bed_thresholds).
+struct GroupCase {
+  CaseSpec spec;
+  bool finished = false;
+};
+using BedGroup = std::vector<GroupCase>;
+
+// The beds with cases left to run; counts the finished cases into `sum`.
+std::vector<BedGroup> beds_to_run(const std::vector<CaseSpec>& cases, const std::set<std::string>& finished,
+                                  ExecSummary& sum, std::size_t& remaining) {
+  std::vector<BedGroup> out;
   for (auto& g : group_by_bed(cases)) {
-    std::vector<GroupCase> group;
+    BedGroup group;
     bool any_left = false;
     for (const CaseSpec& c : g) {
       const bool done = finished.count(c.id) > 0;
@@ -87,118 +86,167 @@ ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases
       }
       group.push_back({c, done});
     }
-    if (any_left) case_groups.push_back(std::move(group));
+    if (any_left) out.push_back(std::move(group));
   }
-  auto add_threshold = [](std::vector<CaseSpec::BedThreshold>& to, const CaseResult& r) {
-    if (r.threshold_found) to.push_back({r.cohesion_G, r.u_star_t_m_s});
-  };
+  return out;
+}
 
-  std::mutex mu;
-  std::condition_variable cv;
-  std::size_t next_group = 0;
-  std::map<int, std::pair<std::string, std::pair<std::string, double>>> running;  // worker -> (id, (stage, f))
-  std::string last_finished;
-  int active_workers = 0;
+void add_threshold(std::vector<CaseSpec::BedThreshold>& to, const CaseResult& r) {
+  if (r.threshold_found) to.push_back({r.cohesion_G, r.u_star_t_m_s});
+}
 
-  auto worker = [&](int wid) {
-    for (;;) {
-      std::vector<GroupCase> group;
-      {
-        std::lock_guard<std::mutex> lk(mu);
-        if (next_group >= case_groups.size()) break;
-        group = case_groups[next_group++];
-      }
-      std::vector<CaseSpec::BedThreshold> bed_thresholds;
-      for (const GroupCase& gc : group) {
-        if (gc.finished) {
-          try {
-            add_threshold(bed_thresholds, store.load(gc.spec.id));
-          } catch (const std::exception&) {
-            // finished() vouched for the file; if it went since, the search starts unaided.
-          }
-          continue;
+// The worker threads and what they share: the next bed to take, the cases running now (for
+// the progress) and the tallies of the summary.
+class Execution {
+ public:
+  Execution(const Campaign& campaign, const ResultStore& store, CaseRunner& runner, std::vector<BedGroup> groups,
+            std::size_t remaining, ExecSummary& sum)
+      : campaign_(campaign), store_(store), runner_(runner), groups_(std::move(groups)), remaining_(remaining),
+        sum_(sum), t0_(clock::now()) {}
+
+  // Runs every bed on up to `threads` workers; calls on_progress from this thread every
+  // interval_s until the last worker ends.
+  void run(int threads, double interval_s, const std::function<void(const ExecProgress&)>& on_progress) {
+    const int nthreads = std::max(1, std::min<int>(threads, static_cast<int>(groups_.size())));
+    std::vector<std::thread> pool;
+    active_workers_ = groups_.empty() ? 0 : nthreads;
+    for (int w = 0; w < active_workers_; ++w) pool.emplace_back([this, w] { work(w); });
+    {
+      std::unique_lock<std::mutex> lk(mu_);
+      while (active_workers_ > 0) {
+        cv_.wait_for(lk, std::chrono::duration<double>(interval_s));
+        if (on_progress) {
+          const ExecProgress p = snapshot();
+          lk.unlock();
+          on_progress(p);
+          lk.lock();
         }
-        CaseSpec c = gc.spec;
-        c.same_bed_thresholds = bed_thresholds;
-        {
-          std::lock_guard<std::mutex> lk(mu);
-          running[wid] = {c.id, {"start", 0.0}};
-        }
-        std::string error;
-        try {
-          CaseResult r = runner.run(c, campaign, [&](const std::string& stage, double f) {
-            std::lock_guard<std::mutex> lk(mu);
-            running[wid].second = {stage, std::clamp(f, 0.0, 1.0)};
-          });
-          if (r.id != c.id) throw std::runtime_error("runner returned case \"" + r.id + "\"");
-          store.save(r);
-          add_threshold(bed_thresholds, r);
-        } catch (const std::exception& e) {
-          error = e.what();
-        }
-        {
-          std::lock_guard<std::mutex> lk(mu);
-          running.erase(wid);
-          --remaining;
-          if (error.empty()) {
-            ++sum.done;
-            last_finished = c.id;
-          } else {
-            ++sum.failed;
-            sum.errors.push_back(c.id + ": " + error);
-          }
-        }
-        cv.notify_all();
       }
     }
-    std::lock_guard<std::mutex> lk(mu);
-    --active_workers;
-    cv.notify_all();
-  };
+    for (auto& t : pool) t.join();
+  }
 
-  const int nthreads = std::max(1, std::min<int>(options.threads, static_cast<int>(case_groups.size())));
-  std::vector<std::thread> pool;
-  active_workers = case_groups.empty() ? 0 : nthreads;
-  for (int w = 0; w < active_workers; ++w) pool.emplace_back(worker, w);
+ private:
+  using clock = std::chrono::steady_clock;
 
-  auto snapshot = [&]() {
+  void work(int wid) {
+    for (;;) {
+      BedGroup group;
+      {
+        std::lock_guard<std::mutex> lk(mu_);
+        if (next_group_ >= groups_.size()) break;
+        group = groups_[next_group_++];
+      }
+      run_bed(wid, group);
+    }
+    std::lock_guard<std::mutex> lk(mu_);
+    --active_workers_;
+    cv_.notify_all();
+  }
+
+  // The cases of one bed in order, each given the thresholds found before it on this bed.
+  void run_bed(int wid, const BedGroup& group) {
+    std::vector<CaseSpec::BedThreshold> bed_thresholds;
+    for (const GroupCase& gc : group) {
+      if (gc.finished) {
+        try {
+          add_threshold(bed_thresholds, store_.load(gc.spec.id));
+        } catch (const std::exception&) {
+          // finished() vouched for the file; if it went since, the search starts unaided.
+        }
+        continue;
+      }
+      CaseSpec c = gc.spec;
+      c.same_bed_thresholds = bed_thresholds;
+      run_case(wid, c, bed_thresholds);
+    }
+  }
+
+  void run_case(int wid, const CaseSpec& c, std::vector<CaseSpec::BedThreshold>& bed_thresholds) {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      running_[wid] = {c.id, {"start", 0.0}};
+    }
+    std::string error;
+    try {
+      CaseResult r = runner_.run(c, campaign_, [&](const std::string& stage, double f) {
+        std::lock_guard<std::mutex> lk(mu_);
+        running_[wid].second = {stage, std::clamp(f, 0.0, 1.0)};
+      });
+      if (r.id != c.id) throw std::runtime_error("runner returned case \"" + r.id + "\"");
+      store_.save(r);
+      add_threshold(bed_thresholds, r);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      running_.erase(wid);
+      --remaining_;
+      if (error.empty()) {
+        ++sum_.done;
+        last_finished_ = c.id;
+      } else {
+        ++sum_.failed;
+        sum_.errors.push_back(c.id + ": " + error);
+      }
+    }
+    cv_.notify_all();
+  }
+
+  // Called with mu_ held.
+  ExecProgress snapshot() const {
     ExecProgress p;
-    p.total = sum.total;
-    p.already_done = sum.already_done;
-    p.done = sum.done;
-    p.failed = sum.failed;
-    p.elapsed_s = std::chrono::duration<double>(clock::now() - t0).count();
+    p.total = sum_.total;
+    p.already_done = sum_.already_done;
+    p.done = sum_.done;
+    p.failed = sum_.failed;
+    p.elapsed_s = std::chrono::duration<double>(clock::now() - t0_).count();
     double partial = 0.0;
-    for (const auto& [w, st] : running) {
+    for (const auto& [w, st] : running_) {
       partial += st.second.second;
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.0f%%", 100.0 * st.second.second);
       p.running.push_back(st.first + " (" + st.second.first + ", " + buf + ")");
     }
-    const double progressed = static_cast<double>(sum.done + sum.failed) + partial;
+    const double progressed = static_cast<double>(sum_.done + sum_.failed) + partial;
     if (progressed > 0.0 && p.elapsed_s > 0.0) {
       const double per_s = progressed / p.elapsed_s;
       p.cases_per_hour = per_s * 3600.0;
-      p.eta_s = std::max(0.0, (static_cast<double>(remaining) - partial) / per_s);
+      p.eta_s = std::max(0.0, (static_cast<double>(remaining_) - partial) / per_s);
     }
-    p.last_finished = last_finished;
+    p.last_finished = last_finished_;
     return p;
-  };
-
-  {
-    std::unique_lock<std::mutex> lk(mu);
-    while (active_workers > 0) {
-      cv.wait_for(lk, std::chrono::duration<double>(options.progress_interval_s));
-      if (options.on_progress) {
-        const ExecProgress p = snapshot();
-        lk.unlock();
-        options.on_progress(p);
-        lk.lock();
-      }
-    }
   }
-  for (auto& t : pool) t.join();
-  sum.wall_s = std::chrono::duration<double>(clock::now() - t0).count();
+
+  const Campaign& campaign_;
+  const ResultStore& store_;
+  CaseRunner& runner_;
+  const std::vector<BedGroup> groups_;
+  std::size_t remaining_;
+  ExecSummary& sum_;
+  const clock::time_point t0_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::size_t next_group_ = 0;
+  std::map<int, std::pair<std::string, std::pair<std::string, double>>> running_;  // worker -> (id, (stage, f))
+  std::string last_finished_;
+  int active_workers_ = 0;
+};
+
+}  // namespace
+
+ExecSummary execute(const Campaign& campaign, const std::vector<CaseSpec>& cases,
+                    const ResultStore& store, CaseRunner& runner, const ExecOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ExecSummary sum;
+  sum.total = cases.size();
+  std::size_t remaining = 0;
+  std::vector<BedGroup> groups = beds_to_run(cases, store.finished(), sum, remaining);
+  Execution(campaign, store, runner, std::move(groups), remaining, sum)
+      .run(options.threads, options.progress_interval_s, options.on_progress);
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }
 

@@ -11,14 +11,15 @@
 #include <tuple>
 
 #include "calibrate/fit/stats.hpp"
+#include "common/constants.hpp"
 
 namespace entrain::cal {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using common::kPi;
+constexpr double kDeg = common::kRadPerDegree;
 
 std::string g(double v, int prec = 4) {
   if (!std::isfinite(v)) return "n/a";
@@ -135,310 +136,330 @@ std::string est(const fit::Estimate& e, double scale = 1.0, int prec = 4) {
   return s;
 }
 
-}  // namespace
-
-std::string gnuplot_program() {
-  const char* e = std::getenv("ENTRAIN_GNUPLOT");
-  return (e && *e) ? std::string(e) : std::string("gnuplot");
-}
-
-ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, const json& scheme,
-                           const std::string& dir) {
-  Writer w(dir);
-  const Campaign& c = store.campaign();
-  const std::vector<CaseResult> results = store.load_all();
-  const double rho_f = sf.options.rho_f_kg_m3, grav = sf.options.g_m_s2;
+// What the figures and the summary read: the campaign, its results and their fit, and the
+// thresholds grouped per (material, d, cohesion).
+struct ReportData {
+  const Campaign& c;
+  const std::vector<CaseResult>& results;
+  const fit::SchemeFit& sf;
+  double rho_f = 0.0, grav = 0.0;
   std::map<std::string, const fit::MaterialFit*> mf;
-  for (const auto& m : sf.materials) mf[m.material] = &m;
   std::map<std::string, double> density;
-  for (const auto& m : c.materials) density[m.name] = m.density_kg_m3;
-
-  // ---- thresholds per (material, d, cohesion): Fig. 2 and 3 ----
   std::map<std::tuple<std::string, double, double>, Group> groups;
-  for (const auto& r : results) {
-    Group& gr = groups[{r.material, r.diameter_m, r.cohesion_G}];
+
+  // The fitted A_N of a material; NaN when it has no fit.
+  double an_fit(const std::string& m) const { return mf.count(m) ? mf.at(m)->A_N.value : NAN; }
+};
+
+ReportData report_data(const Campaign& c, const std::vector<CaseResult>& results, const fit::SchemeFit& sf) {
+  ReportData r{c, results, sf, sf.options.rho_f_kg_m3, sf.options.g_m_s2, {}, {}, {}};
+  for (const auto& m : sf.materials) r.mf[m.material] = &m;
+  for (const auto& m : c.materials) r.density[m.name] = m.density_kg_m3;
+  for (const auto& res : results) {
+    Group& gr = r.groups[{res.material, res.diameter_m, res.cohesion_G}];
     ++gr.beds;
-    if (r.threshold_found) {
-      gr.ut.push_back(r.u_star_t_m_s);
-      if (r.t_crit_s >= 0) gr.tcrit.push_back(r.t_crit_s);
+    if (res.threshold_found) {
+      gr.ut.push_back(res.u_star_t_m_s);
+      if (res.t_crit_s >= 0) gr.tcrit.push_back(res.t_crit_s);
     } else {
       ++gr.no_threshold;
     }
   }
-  auto an_fit = [&](const std::string& m) { return mf.count(m) ? mf[m]->A_N.value : NAN; };
-  {
-    std::vector<std::string> rows;
-    for (const auto& [k, gr] : groups) {
-      if (gr.ut.empty()) continue;
-      const auto [mn, mx] = std::minmax_element(gr.ut.begin(), gr.ut.end());
-      double mean = 0;
-      for (double v : gr.ut) mean += v / gr.ut.size();
-      const auto& [mat, d, coh] = k;
-      const double x = fit::shao_lu_regressor(d, density[mat], coh, rho_f, grav);
-      rows.push_back(csvq(mat) + "," + g(coh, 6) + "," + g(d * 1e6, 6) + "," + g(mean, 6) + "," + g(*mn, 6) + "," +
-                     g(*mx, 6) + "," + std::to_string(gr.ut.size()) + "," + g(0.111 * x, 6) + "," + g(an_fit(mat) * x, 6));
-    }
-    w.csv("fig2_threshold_vs_diameter.csv",
-          "material,cohesion_G,diameter_um,u_star_t_mean_m_s,u_star_t_min_m_s,u_star_t_max_m_s,beds,shao_lu_seed_m_s,shao_lu_fitted_m_s",
-          rows);
-    w.csv("fig3_threshold_vs_cohesion.csv",
-          "material,cohesion_G,diameter_um,u_star_t_mean_m_s,u_star_t_min_m_s,u_star_t_max_m_s,beds,shao_lu_seed_m_s,shao_lu_fitted_m_s",
-          rows);
-    // Shao & Lu curves, seed A_N and fitted A_N.
-    std::vector<std::string> curve2, curve3;
-    double cmax = 0;
-    for (double coh : c.cohesions_G) cmax = std::max(cmax, coh);
-    for (const auto& m : c.materials)
-      for (double coh : c.cohesions_G)
-        for (int i = 0; i <= 60; ++i) {
-          const double d = 50e-6 * std::pow(1000e-6 / 50e-6, i / 60.0);
-          const double x = fit::shao_lu_regressor(d, m.density_kg_m3, coh, rho_f, grav);
-          curve2.push_back(m.name + "," + g(coh, 6) + "," + g(d * 1e6, 6) + "," + g(0.111 * x, 6) + "," + g(an_fit(m.name) * x, 6));
-        }
-    for (const auto& m : c.materials)
-      for (double d : c.diameters_m)
-        for (int i = 0; i <= 50; ++i) {
-          const double coh = std::max(cmax, 1.0) * i / 50.0;
-          const double x = fit::shao_lu_regressor(d, m.density_kg_m3, coh, rho_f, grav);
-          curve3.push_back(m.name + "," + g(coh, 6) + "," + g(d * 1e6, 6) + "," + g(0.111 * x, 6) + "," + g(an_fit(m.name) * x, 6));
-        }
-    w.csv("fig2_shao_lu_curves.csv", "material,cohesion_G,diameter_um,shao_lu_seed_m_s,shao_lu_fitted_m_s", curve2);
-    w.csv("fig3_shao_lu_curves.csv", "material,cohesion_G,diameter_um,shao_lu_seed_m_s,shao_lu_fitted_m_s", curve3);
-    std::string p2 = "set title 'u*_t vs d (Fig. 2): runs (mean, min-max); Shao and Lu, fitted A_N (solid), A_N = 0.111 (dashed)'\nset xrange [40:1100]\n"
-                     "set xlabel 'd (um)'\nset ylabel 'u*_t (m/s)'\nset logscale x\nplot ";
-    std::string p3 = "set title 'u*_t vs cohesion (Fig. 3): runs (mean, min-max); Shao and Lu, fitted A_N (solid), A_N = 0.111 (dashed)'\nset xlabel 'F_{/Symbol F} (G)'\nset ylabel 'u*_t (m/s)'\nplot ";
-    int lt = 1;
-    bool first2 = true, first3 = true;
-    for (const auto& m : c.materials)
-      for (double coh : c.cohesions_G) {
-        const std::string sel = "(strcol(1) eq '" + m.name + "' && abs($2 - " + g(coh, 8) + ") < 1e-9 ? ";
-        p2 += std::string(first2 ? "" : ", ") + quote(w.path("fig2_threshold_vs_diameter.csv")) + " skip 1 using 3:" + sel +
-              "$4 : NaN):5:6 with yerrorbars lt " + std::to_string(lt) + " pt 7 title '" + m.name + " " + g(coh) + " G', " +
-              quote(w.path("fig2_shao_lu_curves.csv")) + " skip 1 using 3:" + sel + "$5 : NaN) with lines lt " +
-              std::to_string(lt) + " notitle, " + quote(w.path("fig2_shao_lu_curves.csv")) + " skip 1 using 3:" + sel +
-              "$4 : NaN) with lines lt " + std::to_string(lt) + " dt 2 notitle";
-        first2 = false;
-        ++lt;
-      }
-    lt = 1;
-    for (const auto& m : c.materials)
-      for (double d : c.diameters_m) {
-        const std::string sel = "(strcol(1) eq '" + m.name + "' && abs($3 - " + g(d * 1e6, 8) + ") < 1e-6 ? ";
-        p3 += std::string(first3 ? "" : ", ") + quote(w.path("fig3_threshold_vs_cohesion.csv")) + " skip 1 using 2:" + sel +
-              "$4 : NaN):5:6 with yerrorbars lt " + std::to_string(lt) + " pt 7 title '" + m.name + " " + g(d * 1e6) + " um', " +
-              quote(w.path("fig3_shao_lu_curves.csv")) + " skip 1 using 2:" + sel + "$5 : NaN) with lines lt " +
-              std::to_string(lt) + " notitle, " + quote(w.path("fig3_shao_lu_curves.csv")) + " skip 1 using 2:" + sel +
-              "$4 : NaN) with lines lt " + std::to_string(lt) + " dt 2 notitle";
-        first3 = false;
-        ++lt;
-      }
-    w.plot("fig2_threshold_vs_diameter", p2);
-    w.plot("fig3_threshold_vs_cohesion", p3);
-  }
+  return r;
+}
 
-  // ---- Fig. 4: response time vs u* ----
-  {
-    std::vector<std::string> rows;
-    for (const auto& r : results)
-      for (const auto& q : r.rates)
-        if (q.t_first_s >= 0)
-          rows.push_back(r.material + "," + g(r.diameter_m * 1e6, 6) + "," + g(r.cohesion_G, 6) + "," +
-                         std::to_string(r.repeat) + "," + g(q.u_star_m_s, 6) + "," + g(q.t_first_s, 6));
-    w.csv("fig4_tcrit_vs_ustar.csv", "material,diameter_um,cohesion_G,repeat,u_star_m_s,t_crit_s", rows);
-    std::string p = "set title 'Response time t_{crit} (first take-off) vs u* (Fig. 4)'\nset xlabel 'u* (m/s)'\n"
-                    "set ylabel 't_{crit} (s)'\nset logscale y\nplot ";
-    bool first = true;
-    int lt = 1;
-    for (const auto& m : c.materials)
-      for (double coh : c.cohesions_G) {
-        p += std::string(first ? "" : ", ") + quote(w.path("fig4_tcrit_vs_ustar.csv")) + " skip 1 using 5:(strcol(1) eq '" +
-             m.name + "' && abs($3 - " + g(coh, 8) + ") < 1e-9 ? $6 : NaN) with points lt " + std::to_string(lt++) +
-             " pt 7 title '" + m.name + " " + g(coh) + " G'";
-        first = false;
-      }
-    w.plot("fig4_tcrit_vs_ustar", p);
+// Fig. 2 and 3 data: per (material, d, cohesion) the thresholds found, and Shao and Lu's
+// u*t = A_N x with the seed's and the fitted A_N.
+void write_threshold_csv(Writer& w, const ReportData& r) {
+  std::vector<std::string> rows;
+  for (const auto& [k, gr] : r.groups) {
+    if (gr.ut.empty()) continue;
+    const auto [mn, mx] = std::minmax_element(gr.ut.begin(), gr.ut.end());
+    double mean = 0;
+    for (double v : gr.ut) mean += v / gr.ut.size();
+    const auto& [mat, d, coh] = k;
+    const double x = fit::shao_lu_regressor(d, r.density.at(mat), coh, r.rho_f, r.grav);
+    rows.push_back(csvq(mat) + "," + g(coh, 6) + "," + g(d * 1e6, 6) + "," + g(mean, 6) + "," + g(*mn, 6) + "," +
+                   g(*mx, 6) + "," + std::to_string(gr.ut.size()) + "," + g(0.111 * x, 6) + "," + g(r.an_fit(mat) * x, 6));
   }
+  w.csv("fig2_threshold_vs_diameter.csv",
+        "material,cohesion_G,diameter_um,u_star_t_mean_m_s,u_star_t_min_m_s,u_star_t_max_m_s,beds,shao_lu_seed_m_s,shao_lu_fitted_m_s",
+        rows);
+  w.csv("fig3_threshold_vs_cohesion.csv",
+        "material,cohesion_G,diameter_um,u_star_t_mean_m_s,u_star_t_min_m_s,u_star_t_max_m_s,beds,shao_lu_seed_m_s,shao_lu_fitted_m_s",
+        rows);
+}
 
-  // ---- Fig. 6: rate vs u* with Eq. 13 ----
-  {
-    std::vector<std::string> rows, curve;
-    for (const auto& r : results)
-      for (const auto& q : r.rates)
-        rows.push_back(r.material + "," + g(r.diameter_m * 1e6, 6) + "," + g(r.cohesion_G, 6) + "," + std::to_string(r.repeat) +
-                       "," + g(q.u_star_m_s, 6) + "," + g(q.rate_per_m2_s, 6) + "," + g(q.rate_sigma_per_m2_s, 6) + "," +
-                       std::to_string(q.count_in_window) + "," + (q.steady ? "1" : "0") + "," +
-                       (q.ended_eroded ? "1" : "0") + "," + g(q.window_end_s - q.window_start_s, 6));
-    for (const auto& [k, gr] : groups) {
-      if (gr.ut.empty()) continue;
-      const auto& [mat, d, coh] = k;
-      double ut = 0, umax = 0;
-      for (double v : gr.ut) ut += v / gr.ut.size();
-      for (const auto& r : results)
-        if (r.material == mat && r.diameter_m == d && r.cohesion_G == coh)
-          for (const auto& q : r.rates) umax = std::max(umax, q.u_star_m_s);
-      const double xi = mf.count(mat) ? mf[mat]->xi.value : NAN;
-      for (int i = 0; i <= 40; ++i) {
-        const double u = ut + (std::max(umax * 1.1, ut * 1.01) - ut) * i / 40.0;
-        const double ne = xi * u * (1.0 - ut * ut / (u * u)) / std::pow(d, 3);
-        curve.push_back(mat + "," + g(d * 1e6, 6) + "," + g(coh, 6) + "," + g(u, 6) + "," + g(ne, 6));
+// Shao and Lu curves, seed A_N and fitted A_N: over d (Fig. 2) and over cohesion (Fig. 3).
+void write_shao_lu_curves(Writer& w, const ReportData& r) {
+  const Campaign& c = r.c;
+  std::vector<std::string> curve2, curve3;
+  double cmax = 0;
+  for (double coh : c.cohesions_G) cmax = std::max(cmax, coh);
+  for (const auto& m : c.materials)
+    for (double coh : c.cohesions_G)
+      for (int i = 0; i <= 60; ++i) {
+        const double d = 50e-6 * std::pow(1000e-6 / 50e-6, i / 60.0);
+        const double x = fit::shao_lu_regressor(d, m.density_kg_m3, coh, r.rho_f, r.grav);
+        curve2.push_back(m.name + "," + g(coh, 6) + "," + g(d * 1e6, 6) + "," + g(0.111 * x, 6) + "," + g(r.an_fit(m.name) * x, 6));
       }
-    }
-    w.csv("fig6_rate_vs_ustar.csv", "material,diameter_um,cohesion_G,repeat,u_star_m_s,rate_per_m2_s,rate_sigma_per_m2_s,count_in_window,steady,ended_eroded,window_s", rows);
-    w.csv("fig6_eq13_curves.csv", "material,diameter_um,cohesion_G,u_star_m_s,rate_eq13_per_m2_s", curve);
-    std::string p = "set title 'Entrainment rate vs u* (Fig. 6); lines: Eq. 13 with the fitted xi and the mean u*_t'\n"
-                    "set xlabel 'u* (m/s)'\nset ylabel 'N_e (m^{-2} s^{-1})'\nplot ";
-    bool first = true;
-    int lt = 1;
-    for (const auto& [k, gr] : groups) {
-      const auto& [mat, d, coh] = k;
-      const std::string sel = "(strcol(1) eq '" + mat + "' && abs($2 - " + g(d * 1e6, 8) + ") < 1e-6 && abs($3 - " + g(coh, 8) + ") < 1e-9 ? ";
-      p += std::string(first ? "" : ", ") + quote(w.path("fig6_rate_vs_ustar.csv")) + " skip 1 using 5:" + sel +
-           "$6 : NaN):7 with yerrorbars lt " + std::to_string(lt) + " pt 7 title '" + mat + " " + g(d * 1e6) + " um " + g(coh) +
-           " G', " + quote(w.path("fig6_eq13_curves.csv")) + " skip 1 using 4:" + sel + "$5 : NaN) with lines lt " +
-           std::to_string(lt) + " notitle";
-      first = false;
+  for (const auto& m : c.materials)
+    for (double d : c.diameters_m)
+      for (int i = 0; i <= 50; ++i) {
+        const double coh = std::max(cmax, 1.0) * i / 50.0;
+        const double x = fit::shao_lu_regressor(d, m.density_kg_m3, coh, r.rho_f, r.grav);
+        curve3.push_back(m.name + "," + g(coh, 6) + "," + g(d * 1e6, 6) + "," + g(0.111 * x, 6) + "," + g(r.an_fit(m.name) * x, 6));
+      }
+  w.csv("fig2_shao_lu_curves.csv", "material,cohesion_G,diameter_um,shao_lu_seed_m_s,shao_lu_fitted_m_s", curve2);
+  w.csv("fig3_shao_lu_curves.csv", "material,cohesion_G,diameter_um,shao_lu_seed_m_s,shao_lu_fitted_m_s", curve3);
+}
+
+void plot_thresholds(Writer& w, const Campaign& c) {
+  std::string p2 = "set title 'u*_t vs d (Fig. 2): runs (mean, min-max); Shao and Lu, fitted A_N (solid), A_N = 0.111 (dashed)'\nset xrange [40:1100]\n"
+                   "set xlabel 'd (um)'\nset ylabel 'u*_t (m/s)'\nset logscale x\nplot ";
+  std::string p3 = "set title 'u*_t vs cohesion (Fig. 3): runs (mean, min-max); Shao and Lu, fitted A_N (solid), A_N = 0.111 (dashed)'\nset xlabel 'F_{/Symbol F} (G)'\nset ylabel 'u*_t (m/s)'\nplot ";
+  int lt = 1;
+  bool first2 = true, first3 = true;
+  for (const auto& m : c.materials)
+    for (double coh : c.cohesions_G) {
+      const std::string sel = "(strcol(1) eq '" + m.name + "' && abs($2 - " + g(coh, 8) + ") < 1e-9 ? ";
+      p2 += std::string(first2 ? "" : ", ") + quote(w.path("fig2_threshold_vs_diameter.csv")) + " skip 1 using 3:" + sel +
+            "$4 : NaN):5:6 with yerrorbars lt " + std::to_string(lt) + " pt 7 title '" + m.name + " " + g(coh) + " G', " +
+            quote(w.path("fig2_shao_lu_curves.csv")) + " skip 1 using 3:" + sel + "$5 : NaN) with lines lt " +
+            std::to_string(lt) + " notitle, " + quote(w.path("fig2_shao_lu_curves.csv")) + " skip 1 using 3:" + sel +
+            "$4 : NaN) with lines lt " + std::to_string(lt) + " dt 2 notitle";
+      first2 = false;
       ++lt;
     }
-    w.plot("fig6_rate_vs_ustar", p);
-  }
+  lt = 1;
+  for (const auto& m : c.materials)
+    for (double d : c.diameters_m) {
+      const std::string sel = "(strcol(1) eq '" + m.name + "' && abs($3 - " + g(d * 1e6, 8) + ") < 1e-6 ? ";
+      p3 += std::string(first3 ? "" : ", ") + quote(w.path("fig3_threshold_vs_cohesion.csv")) + " skip 1 using 2:" + sel +
+            "$4 : NaN):5:6 with yerrorbars lt " + std::to_string(lt) + " pt 7 title '" + m.name + " " + g(d * 1e6) + " um', " +
+            quote(w.path("fig3_shao_lu_curves.csv")) + " skip 1 using 2:" + sel + "$5 : NaN) with lines lt " +
+            std::to_string(lt) + " notitle, " + quote(w.path("fig3_shao_lu_curves.csv")) + " skip 1 using 2:" + sel +
+            "$4 : NaN) with lines lt " + std::to_string(lt) + " dt 2 notitle";
+      first3 = false;
+      ++lt;
+    }
+  w.plot("fig2_threshold_vs_diameter", p2);
+  w.plot("fig3_threshold_vs_cohesion", p3);
+}
 
-  // ---- Fig. 7: take-off speed PDF (normalised by the fitted median at its u*) and mean vs u* ----
-  {
-    std::vector<std::string> rows, groups_rows, curve;
-    for (const auto& m : sf.materials) {
-      const double a = m.speed_median_a.value, b = m.speed_median_b.value, s = m.speed_sigma_ln.value;
-      std::vector<double> norm;
-      for (const auto& r : results)
-        if (r.material == m.material)
-          for (const auto& q : r.rates) {
-            const double med = a + b * q.u_star_m_s;
-            if (!(med > 0)) continue;
-            for (const auto& t : q.takeoffs)
-              if (t.speed_m_s > 0) norm.push_back(t.speed_m_s / med);
+// Fig. 4: response time vs u*.
+void figure_response_time(Writer& w, const ReportData& r) {
+  std::vector<std::string> rows;
+  for (const auto& res : r.results)
+    for (const auto& q : res.rates)
+      if (q.t_first_s >= 0)
+        rows.push_back(res.material + "," + g(res.diameter_m * 1e6, 6) + "," + g(res.cohesion_G, 6) + "," +
+                       std::to_string(res.repeat) + "," + g(q.u_star_m_s, 6) + "," + g(q.t_first_s, 6));
+  w.csv("fig4_tcrit_vs_ustar.csv", "material,diameter_um,cohesion_G,repeat,u_star_m_s,t_crit_s", rows);
+  std::string p = "set title 'Response time t_{crit} (first take-off) vs u* (Fig. 4)'\nset xlabel 'u* (m/s)'\n"
+                  "set ylabel 't_{crit} (s)'\nset logscale y\nplot ";
+  bool first = true;
+  int lt = 1;
+  for (const auto& m : r.c.materials)
+    for (double coh : r.c.cohesions_G) {
+      p += std::string(first ? "" : ", ") + quote(w.path("fig4_tcrit_vs_ustar.csv")) + " skip 1 using 5:(strcol(1) eq '" +
+           m.name + "' && abs($3 - " + g(coh, 8) + ") < 1e-9 ? $6 : NaN) with points lt " + std::to_string(lt++) +
+           " pt 7 title '" + m.name + " " + g(coh) + " G'";
+      first = false;
+    }
+  w.plot("fig4_tcrit_vs_ustar", p);
+}
+
+// Fig. 6 data: every rate run, and Eq. 13 with the fitted xi and each group's mean u*t.
+void write_rate_csv(Writer& w, const ReportData& r) {
+  std::vector<std::string> rows, curve;
+  for (const auto& res : r.results)
+    for (const auto& q : res.rates)
+      rows.push_back(res.material + "," + g(res.diameter_m * 1e6, 6) + "," + g(res.cohesion_G, 6) + "," + std::to_string(res.repeat) +
+                     "," + g(q.u_star_m_s, 6) + "," + g(q.rate_per_m2_s, 6) + "," + g(q.rate_sigma_per_m2_s, 6) + "," +
+                     std::to_string(q.count_in_window) + "," + (q.steady ? "1" : "0") + "," +
+                     (q.ended_eroded ? "1" : "0") + "," + g(q.window_end_s - q.window_start_s, 6));
+  for (const auto& [k, gr] : r.groups) {
+    if (gr.ut.empty()) continue;
+    const auto& [mat, d, coh] = k;
+    double ut = 0, umax = 0;
+    for (double v : gr.ut) ut += v / gr.ut.size();
+    for (const auto& res : r.results)
+      if (res.material == mat && res.diameter_m == d && res.cohesion_G == coh)
+        for (const auto& q : res.rates) umax = std::max(umax, q.u_star_m_s);
+    const double xi = r.mf.count(mat) ? r.mf.at(mat)->xi.value : NAN;
+    for (int i = 0; i <= 40; ++i) {
+      const double u = ut + (std::max(umax * 1.1, ut * 1.01) - ut) * i / 40.0;
+      const double ne = xi * u * (1.0 - ut * ut / (u * u)) / std::pow(d, 3);
+      curve.push_back(mat + "," + g(d * 1e6, 6) + "," + g(coh, 6) + "," + g(u, 6) + "," + g(ne, 6));
+    }
+  }
+  w.csv("fig6_rate_vs_ustar.csv", "material,diameter_um,cohesion_G,repeat,u_star_m_s,rate_per_m2_s,rate_sigma_per_m2_s,count_in_window,steady,ended_eroded,window_s", rows);
+  w.csv("fig6_eq13_curves.csv", "material,diameter_um,cohesion_G,u_star_m_s,rate_eq13_per_m2_s", curve);
+}
+
+// Fig. 6: rate vs u* with Eq. 13.
+void figure_rate(Writer& w, const ReportData& r) {
+  write_rate_csv(w, r);
+  std::string p = "set title 'Entrainment rate vs u* (Fig. 6); lines: Eq. 13 with the fitted xi and the mean u*_t'\n"
+                  "set xlabel 'u* (m/s)'\nset ylabel 'N_e (m^{-2} s^{-1})'\nplot ";
+  bool first = true;
+  int lt = 1;
+  for (const auto& [k, gr] : r.groups) {
+    const auto& [mat, d, coh] = k;
+    const std::string sel = "(strcol(1) eq '" + mat + "' && abs($2 - " + g(d * 1e6, 8) + ") < 1e-6 && abs($3 - " + g(coh, 8) + ") < 1e-9 ? ";
+    p += std::string(first ? "" : ", ") + quote(w.path("fig6_rate_vs_ustar.csv")) + " skip 1 using 5:" + sel +
+         "$6 : NaN):7 with yerrorbars lt " + std::to_string(lt) + " pt 7 title '" + mat + " " + g(d * 1e6) + " um " + g(coh) +
+         " G', " + quote(w.path("fig6_eq13_curves.csv")) + " skip 1 using 4:" + sel + "$5 : NaN) with lines lt " +
+         std::to_string(lt) + " notitle";
+    first = false;
+    ++lt;
+  }
+  w.plot("fig6_rate_vs_ustar", p);
+}
+
+// Fig. 7 data: the speed PDF normalised by the fitted median at its u*, the speed groups, and
+// the fitted lines.
+void write_speed_csv(Writer& w, const ReportData& r) {
+  std::vector<std::string> rows, groups_rows, curve;
+  for (const auto& m : r.sf.materials) {
+    const double a = m.speed_median_a.value, b = m.speed_median_b.value, s = m.speed_sigma_ln.value;
+    std::vector<double> norm;
+    for (const auto& res : r.results)
+      if (res.material == m.material)
+        for (const auto& q : res.rates) {
+          const double med = a + b * q.u_star_m_s;
+          if (!(med > 0)) continue;
+          for (const auto& t : q.takeoffs)
+            if (t.speed_m_s > 0) norm.push_back(t.speed_m_s / med);
+        }
+    const double hi = std::max(quantile(norm, 0.995), 1.5);
+    for (const auto& [x, pdf] : histogram(norm, 0.0, hi, 30))
+      rows.push_back(m.material + "," + g(x, 6) + "," + g(pdf, 6) + "," + g(lognormal_pdf(x, 1.0, s), 6));
+    double umax = 0;
+    for (const auto& sg : m.speed_groups) {
+      groups_rows.push_back(m.material + "," + g(sg.diameter_m * 1e6, 6) + "," + g(sg.cohesion_G, 6) + "," +
+                            g(sg.u_star_m_s, 6) + "," + g(sg.fit.mean, 6) + "," + g(sg.fit.median, 6) + "," +
+                            g(sg.fit.sigma_ln, 6) + "," + std::to_string(sg.fit.n) + "," +
+                            g(std::sqrt(2.0 * r.grav * sg.diameter_m), 6));
+      umax = std::max(umax, sg.u_star_m_s);
+    }
+    for (int i = 0; i <= 40; ++i) {
+      const double u = umax * 1.15 * i / 40.0;
+      curve.push_back(m.material + "," + g(u, 6) + "," + g((a + b * u) * std::exp(0.5 * s * s), 6) + "," + g(a + b * u, 6));
+    }
+  }
+  w.csv("fig7a_speed_pdf.csv", "material,speed_over_median,pdf,fitted_lognormal_pdf", rows);
+  w.csv("fig7b_speed_vs_ustar.csv", "material,diameter_um,cohesion_G,u_star_m_s,mean_speed_m_s,median_speed_m_s,sigma_ln,n,sqrt_2gd_m_s", groups_rows);
+  w.csv("fig7b_fitted_lines.csv", "material,u_star_m_s,fitted_mean_m_s,fitted_median_m_s", curve);
+}
+
+// Fig. 7: take-off speed PDF and mean vs u*.
+void figure_speed(Writer& w, const ReportData& r) {
+  write_speed_csv(w, r);
+  std::string pa = "set title 'Take-off speed PDF, speed / fitted median at its u* (Fig. 7a)'\nset xlabel '|V| / median(u*)'\n"
+                   "set ylabel 'PDF'\nset style fill transparent solid 0.35\nplot ";
+  std::string pb = "set title 'Mean take-off speed vs u* (Fig. 7b); lines: fit; dashed: sqrt(2 g d)'\nset xlabel 'u* (m/s)'\n"
+                   "set ylabel 'mean |V| (m/s)'\nplot ";
+  bool first = true;
+  int lt = 1;
+  for (const auto& m : r.sf.materials) {
+    const std::string sel = "(strcol(1) eq '" + m.material + "' ? ";
+    pa += std::string(first ? "" : ", ") + quote(w.path("fig7a_speed_pdf.csv")) + " skip 1 using 2:" + sel +
+          "$3 : NaN) with boxes lt " + std::to_string(lt) + " title '" + m.material + " runs', " +
+          quote(w.path("fig7a_speed_pdf.csv")) + " skip 1 using 2:" + sel + "$4 : NaN) with lines lw 2 lt " +
+          std::to_string(lt) + " title '" + m.material + " lognormal fit'";
+    pb += std::string(first ? "" : ", ") + quote(w.path("fig7b_speed_vs_ustar.csv")) + " skip 1 using 4:" + sel +
+          "$5 : NaN) with points pt 7 lt " + std::to_string(lt) + " title '" + m.material + " groups', " +
+          quote(w.path("fig7b_fitted_lines.csv")) + " skip 1 using 2:" + sel + "$3 : NaN) with lines lw 2 lt " +
+          std::to_string(lt) + " title '" + m.material + " fitted mean', " + quote(w.path("fig7b_speed_vs_ustar.csv")) +
+          " skip 1 using 4:" + sel + "$9 : NaN) with linespoints dt 2 lt " + std::to_string(lt) + " title 'sqrt(2gd)'";
+    first = false;
+    ++lt;
+  }
+  w.plot("fig7a_speed_pdf", pa);
+  w.plot("fig7b_speed_vs_ustar", pb);
+}
+
+// Fig. 8 data: alpha and beta histograms beside the fitted lognormal and normal PDFs.
+void write_angle_csv(Writer& w, const ReportData& r) {
+  std::vector<std::string> ra, rb;
+  for (const auto& m : r.sf.materials) {
+    std::vector<double> al, be;
+    for (const auto& res : r.results)
+      if (res.material == m.material)
+        for (const auto& q : res.rates)
+          for (const auto& t : q.takeoffs) {
+            if (t.alpha_deg > 0) al.push_back(t.alpha_deg);
+            be.push_back(t.beta_deg);
           }
-      const double hi = std::max(quantile(norm, 0.995), 1.5);
-      for (const auto& [x, pdf] : histogram(norm, 0.0, hi, 30))
-        rows.push_back(m.material + "," + g(x, 6) + "," + g(pdf, 6) + "," + g(lognormal_pdf(x, 1.0, s), 6));
-      double umax = 0;
-      for (const auto& sg : m.speed_groups) {
-        groups_rows.push_back(m.material + "," + g(sg.diameter_m * 1e6, 6) + "," + g(sg.cohesion_G, 6) + "," +
-                              g(sg.u_star_m_s, 6) + "," + g(sg.fit.mean, 6) + "," + g(sg.fit.median, 6) + "," +
-                              g(sg.fit.sigma_ln, 6) + "," + std::to_string(sg.fit.n) + "," +
-                              g(std::sqrt(2.0 * grav * sg.diameter_m), 6));
-        umax = std::max(umax, sg.u_star_m_s);
-      }
-      for (int i = 0; i <= 40; ++i) {
-        const double u = umax * 1.15 * i / 40.0;
-        curve.push_back(m.material + "," + g(u, 6) + "," + g((a + b * u) * std::exp(0.5 * s * s), 6) + "," + g(a + b * u, 6));
-      }
-    }
-    w.csv("fig7a_speed_pdf.csv", "material,speed_over_median,pdf,fitted_lognormal_pdf", rows);
-    w.csv("fig7b_speed_vs_ustar.csv", "material,diameter_um,cohesion_G,u_star_m_s,mean_speed_m_s,median_speed_m_s,sigma_ln,n,sqrt_2gd_m_s", groups_rows);
-    w.csv("fig7b_fitted_lines.csv", "material,u_star_m_s,fitted_mean_m_s,fitted_median_m_s", curve);
-    std::string pa = "set title 'Take-off speed PDF, speed / fitted median at its u* (Fig. 7a)'\nset xlabel '|V| / median(u*)'\n"
-                     "set ylabel 'PDF'\nset style fill transparent solid 0.35\nplot ";
-    std::string pb = "set title 'Mean take-off speed vs u* (Fig. 7b); lines: fit; dashed: sqrt(2 g d)'\nset xlabel 'u* (m/s)'\n"
-                     "set ylabel 'mean |V| (m/s)'\nplot ";
-    bool first = true;
-    int lt = 1;
-    for (const auto& m : sf.materials) {
-      const std::string sel = "(strcol(1) eq '" + m.material + "' ? ";
-      pa += std::string(first ? "" : ", ") + quote(w.path("fig7a_speed_pdf.csv")) + " skip 1 using 2:" + sel +
-            "$3 : NaN) with boxes lt " + std::to_string(lt) + " title '" + m.material + " runs', " +
-            quote(w.path("fig7a_speed_pdf.csv")) + " skip 1 using 2:" + sel + "$4 : NaN) with lines lw 2 lt " +
-            std::to_string(lt) + " title '" + m.material + " lognormal fit'";
-      pb += std::string(first ? "" : ", ") + quote(w.path("fig7b_speed_vs_ustar.csv")) + " skip 1 using 4:" + sel +
-            "$5 : NaN) with points pt 7 lt " + std::to_string(lt) + " title '" + m.material + " groups', " +
-            quote(w.path("fig7b_fitted_lines.csv")) + " skip 1 using 2:" + sel + "$3 : NaN) with lines lw 2 lt " +
-            std::to_string(lt) + " title '" + m.material + " fitted mean', " + quote(w.path("fig7b_speed_vs_ustar.csv")) +
-            " skip 1 using 4:" + sel + "$9 : NaN) with linespoints dt 2 lt " + std::to_string(lt) + " title 'sqrt(2gd)'";
-      first = false;
-      ++lt;
-    }
-    w.plot("fig7a_speed_pdf", pa);
-    w.plot("fig7b_speed_vs_ustar", pb);
+    const double amed = m.alpha_median_rad.value / kDeg, as = m.alpha_sigma_ln.value;
+    for (const auto& [x, pdf] : histogram(al, 0.0, std::min(180.0, std::max(quantile(al, 0.99), 1.0)), 30))
+      ra.push_back(m.material + "," + g(x, 6) + "," + g(pdf, 6) + "," + g(lognormal_pdf(x, amed, as), 6));
+    const double bm = m.beta_mean_rad.value / kDeg, bs = m.beta_std_rad.value / kDeg;
+    const double lim = std::max({std::abs(quantile(be, 0.005)), std::abs(quantile(be, 0.995)), 1.0});
+    for (const auto& [x, pdf] : histogram(be, -lim, lim, 30))
+      rb.push_back(m.material + "," + g(x, 6) + "," + g(pdf, 6) + "," + g(normal_pdf(x, bm, bs), 6));
   }
+  w.csv("fig8a_alpha_pdf.csv", "material,alpha_deg,pdf,fitted_lognormal_pdf", ra);
+  w.csv("fig8b_beta_pdf.csv", "material,beta_deg,pdf,fitted_normal_pdf", rb);
+}
 
-  // ---- Fig. 8: alpha and beta PDFs ----
-  {
-    std::vector<std::string> ra, rb;
-    for (const auto& m : sf.materials) {
-      std::vector<double> al, be;
-      for (const auto& r : results)
-        if (r.material == m.material)
-          for (const auto& q : r.rates)
-            for (const auto& t : q.takeoffs) {
-              if (t.alpha_deg > 0) al.push_back(t.alpha_deg);
-              be.push_back(t.beta_deg);
-            }
-      const double amed = m.alpha_median_rad.value / kDeg, as = m.alpha_sigma_ln.value;
-      for (const auto& [x, pdf] : histogram(al, 0.0, std::min(180.0, std::max(quantile(al, 0.99), 1.0)), 30))
-        ra.push_back(m.material + "," + g(x, 6) + "," + g(pdf, 6) + "," + g(lognormal_pdf(x, amed, as), 6));
-      const double bm = m.beta_mean_rad.value / kDeg, bs = m.beta_std_rad.value / kDeg;
-      const double lim = std::max({std::abs(quantile(be, 0.005)), std::abs(quantile(be, 0.995)), 1.0});
-      for (const auto& [x, pdf] : histogram(be, -lim, lim, 30))
-        rb.push_back(m.material + "," + g(x, 6) + "," + g(pdf, 6) + "," + g(normal_pdf(x, bm, bs), 6));
+// Fig. 8: alpha and beta PDFs.
+void figure_angles(Writer& w, const ReportData& r) {
+  write_angle_csv(w, r);
+  std::string pa = "set title 'Take-off angle alpha = atan(w/u) PDF (Fig. 8a)'\nset xlabel 'alpha (deg)'\nset ylabel 'PDF (1/deg)'\n"
+                   "set style fill transparent solid 0.35\nplot ";
+  std::string pb = "set title 'Lateral angle beta = atan(v/u) PDF (Fig. 8b)'\nset xlabel 'beta (deg)'\nset ylabel 'PDF (1/deg)'\n"
+                   "set style fill transparent solid 0.35\nplot ";
+  bool first = true;
+  int lt = 1;
+  for (const auto& m : r.sf.materials) {
+    const std::string sel = "(strcol(1) eq '" + m.material + "' ? ";
+    for (auto* pp : {&pa, &pb}) {
+      const std::string file = pp == &pa ? w.path("fig8a_alpha_pdf.csv") : w.path("fig8b_beta_pdf.csv");
+      *pp += std::string(first ? "" : ", ") + quote(file) + " skip 1 using 2:" + sel + "$3 : NaN) with boxes lt " +
+             std::to_string(lt) + " title '" + m.material + " runs', " + quote(file) + " skip 1 using 2:" + sel +
+             "$4 : NaN) with lines lw 2 lt " + std::to_string(lt) + " title '" + m.material + " fit'";
     }
-    w.csv("fig8a_alpha_pdf.csv", "material,alpha_deg,pdf,fitted_lognormal_pdf", ra);
-    w.csv("fig8b_beta_pdf.csv", "material,beta_deg,pdf,fitted_normal_pdf", rb);
-    std::string pa = "set title 'Take-off angle alpha = atan(w/u) PDF (Fig. 8a)'\nset xlabel 'alpha (deg)'\nset ylabel 'PDF (1/deg)'\n"
-                     "set style fill transparent solid 0.35\nplot ";
-    std::string pb = "set title 'Lateral angle beta = atan(v/u) PDF (Fig. 8b)'\nset xlabel 'beta (deg)'\nset ylabel 'PDF (1/deg)'\n"
-                     "set style fill transparent solid 0.35\nplot ";
-    bool first = true;
-    int lt = 1;
-    for (const auto& m : sf.materials) {
-      const std::string sel = "(strcol(1) eq '" + m.material + "' ? ";
-      for (auto* pp : {&pa, &pb}) {
-        const std::string file = pp == &pa ? w.path("fig8a_alpha_pdf.csv") : w.path("fig8b_beta_pdf.csv");
-        *pp += std::string(first ? "" : ", ") + quote(file) + " skip 1 using 2:" + sel + "$3 : NaN) with boxes lt " +
-               std::to_string(lt) + " title '" + m.material + " runs', " + quote(file) + " skip 1 using 2:" + sel +
-               "$4 : NaN) with lines lw 2 lt " + std::to_string(lt) + " title '" + m.material + " fit'";
-      }
-      first = false;
-      ++lt;
-    }
-    w.plot("fig8a_alpha_pdf", pa);
-    w.plot("fig8b_beta_pdf", pb);
+    first = false;
+    ++lt;
   }
+  w.plot("fig8a_alpha_pdf", pa);
+  w.plot("fig8b_beta_pdf", pb);
+}
 
-  // ---- Markdown summary ----
-  std::ostringstream md;
-  md << "# Calibration report: " << c.name << "\n\n";
-  md << "Campaign `" << c.name << "` (hash `" << store.hash() << "`), accuracy preset `" << c.accuracy.name << "`, "
-     << results.size() << " of " << enumerate_cases(c).size() << " cases, runner `"
-     << (results.empty() ? "" : results.front().runner) << "`. Scheme: `../scheme.json` (producer `"
-     << scheme["provenance"].value("producer", "") << "`, " << scheme["provenance"].value("date", "") << ").\n\n";
-  md << "Intervals are 95% bootstrap intervals over beds (" << sf.options.bootstrap_replicates
-     << " replicates, whole beds resampled, expanded for the number of beds); n is the number of samples behind a value. "
-        "KS p-values are against the fitted distribution with estimated parameters (conservative).\n\n";
-  for (const auto& m : sf.materials) {
-    SeedValues sv{};
-    const bool has_seed = seed_values(m.material, sv);
-    const double s = m.speed_sigma_ln.value;
-    md << "## Table 3: " << m.material << " (" << m.beds << " case results on " << m.physical_beds << " beds)\n\n";
-    md << "| Item | Function | Fitted here: value [95% interval] (n) | Seed (Table 3) |\n|---|---|---|---|\n";
-    md << "| u*t | Eq. 12, A_N (sqrt form) | " << est(m.A_N) << " | 0.111 |\n";
-    md << "| N_e | Eq. 13, xi | " << est(m.xi) << " | ~1e-2 (Sec. 3.2: ten times 1e-3; not printed) |\n";
-    md << "| CV | lognormal, median = a + b u* | a = " << est(m.speed_median_a) << " m/s, b = " << est(m.speed_median_b)
-       << " | (mean form below) |\n";
-    md << "| CV | sigma_ln | " << est(m.speed_sigma_ln) << "; KS p = " << g(m.speed_sigma_ln.ks_p, 3) << " | "
-       << (has_seed ? g(std::sqrt(std::log(1 + sv.cv * sv.cv)), 4) + " (from std = 0.21 mean)" : "-") << " |\n";
-    md << "| CV | mean = a' + b' u* (group means fitted directly) | a' = " << est(m.speed_mean_a) << " m/s, b' = "
-       << est(m.speed_mean_b) << " | " << (has_seed ? "a' = " + g(sv.mean_a) + ", b' = " + g(sv.mean_b) : "-") << " |\n";
-    md << "| CV | std/mean (regression of group std on group mean) | " << est(m.speed_cv) << "; lognormal sqrt(exp(s^2)-1) = "
-       << g(std::sqrt(std::expm1(s * s)), 4) << " | " << (has_seed ? g(sv.cv) : "-") << " |\n";
-    md << "| alpha | lognormal, median (deg) | " << est(m.alpha_median_rad, 1.0 / kDeg) << "; KS p = "
-       << g(m.alpha_median_rad.ks_p, 3) << " | " << (has_seed ? g(sv.alpha_median_deg) : "-") << " |\n";
-    md << "| alpha | sigma_ln | " << est(m.alpha_sigma_ln) << " | " << (has_seed ? g(sv.alpha_sigma_ln) : "-") << " |\n";
-    md << "| beta | normal, mean (deg) | " << est(m.beta_mean_rad, 1.0 / kDeg) << "; KS p = " << g(m.beta_std_rad.ks_p, 3)
-       << " | 0 |\n";
-    md << "| beta | std (deg) | " << est(m.beta_std_rad, 1.0 / kDeg) << " | " << (has_seed ? g(sv.beta_std_deg) : "-") << " |\n\n";
-    if (m.beds_without_threshold > 0)
-      md << m.beds_without_threshold << " case(s) found no threshold within the search and are left out of A_N and xi.\n\n";
-  }
+// The summary's Table 3 for one material: fitted values beside the seed's.
+void summary_table3(std::ostringstream& md, const fit::MaterialFit& m) {
+  SeedValues sv{};
+  const bool has_seed = seed_values(m.material, sv);
+  const double s = m.speed_sigma_ln.value;
+  md << "## Table 3: " << m.material << " (" << m.beds << " case results on " << m.physical_beds << " beds)\n\n";
+  md << "| Item | Function | Fitted here: value [95% interval] (n) | Seed (Table 3) |\n|---|---|---|---|\n";
+  md << "| u*t | Eq. 12, A_N (sqrt form) | " << est(m.A_N) << " | 0.111 |\n";
+  md << "| N_e | Eq. 13, xi | " << est(m.xi) << " | ~1e-2 (Sec. 3.2: ten times 1e-3; not printed) |\n";
+  md << "| CV | lognormal, median = a + b u* | a = " << est(m.speed_median_a) << " m/s, b = " << est(m.speed_median_b)
+     << " | (mean form below) |\n";
+  md << "| CV | sigma_ln | " << est(m.speed_sigma_ln) << "; KS p = " << g(m.speed_sigma_ln.ks_p, 3) << " | "
+     << (has_seed ? g(std::sqrt(std::log(1 + sv.cv * sv.cv)), 4) + " (from std = 0.21 mean)" : "-") << " |\n";
+  md << "| CV | mean = a' + b' u* (group means fitted directly) | a' = " << est(m.speed_mean_a) << " m/s, b' = "
+     << est(m.speed_mean_b) << " | " << (has_seed ? "a' = " + g(sv.mean_a) + ", b' = " + g(sv.mean_b) : "-") << " |\n";
+  md << "| CV | std/mean (regression of group std on group mean) | " << est(m.speed_cv) << "; lognormal sqrt(exp(s^2)-1) = "
+     << g(std::sqrt(std::expm1(s * s)), 4) << " | " << (has_seed ? g(sv.cv) : "-") << " |\n";
+  md << "| alpha | lognormal, median (deg) | " << est(m.alpha_median_rad, 1.0 / kDeg) << "; KS p = "
+     << g(m.alpha_median_rad.ks_p, 3) << " | " << (has_seed ? g(sv.alpha_median_deg) : "-") << " |\n";
+  md << "| alpha | sigma_ln | " << est(m.alpha_sigma_ln) << " | " << (has_seed ? g(sv.alpha_sigma_ln) : "-") << " |\n";
+  md << "| beta | normal, mean (deg) | " << est(m.beta_mean_rad, 1.0 / kDeg) << "; KS p = " << g(m.beta_std_rad.ks_p, 3)
+     << " | 0 |\n";
+  md << "| beta | std (deg) | " << est(m.beta_std_rad, 1.0 / kDeg) << " | " << (has_seed ? g(sv.beta_std_deg) : "-") << " |\n\n";
+  if (m.beds_without_threshold > 0)
+    md << m.beds_without_threshold << " case(s) found no threshold within the search and are left out of A_N and xi.\n\n";
+}
+
+// The summary's threshold table (Fig. 2-3 in numbers).
+void summary_thresholds(std::ostringstream& md, const ReportData& r) {
   md << "## Thresholds per case (Fig. 2-3)\n\n| material | d (um) | F_phi (G) | beds | u*t mean (m/s) | min | max | t_crit mean (s) | Shao & Lu, A_N = 0.111 |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [k, gr] : groups) {
+  for (const auto& [k, gr] : r.groups) {
     const auto& [mat, d, coh] = k;
     double mean = NAN, tc = NAN, mn = NAN, mx = NAN;
     if (!gr.ut.empty()) {
@@ -452,8 +473,12 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
       for (double v : gr.tcrit) tc += v / gr.tcrit.size();
     }
     md << "| " << mat << " | " << g(d * 1e6) << " | " << g(coh) << " | " << gr.beds << " | " << g(mean) << " | " << g(mn)
-       << " | " << g(mx) << " | " << g(tc) << " | " << g(0.111 * fit::shao_lu_regressor(d, density[mat], coh, rho_f, grav)) << " |\n";
+       << " | " << g(mx) << " | " << g(tc) << " | " << g(0.111 * fit::shao_lu_regressor(d, r.density.at(mat), coh, r.rho_f, r.grav)) << " |\n";
   }
+}
+
+// The summary's cost section: wall and CPU time and particle-steps, per phase.
+void summary_cost(std::ostringstream& md, const std::vector<CaseResult>& results) {
   double wall = 0, ps = 0, bw = 0, tw = 0, rw = 0, bp = 0, tp = 0, rp = 0, cpu = 0, bc = 0, tc = 0, rc = 0;
   int probes = 0, at_rest = 0, built = 0, rate_runs = 0, eroded = 0;
   for (const auto& r : results) {
@@ -486,11 +511,52 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
      << "| bed build (" << built << " built, the others from the cache) | " << g(bw, 4) << " | " << g(bc, 4) << " | " << g(cpu > 0 ? 100 * bc / cpu : NAN, 3) << "% | " << g(bp, 4) << " |\n"
      << "| threshold search (" << probes << " probes, " << at_rest << " ended at rest) | " << g(tw, 4) << " | " << g(tc, 4) << " | " << g(cpu > 0 ? 100 * tc / cpu : NAN, 3) << "% | " << g(tp, 4) << " |\n"
      << "| rate runs (" << rate_runs << ", " << eroded << " ended with the bed eroded) | " << g(rw, 4) << " | " << g(rc, 4) << " | " << g(cpu > 0 ? 100 * rc / cpu : NAN, 3) << "% | " << g(rp, 4) << " |\n\n";
+}
+
+// summary.md: provenance, Table 3 per material, thresholds, cost, the figures written.
+std::string summary_markdown(const ResultStore& store, const ReportData& r, const json& scheme,
+                             const ReportSummary& written) {
+  const Campaign& c = r.c;
+  const std::vector<CaseResult>& results = r.results;
+  std::ostringstream md;
+  md << "# Calibration report: " << c.name << "\n\n";
+  md << "Campaign `" << c.name << "` (hash `" << store.hash() << "`), accuracy preset `" << c.accuracy.name << "`, "
+     << results.size() << " of " << enumerate_cases(c).size() << " cases, runner `"
+     << (results.empty() ? "" : results.front().runner) << "`. Scheme: `../scheme.json` (producer `"
+     << scheme["provenance"].value("producer", "") << "`, " << scheme["provenance"].value("date", "") << ").\n\n";
+  md << "Intervals are 95% bootstrap intervals over beds (" << r.sf.options.bootstrap_replicates
+     << " replicates, whole beds resampled, expanded for the number of beds); n is the number of samples behind a value. "
+        "KS p-values are against the fitted distribution with estimated parameters (conservative).\n\n";
+  for (const auto& m : r.sf.materials) summary_table3(md, m);
+  summary_thresholds(md, r);
+  summary_cost(md, results);
   md << "## Figures\n\n";
-  for (const auto& f : w.summary.figures) md << "- `" << f << ".png` (data: `" << f << "*.csv`, script: `" << f << ".gp`)\n";
-  for (const auto& wn : w.summary.warnings) md << "\n> warning: " << wn << "\n";
+  for (const auto& f : written.figures) md << "- `" << f << ".png` (data: `" << f << "*.csv`, script: `" << f << ".gp`)\n";
+  for (const auto& wn : written.warnings) md << "\n> warning: " << wn << "\n";
+  return md.str();
+}
+
+}  // namespace
+
+std::string gnuplot_program() {
+  const char* e = std::getenv("ENTRAIN_GNUPLOT");
+  return (e && *e) ? std::string(e) : std::string("gnuplot");
+}
+
+ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, const json& scheme,
+                           const std::string& dir) {
+  Writer w(dir);
+  const std::vector<CaseResult> results = store.load_all();
+  const ReportData r = report_data(store.campaign(), results, sf);
+  write_threshold_csv(w, r);
+  write_shao_lu_curves(w, r);
+  plot_thresholds(w, r.c);
+  figure_response_time(w, r);
+  figure_rate(w, r);
+  figure_speed(w, r);
+  figure_angles(w, r);
   const std::string sp = w.path("summary.md");
-  write_file_atomic(sp, md.str());
+  write_file_atomic(sp, summary_markdown(store, r, scheme, w.summary));
   w.summary.summary_path = sp;
   return w.summary;
 }

@@ -3,11 +3,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/constants.hpp"
+
 namespace entrain::cal {
 namespace {
 
 using nlohmann::json;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 template <class T>
 T field(const json& j, const char* key, const std::string& where) {
@@ -118,7 +119,7 @@ CaseResult case_result_from_json(const json& j) {
     x.window_start_s = field<double>(q, "window_start_s", wr);
     x.window_end_s = field<double>(q, "window_end_s", wr);
     x.steady = field<bool>(q, "steady", wr);
-    // Absent in stores written before the erosion end (2026-12-16): those runs never ended so.
+    // Absent in stores written by versions whose rate runs had no erosion end: those never ended so.
     x.ended_eroded = q.contains("ended_eroded") ? field<bool>(q, "ended_eroded", wr) : false;
     x.t_first_s = field<double>(q, "t_first_s", wr);
     const json t = field<json>(q, "takeoffs", wr);
@@ -168,7 +169,7 @@ fit::BedRecord to_bed_record(const CaseResult& r) {
     p.rate_sigma_per_m2_s = q.rate_sigma_per_m2_s;
     p.events = q.takeoffs.size();
     for (const TakeoffRecord& t : q.takeoffs)
-      p.takeoffs.push_back({t.speed_m_s, t.alpha_deg * kDeg, t.beta_deg * kDeg});
+      p.takeoffs.push_back({t.speed_m_s, t.alpha_deg * common::kRadPerDegree, t.beta_deg * common::kRadPerDegree});
     b.rates.push_back(std::move(p));
   }
   return b;

@@ -5,6 +5,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "calibrate/core/degrees.hpp"
 #include "entrain/entrain.h"
 
 #ifndef ENTRAIN_CALIBRATE_VERSION
@@ -15,7 +16,6 @@ namespace entrain::cal {
 namespace {
 
 using nlohmann::json;
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 // A fitted value object; the interval only when it is finite and holds the value (the format
 // requires lo <= value <= hi), the count only when >= 1.
@@ -88,11 +88,11 @@ json scheme_json(const fit::SchemeFit& f, const Campaign& c, const std::vector<C
                     {"sigma_ln", fitted(n, "take-off speed sigma_ln", m.speed_sigma_ln)}}}};
     mj["takeoff_angle_alpha"] = {{"distribution", "lognormal"},
                                  {"parameterization", "median_sigma_ln"},
-                                 {"median_deg", fitted(n, "alpha median", m.alpha_median_rad, kRadToDeg)},
+                                 {"median_deg", fitted(n, "alpha median", m.alpha_median_rad, kDegPerRad)},
                                  {"sigma_ln", fitted(n, "alpha sigma_ln", m.alpha_sigma_ln)}};
     mj["lateral_angle_beta"] = {{"distribution", "normal"},
-                                {"mean_deg", fitted(n, "beta mean", m.beta_mean_rad, kRadToDeg)},
-                                {"std_deg", fitted(n, "beta std", m.beta_std_rad, kRadToDeg)}};
+                                {"mean_deg", fitted(n, "beta mean", m.beta_mean_rad, kDegPerRad)},
+                                {"std_deg", fitted(n, "beta std", m.beta_std_rad, kDegPerRad)}};
     mats[n] = mj;
     char buf[512];
     std::snprintf(buf, sizeof buf,

@@ -10,11 +10,13 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "common/constants.hpp"
+#include "common/hash.hpp"
+
 namespace entrain::cal::fit {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kPi = 3.14159265358979323846;
 
 // Point estimates of one fit; NaN where the data do not determine a value.
 struct Point {
@@ -32,164 +34,181 @@ struct Detail {
   std::vector<SpeedGroup> groups;
 };
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
+// Eq. 12: u*t = A_N x, fitted with weights 1/x^2, i.e. the mean of u*t/x, so that the large
+// cohesions (large u*t) do not outweigh the cohesionless beds.
+void fit_threshold(const std::vector<const BedRecord*>& beds, const FitOptions& o, Point& p, Detail* detail) {
+  std::vector<double> x, y, w;
+  std::size_t missing = 0;
+  for (const BedRecord* b : beds) {
+    if (!b->threshold_found) {
+      ++missing;
+      continue;
+    }
+    const double r = shao_lu_regressor(b->diameter_m, b->density_kg_m3, b->cohesion_G,
+                                       o.rho_f_kg_m3, o.g_m_s2);
+    x.push_back(r);
+    y.push_back(b->u_star_t_m_s);
+    w.push_back(1.0 / (r * r));
   }
-  return h;
+  if (!x.empty()) p.A_N = fit_through_origin(x, y, w);
+  if (detail) {
+    detail->an_beds = x.size();
+    detail->beds_without_threshold = missing;
+  }
+}
+
+// Eq. 13: N_e d^3 = xi u* (1 - u*t^2/u*^2), with each bed's own measured threshold; scaling
+// by d^3 puts all diameters on one footing.
+void fit_rate(const std::vector<const BedRecord*>& beds, Point& p, Detail* detail) {
+  std::vector<double> x, y;
+  std::size_t nbeds = 0;
+  for (const BedRecord* b : beds) {
+    if (!b->threshold_found) continue;
+    bool used = false;
+    for (const RatePoint& r : b->rates) {
+      if (!(r.u_star_m_s > b->u_star_t_m_s)) continue;
+      const double ratio = b->u_star_t_m_s / r.u_star_m_s;
+      x.push_back(r.u_star_m_s * (1.0 - ratio * ratio));
+      y.push_back(r.rate_per_m2_s * std::pow(b->diameter_m, 3));
+      used = true;
+    }
+    nbeds += used ? 1 : 0;
+  }
+  if (!x.empty()) p.xi = fit_through_origin(x, y);
+  if (detail) {
+    detail->xi_points = x.size();
+    detail->xi_beds = nbeds;
+  }
+}
+
+// The take-offs of the beds: speeds per (d, cohesion, u* level) group, and all angles.
+struct TakeoffSample {
+  struct Group {
+    std::vector<double> v;
+    double u_sum = 0.0;
+  };
+  std::map<std::tuple<double, double, std::size_t>, Group> groups;
+  std::vector<double> alpha, beta;
+  std::size_t alpha_excluded = 0, beds_with = 0;
+};
+
+TakeoffSample collect_takeoffs(const std::vector<const BedRecord*>& beds) {
+  TakeoffSample s;
+  for (const BedRecord* b : beds) {
+    bool any = false;
+    for (std::size_t j = 0; j < b->rates.size(); ++j) {
+      const RatePoint& r = b->rates[j];
+      if (r.takeoffs.empty()) continue;
+      any = true;
+      TakeoffSample::Group& a = s.groups[{b->diameter_m, b->cohesion_G, j}];
+      for (const Takeoff& t : r.takeoffs) {
+        if (t.speed_m_s > 0.0) {
+          a.v.push_back(t.speed_m_s);
+          a.u_sum += r.u_star_m_s;
+        }
+        if (t.alpha_rad > 0.0)
+          s.alpha.push_back(t.alpha_rad);
+        else
+          ++s.alpha_excluded;
+        s.beta.push_back(t.beta_rad);
+      }
+    }
+    s.beds_with += any ? 1 : 0;
+  }
+  return s;
+}
+
+// Take-off speed: lognormal per group, then lines through the groups' medians and means, and
+// the spread about the median line. Returns the standardised log-speeds (for the KS test).
+std::vector<double> fit_speed(const std::vector<const BedRecord*>& beds, const TakeoffSample& s,
+                              const FitOptions& o, Point& p, Detail* detail) {
+  std::vector<double> gu, gmed, gmean, gstd, gn;
+  double ss_ln = 0.0;
+  std::size_t n_ln = 0;
+  for (const auto& [key, a] : s.groups) {
+    if (a.v.size() < o.min_group_takeoffs) continue;
+    const LognormalFit f = fit_lognormal(a.v, detail != nullptr);
+    const double u = a.u_sum / static_cast<double>(a.v.size());
+    gu.push_back(u);
+    gmed.push_back(f.median);
+    gmean.push_back(f.mean);
+    gstd.push_back(f.std);
+    gn.push_back(static_cast<double>(f.n));
+    ss_ln += f.sigma_ln * f.sigma_ln * static_cast<double>(f.n);
+    n_ln += f.n;
+    if (detail)
+      detail->groups.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), u, f});
+  }
+  const auto [umin, umax] = std::minmax_element(gu.begin(), gu.end());
+  if (gu.size() >= 2 && *umax > *umin) {
+    // Weights n: the variance of a group's median scales as 1/n.
+    const LineFit lm = fit_line(gu, gmed, gn);
+    const LineFit la = fit_line(gu, gmean, gn);
+    p.med_a = lm.a;
+    p.med_b = lm.b;
+    p.mean_a = la.a;
+    p.mean_b = la.b;
+    p.cv = fit_through_origin(gmean, gstd, gn);
+  }
+  // Spread: the log-width about the fitted median line, each take-off at its own u*, so that
+  // pooling beds whose u* differ (u* relative to each bed's threshold) does not widen it.
+  std::vector<double> z;
+  if (std::isfinite(p.med_a)) {
+    for (const BedRecord* b : beds)
+      for (const RatePoint& r : b->rates) {
+        const double med = p.med_a + p.med_b * r.u_star_m_s;
+        if (!(med > 0.0)) continue;
+        for (const Takeoff& t : r.takeoffs)
+          if (t.speed_m_s > 0.0) z.push_back(std::log(t.speed_m_s) - std::log(med));
+      }
+    double ss = 0.0;
+    for (double v : z) ss += v * v;
+    if (!z.empty()) p.sigma_ln = std::sqrt(ss / static_cast<double>(z.size()));
+  } else if (n_ln > 0) {
+    p.sigma_ln = std::sqrt(ss_ln / static_cast<double>(n_ln));
+  }
+  return z;
+}
+
+// Take-off angles: alpha lognormal, beta normal (Sec. 3.3).
+void fit_angles(const TakeoffSample& s, Point& p, Detail* detail) {
+  if (s.alpha.size() >= 2) {
+    const LognormalFit fa = fit_lognormal(s.alpha, detail != nullptr);
+    p.alpha_med = fa.median;
+    p.alpha_sig = fa.sigma_ln;
+    if (detail) detail->alpha_ks_p = fa.ks.p_value;
+  }
+  if (s.beta.size() >= 2) {
+    const NormalFit fb = fit_normal(s.beta, detail != nullptr);
+    p.beta_mean = fb.mean;
+    p.beta_std = fb.std;
+    if (detail) detail->beta_ks_p = fb.ks.p_value;
+  }
+}
+
+void fill_takeoff_detail(const TakeoffSample& s, std::vector<double> z, const Point& p, Detail& detail) {
+  std::size_t ns = 0;
+  for (const auto& [key, a] : s.groups) ns += a.v.size();
+  detail.speed_samples = ns;
+  detail.alpha_samples = s.alpha.size();
+  detail.beta_samples = s.beta.size();
+  detail.alpha_excluded = s.alpha_excluded;
+  detail.beds_with_takeoffs = s.beds_with;
+  // Goodness of the whole speed rule: standardised log-speeds against N(0, 1).
+  if (!z.empty() && p.sigma_ln > 0.0) {
+    for (double& v : z) v /= p.sigma_ln;
+    detail.speed_ks_p = ks_test(z, [](double v) { return normal_cdf(v, 0.0, 1.0); }).p_value;
+  }
 }
 
 Point fit_point(const std::vector<const BedRecord*>& beds, const FitOptions& o, Detail* detail) {
   Point p;
-  // Eq. 12: u*t = A_N x, fitted with weights 1/x^2, i.e. the mean of u*t/x, so that the large
-  // cohesions (large u*t) do not outweigh the cohesionless beds.
-  {
-    std::vector<double> x, y, w;
-    std::size_t missing = 0;
-    for (const BedRecord* b : beds) {
-      if (!b->threshold_found) {
-        ++missing;
-        continue;
-      }
-      const double r = shao_lu_regressor(b->diameter_m, b->density_kg_m3, b->cohesion_G,
-                                         o.rho_f_kg_m3, o.g_m_s2);
-      x.push_back(r);
-      y.push_back(b->u_star_t_m_s);
-      w.push_back(1.0 / (r * r));
-    }
-    if (!x.empty()) p.A_N = fit_through_origin(x, y, w);
-    if (detail) {
-      detail->an_beds = x.size();
-      detail->beds_without_threshold = missing;
-    }
-  }
-  // Eq. 13: N_e d^3 = xi u* (1 - u*t^2/u*^2), with each bed's own measured threshold; scaling
-  // by d^3 puts all diameters on one footing.
-  {
-    std::vector<double> x, y;
-    std::size_t nbeds = 0;
-    for (const BedRecord* b : beds) {
-      if (!b->threshold_found) continue;
-      bool used = false;
-      for (const RatePoint& r : b->rates) {
-        if (!(r.u_star_m_s > b->u_star_t_m_s)) continue;
-        const double ratio = b->u_star_t_m_s / r.u_star_m_s;
-        x.push_back(r.u_star_m_s * (1.0 - ratio * ratio));
-        y.push_back(r.rate_per_m2_s * std::pow(b->diameter_m, 3));
-        used = true;
-      }
-      nbeds += used ? 1 : 0;
-    }
-    if (!x.empty()) p.xi = fit_through_origin(x, y);
-    if (detail) {
-      detail->xi_points = x.size();
-      detail->xi_beds = nbeds;
-    }
-  }
-  // Take-off speed: lognormal per (d, cohesion, u* level) group, then lines through the groups.
-  {
-    struct Acc {
-      std::vector<double> v;
-      double u_sum = 0.0;
-    };
-    std::map<std::tuple<double, double, std::size_t>, Acc> groups;
-    std::vector<double> alpha, beta;
-    std::size_t alpha_excluded = 0, beds_with = 0;
-    for (const BedRecord* b : beds) {
-      bool any = false;
-      for (std::size_t j = 0; j < b->rates.size(); ++j) {
-        const RatePoint& r = b->rates[j];
-        if (r.takeoffs.empty()) continue;
-        any = true;
-        Acc& a = groups[{b->diameter_m, b->cohesion_G, j}];
-        for (const Takeoff& t : r.takeoffs) {
-          if (t.speed_m_s > 0.0) {
-            a.v.push_back(t.speed_m_s);
-            a.u_sum += r.u_star_m_s;
-          }
-          if (t.alpha_rad > 0.0)
-            alpha.push_back(t.alpha_rad);
-          else
-            ++alpha_excluded;
-          beta.push_back(t.beta_rad);
-        }
-      }
-      beds_with += any ? 1 : 0;
-    }
-    std::vector<double> gu, gmed, gmean, gstd, gn;
-    double ss_ln = 0.0;
-    std::size_t n_ln = 0;
-    for (auto& [key, a] : groups) {
-      if (a.v.size() < o.min_group_takeoffs) continue;
-      const LognormalFit f = fit_lognormal(a.v, detail != nullptr);
-      const double u = a.u_sum / static_cast<double>(a.v.size());
-      gu.push_back(u);
-      gmed.push_back(f.median);
-      gmean.push_back(f.mean);
-      gstd.push_back(f.std);
-      gn.push_back(static_cast<double>(f.n));
-      ss_ln += f.sigma_ln * f.sigma_ln * static_cast<double>(f.n);
-      n_ln += f.n;
-      if (detail)
-        detail->groups.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), u, f});
-    }
-    const auto [umin, umax] = std::minmax_element(gu.begin(), gu.end());
-    if (gu.size() >= 2 && *umax > *umin) {
-      // Weights n: the variance of a group's median scales as 1/n.
-      const LineFit lm = fit_line(gu, gmed, gn);
-      const LineFit la = fit_line(gu, gmean, gn);
-      p.med_a = lm.a;
-      p.med_b = lm.b;
-      p.mean_a = la.a;
-      p.mean_b = la.b;
-      p.cv = fit_through_origin(gmean, gstd, gn);
-    }
-    // Spread: the log-width about the fitted median line, each take-off at its own u*, so that
-    // pooling beds whose u* differ (u* relative to each bed's threshold) does not widen it.
-    std::vector<double> z;
-    if (std::isfinite(p.med_a)) {
-      for (const BedRecord* b : beds)
-        for (const RatePoint& r : b->rates) {
-          const double med = p.med_a + p.med_b * r.u_star_m_s;
-          if (!(med > 0.0)) continue;
-          for (const Takeoff& t : r.takeoffs)
-            if (t.speed_m_s > 0.0) z.push_back(std::log(t.speed_m_s) - std::log(med));
-        }
-      double ss = 0.0;
-      for (double v : z) ss += v * v;
-      if (!z.empty()) p.sigma_ln = std::sqrt(ss / static_cast<double>(z.size()));
-    } else if (n_ln > 0) {
-      p.sigma_ln = std::sqrt(ss_ln / static_cast<double>(n_ln));
-    }
-    if (alpha.size() >= 2) {
-      const LognormalFit fa = fit_lognormal(alpha, detail != nullptr);
-      p.alpha_med = fa.median;
-      p.alpha_sig = fa.sigma_ln;
-      if (detail) detail->alpha_ks_p = fa.ks.p_value;
-    }
-    if (beta.size() >= 2) {
-      const NormalFit fb = fit_normal(beta, detail != nullptr);
-      p.beta_mean = fb.mean;
-      p.beta_std = fb.std;
-      if (detail) detail->beta_ks_p = fb.ks.p_value;
-    }
-    if (detail) {
-      std::size_t ns = 0;
-      for (const auto& [key, a] : groups) ns += a.v.size();
-      detail->speed_samples = ns;
-      detail->alpha_samples = alpha.size();
-      detail->beta_samples = beta.size();
-      detail->alpha_excluded = alpha_excluded;
-      detail->beds_with_takeoffs = beds_with;
-      // Goodness of the whole speed rule: standardised log-speeds against N(0, 1).
-      if (!z.empty() && p.sigma_ln > 0.0) {
-        for (double& v : z) v /= p.sigma_ln;
-        detail->speed_ks_p = ks_test(z, [](double v) { return normal_cdf(v, 0.0, 1.0); }).p_value;
-      }
-    }
-  }
+  fit_threshold(beds, o, p, detail);
+  fit_rate(beds, p, detail);
+  const TakeoffSample s = collect_takeoffs(beds);
+  std::vector<double> z = fit_speed(beds, s, o, p, detail);
+  fit_angles(s, p, detail);
+  if (detail) fill_takeoff_detail(s, std::move(z), p, *detail);
   return p;
 }
 
@@ -236,7 +255,9 @@ Estimate make(double value, const std::vector<double>& boot, double level, std::
 double shao_lu_regressor(double diameter_m, double density_kg_m3, double cohesion_G,
                          double rho_f_kg_m3, double g_m_s2) {
   const double d = diameter_m;
-  const double m = kPi * d * d * d * density_kg_m3 / 6.0;
+  // Grain mass m = pi d^3 rho_p / 6, in this order: common::sphere_mass_kg multiplies in another
+  // order and differs in the last bit for most grains, which would move the fitted A_N.
+  const double m = common::kPi * d * d * d * density_kg_m3 / 6.0;
   const double gamma = cohesion_G * m * g_m_s2 / d;  // gamma = F_Phi / d
   return std::sqrt((density_kg_m3 - rho_f_kg_m3) / rho_f_kg_m3 * g_m_s2 * d + gamma / (rho_f_kg_m3 * d));
 }
@@ -265,7 +286,7 @@ SchemeFit fit_scheme(const std::vector<BedRecord>& beds_in, const FitOptions& o)
   for (const auto& [name, beds] : by_material) {
     Detail d;
     const Point p = fit_point(beds, o, &d);
-    gsl_rng_set(rng.get(), static_cast<unsigned long>((o.bootstrap_seed ^ fnv1a(name)) & 0xffffffffull));
+    gsl_rng_set(rng.get(), static_cast<unsigned long>((o.bootstrap_seed ^ common::fnv1a64(name)) & 0xffffffffull));
     // Resampling units: physical beds (records sharing a bed_key), in sorted order.
     std::map<std::string, std::vector<const BedRecord*>> by_bed;
     for (std::size_t i = 0; i < beds.size(); ++i)

@@ -8,11 +8,15 @@
 #include <numeric>
 #include <random>
 
+#include "calibrate/core/campaign_ranges.hpp"
+#include "calibrate/core/degrees.hpp"
+#include "common/hash.hpp"
+#include "common/range.hpp"
+
 namespace entrain::cal::study {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 std::string g(double v) {
   char buf[64];
@@ -81,19 +85,62 @@ const std::vector<Knob>& knobs() {
   return k;
 }
 
-void check_range(const std::string& field, double v, double lo, double hi, bool lo_open) {
-  const bool below = lo_open ? !(v > lo) : !(v >= lo);
-  if (!std::isfinite(v) || below || !(v <= hi))
-    throw StudyError(field + " must be in " + (lo_open ? "(" : "[") + g(lo) + ", " + g(hi) + "], got " + g(v));
+// The shared field helpers throw common::FieldError; the study's callers see a StudyError
+// "field must be in ...", as for the study's other checks.
+template <class F>
+void as_study_error(F&& check) {
+  try {
+    check();
+  } catch (const common::FieldError& e) {
+    throw StudyError(e.where() + " " + e.message());
+  }
 }
 
-std::uint64_t fnv(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
+void check_scale(const StudyScale& scale) {
+  const common::Range fraction = common::Range::open_closed(0.0, 1.0);
+  common::check_range("box_factor", scale.box_factor, fraction);
+  common::check_range("window_factor", scale.window_factor, fraction);
+  if (scale.max_repeats < 0 || scale.max_repeats > 1000)
+    throw StudyError("max_repeats must be in [0, 1000] (0 = no cap), got " + std::to_string(scale.max_repeats));
+}
+
+// The fixed case, with the campaign's rules (campaign_of() turns it into a campaign).
+void check_case(const StudyCase& c) {
+  common::check_range("case.diameter_um", c.diameter_m * 1e6, case_ranges::kDiameter_um, "um");
+  check_grain_density("case.material.density_kg_m3", c.material.density_kg_m3);
+  common::check_range("case.cohesion_G", c.cohesion_G, case_ranges::kCohesion_G);
+  common::check_range("case.u_star_eval_m_s", c.u_star_eval_m_s, common::Range::open_closed(0.0, 10.0));
+  if (c.u_star_factors.size() < 2)
+    throw StudyError("case.u_star_factors must hold at least 2 factors (mu_u = a + b u* needs two u*), got " +
+                     std::to_string(c.u_star_factors.size()));
+  for (double f : c.u_star_factors) common::check_range("case.u_star_factors[]", f, case_ranges::kUStarFactor);
+}
+
+// The name of configuration i: unique, and usable as a directory name.
+void check_config_name(const StudyDefinition& d, std::size_t i) {
+  const StudyConfig& k = d.configs[i];
+  if (k.name.empty() || k.name.size() > 63) throw StudyError("configs[" + std::to_string(i) + "].name must be 1 to 63 characters");
+  for (char ch : k.name)
+    if (!((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '-' || ch == '.'))
+      throw StudyError("configs[" + std::to_string(i) + "].name must use only [a-z0-9.-], got \"" + k.name + "\"");
+  for (std::size_t j = 0; j < i; ++j)
+    if (d.configs[j].name == k.name) throw StudyError("configs[" + std::to_string(i) + "].name duplicates \"" + k.name + "\"");
+}
+
+// A configuration's preset, with the ranges a campaign's overrides have.
+void check_preset(const StudyConfig& k) {
+  namespace r = preset_ranges;
+  const AccuracyPreset& p = k.preset;
+  const std::string f = "configs[" + k.name + "].";
+  common::check_range(f + "dt_fraction", p.dt_fraction, r::kDtFraction);
+  common::check_range(f + "box_x_d", p.box_x_d, r::kBox_d);
+  common::check_range(f + "box_y_d", p.box_y_d, r::kBox_d);
+  common::check_range(f + "box_z_d", p.box_z_d, r::kBox_d);
+  common::check_range(f + "threshold_window_s", p.threshold_window_s, r::kWindow_s);
+  common::check_range(f + "rate_duration_s", p.rate_duration_s, r::kWindow_s);
+  common::check_range(f + "rate_transient_s", p.rate_transient_s, common::Range::closed(0.0, p.rate_duration_s));
+  if (p.repeats < r::kRepeatsMin || p.repeats > r::kRepeatsMax)
+    throw StudyError(f + "repeats must be in [1, 1000], got " + std::to_string(p.repeats));
 }
 
 }  // namespace
@@ -103,10 +150,7 @@ Quantities::Quantities() {
 }
 
 StudyDefinition default_definition(const StudyScale& scale) {
-  check_range("box_factor", scale.box_factor, 0.0, 1.0, true);
-  check_range("window_factor", scale.window_factor, 0.0, 1.0, true);
-  if (scale.max_repeats < 0 || scale.max_repeats > 1000)
-    throw StudyError("max_repeats must be in [0, 1000] (0 = no cap), got " + std::to_string(scale.max_repeats));
+  as_study_error([&] { check_scale(scale); });
   const AccuracyPreset q = scaled(preset_by_name("quick"), scale);
   const AccuracyPreset s = scaled(preset_by_name("standard"), scale);
   const AccuracyPreset r = scaled(preset_by_name("reference"), scale);
@@ -129,38 +173,15 @@ StudyDefinition default_definition(const StudyScale& scale) {
 }
 
 void validate_definition(const StudyDefinition& d) {
-  const StudyCase& c = d.case_spec;
-  check_range("case.diameter_m", c.diameter_m, 1e-5, 1e-2, false);
-  check_range("case.material.density_kg_m3", c.material.density_kg_m3, 1.225, 1e5, true);
-  check_range("case.cohesion_G", c.cohesion_G, 0.0, 1e4, false);
-  check_range("case.u_star_eval_m_s", c.u_star_eval_m_s, 0.0, 10.0, true);
-  if (c.u_star_factors.size() < 2)
-    throw StudyError("case.u_star_factors must hold at least 2 factors (mu_u = a + b u* needs two u*), got " +
-                     std::to_string(c.u_star_factors.size()));
-  for (double f : c.u_star_factors) check_range("case.u_star_factors[]", f, 1.0, 100.0, true);
+  as_study_error([&] { check_case(d.case_spec); });
   if (d.bootstrap_replicates < 20 || d.bootstrap_replicates > 100000)
     throw StudyError("bootstrap_replicates must be in [20, 100000], got " + std::to_string(d.bootstrap_replicates));
   if (d.configs.empty()) throw StudyError("configs must not be empty");
   bool has_ref = false;
   for (std::size_t i = 0; i < d.configs.size(); ++i) {
-    const StudyConfig& k = d.configs[i];
-    if (k.name.empty() || k.name.size() > 63) throw StudyError("configs[" + std::to_string(i) + "].name must be 1 to 63 characters");
-    for (char ch : k.name)
-      if (!((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '-' || ch == '.'))
-        throw StudyError("configs[" + std::to_string(i) + "].name must use only [a-z0-9.-], got \"" + k.name + "\"");
-    for (std::size_t j = 0; j < i; ++j)
-      if (d.configs[j].name == k.name) throw StudyError("configs[" + std::to_string(i) + "].name duplicates \"" + k.name + "\"");
-    has_ref = has_ref || k.name == d.reference;
-    const AccuracyPreset& p = k.preset;
-    const std::string f = "configs[" + k.name + "].";
-    check_range(f + "dt_fraction", p.dt_fraction, 0.0, 0.2, true);
-    check_range(f + "box_x_d", p.box_x_d, 3.0, 1000.0, false);
-    check_range(f + "box_y_d", p.box_y_d, 3.0, 1000.0, false);
-    check_range(f + "box_z_d", p.box_z_d, 3.0, 1000.0, false);
-    check_range(f + "threshold_window_s", p.threshold_window_s, 0.0, 100.0, true);
-    check_range(f + "rate_duration_s", p.rate_duration_s, 0.0, 100.0, true);
-    check_range(f + "rate_transient_s", p.rate_transient_s, 0.0, p.rate_duration_s, false);
-    if (p.repeats < 1 || p.repeats > 1000) throw StudyError(f + "repeats must be in [1, 1000], got " + std::to_string(p.repeats));
+    check_config_name(d, i);
+    as_study_error([&] { check_preset(d.configs[i]); });
+    has_ref = has_ref || d.configs[i].name == d.reference;
   }
   if (!has_ref) throw StudyError("reference \"" + d.reference + "\" is not one of the configs");
 }
@@ -247,7 +268,7 @@ std::string config_hash(const StudyDefinition& d, const StudyConfig& c) {
   j["config"].erase("description");
   j["campaign_hash"] = campaign_hash(campaign_of(d, c));
   char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv("entrain-study-v2 (two-stage bootstrap)\n" + j.dump())));
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(common::fnv1a64("entrain-study-v2 (two-stage bootstrap)\n" + j.dump())));
   return buf;
 }
 
@@ -280,8 +301,8 @@ Quantities quantities_of(const std::vector<fit::BedRecord>& beds, double u_star_
   const fit::MaterialFit& m = f.materials.front();
   q.v[kXi] = m.xi.value;
   q.v[kMuU] = m.speed_median_a.value + m.speed_median_b.value * u_star_eval_m_s;
-  q.v[kAlphaMedian] = m.alpha_median_rad.value * kDeg;
-  q.v[kBetaWidth] = m.beta_std_rad.value * kDeg;
+  q.v[kAlphaMedian] = m.alpha_median_rad.value * kDegPerRad;
+  q.v[kBetaWidth] = m.beta_std_rad.value * kDegPerRad;
   for (double& x : q.v)
     if (!std::isfinite(x)) x = kNaN;
   return q;

@@ -1,4 +1,4 @@
-// The accuracy-cost study (issue 6, docs/accuracy.md): each accuracy preset and one-factor
+// The accuracy-cost study (docs/accuracy.md): each accuracy preset and one-factor
 // variations around the standard one run on one fixed small case; every configuration's
 // scheme quantities are compared with the reference configuration's, beside its CPU time.
 //

@@ -77,7 +77,7 @@ StudyDefinition definition_from_json(const json& j) {
       s.preset.threshold_window_s = get_d(p, "threshold_window_s", w);
       s.preset.rate_duration_s = get_d(p, "rate_duration_s", w);
       s.preset.rate_transient_s = get_d(p, "rate_transient_s", w);
-      // Absent in studies defined before the erosion end (2026-12-16), whose rate runs had none.
+      // Absent in studies defined by versions whose rate runs had no erosion end.
       s.preset.rate_max_erosion_d = p.contains("rate_max_erosion_d") ? get_d(p, "rate_max_erosion_d", w) : 0.0;
       s.preset.repeats = p.at("repeats").get<int>();
       s.preset.frozen_depth_d = get_d(p, "frozen_depth_d", w);

@@ -1,26 +1,27 @@
-# Tests of calibrate/ (issue 5). Fast: the whole folder runs in well under a minute.
+# Tests of calibrate/: one executable per part (fit, core, study) and the command-level test.
+# Fast: the whole folder runs in well under a minute. The parts' libraries are built with the
+# tools (ENTRAIN_BUILD_TOOLS).
+if(NOT ENTRAIN_BUILD_TOOLS)
+  return()
+endif()
 set(ENTRAIN_CAL_TEST_DEFS ENTRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(test_calibrate_fit test_fit.cpp)
 target_include_directories(test_calibrate_fit PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(test_calibrate_fit PRIVATE entrain_calfit GTest::gtest_main entrain_warnings)
+target_link_libraries(test_calibrate_fit PRIVATE entrain_calibrate_fit GTest::gtest_main entrain_warnings)
 gtest_discover_tests(test_calibrate_fit PROPERTIES LABELS calibrate)
-
-if(NOT TARGET entrain_calibrate)
-  return()
-endif()
 
 add_executable(test_calibrate_core test_campaign.cpp test_pipeline.cpp)
 entrain_sanitize_io_sources_at_O0(test_campaign.cpp test_pipeline.cpp)
 target_include_directories(test_calibrate_core PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_calibrate_core PRIVATE ${ENTRAIN_CAL_TEST_DEFS})
-target_link_libraries(test_calibrate_core PRIVATE entrain_calibrate entrain::entrain GTest::gtest_main entrain_warnings)
+target_link_libraries(test_calibrate_core PRIVATE entrain_calibrate_core entrain::entrain GTest::gtest_main entrain_warnings)
 gtest_discover_tests(test_calibrate_core PROPERTIES LABELS calibrate)
 
 # TEST-ONLY: the command line with the synthetic runner, for the command-level tests.
 add_executable(entrain-calibrate-synthetic synthetic_calibrate_main.cpp)
 target_include_directories(entrain-calibrate-synthetic PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(entrain-calibrate-synthetic PRIVATE entrain_calibrate entrain_warnings)
+target_link_libraries(entrain-calibrate-synthetic PRIVATE entrain_calibrate_core entrain_warnings)
 
 find_program(ENTRAIN_MPIRUN NAMES mpirun mpiexec)
 set(ENTRAIN_CAL_MPI_TEST OFF)
@@ -30,7 +31,7 @@ endif()
 set(ENTRAIN_CAL_DEM_EXE "")
 # The tiny real DEM campaign runs in the plain builds; under ASan + UBSan the DEM is some 10x
 # slower, and its engine has its own sanitized tests (tests/dem), so it is left out there.
-if(TARGET entrain-calibrate AND NOT ENTRAIN_SANITIZE)
+if(NOT ENTRAIN_SANITIZE)
   set(ENTRAIN_CAL_DEM_EXE $<TARGET_FILE:entrain-calibrate>)
 endif()
 add_test(NAME calibrate.cli
@@ -43,3 +44,5 @@ add_test(NAME calibrate.cli
     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-work
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 set_tests_properties(calibrate.cli PROPERTIES LABELS calibrate TIMEOUT 300)
+
+add_subdirectory(study)

@@ -1,4 +1,4 @@
-# Command-level test of entrain-calibrate (issue 5), with the TEST-ONLY synthetic runner:
+# Command-level test of entrain-calibrate, with the TEST-ONLY synthetic runner:
 # one process, two shards + merge, a kill and resume, a changed campaign refused, and (MPI
 # builds) mpirun -n 2, all giving the same scheme. Args: SYNTH, DEM, MPIRUN, WITH_MPI, SRC, WORK.
 cmake_minimum_required(VERSION 3.19)

@@ -1,4 +1,4 @@
-// The fitting code against known distributions (issue 5, "Fits").
+// The fitting code against known distributions (docs/calibration.md, "Fits").
 #include "calibrate/fit/scheme_fit.hpp"
 #include "calibrate/fit/stats.hpp"
 #include "tests/calibrate/synthetic_model.hpp"

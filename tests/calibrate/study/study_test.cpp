@@ -13,6 +13,7 @@
 #include "calibrate/study/study_cli.hpp"
 #include "calibrate/study/study_report.hpp"
 #include "calibrate/study/study_run.hpp"
+#include "common/constants.hpp"
 
 namespace {
 
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 using namespace entrain::cal;
 using namespace entrain::cal::study;
 
-constexpr double kPi = 3.14159265358979323846;
+using entrain::common::kPi;
 
 // ---- synthetic beds with known distributions ----
 
