@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "calibrate/core/report.hpp"
 #include "calibrate/core/store.hpp"
 #include "calibrate/study/study_report.hpp"
 
@@ -25,11 +26,6 @@ std::string hms(double s) {
   else
     std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
   return buf;
-}
-
-std::string gnuplot_program() {
-  const char* g = std::getenv("ENTRAIN_GNUPLOT");
-  return (g && *g) ? g : "gnuplot";
 }
 
 // Writes the tables and the plot script; runs gnuplot unless told not to. Returns 0 or 1.
@@ -50,52 +46,117 @@ int report(const StudyDefinition& d, const std::vector<ConfigResult>& results, c
   return 0;
 }
 
-}  // namespace
-
-int study_main(int argc, const char* const* argv, const RunnerFactory& make_runner, std::ostream& out,
-               std::ostream& err) {
-  CLI::App app{"entrain-study: what accuracy costs in time (issue 6, docs/accuracy.md)"};
-  app.require_subcommand(1);
-  StudyScale scale;
-  scale.box_factor = 0.3;
-  scale.window_factor = 0.5;
-  scale.max_repeats = 2;
+// The command line's values; the defaults are the study's scale of docs/accuracy.md.
+struct StudyArgs {
+  StudyScale scale{0.3, 0.5, 2};
   std::string out_dir;
   std::vector<std::string> configs;
   int threads = 2, bootstrap = 400;
   double u_eval = 0.45, progress_s = 10.0;
   std::vector<double> u_factors{1.3, 2.0};
   bool no_plot = false;
+};
 
-  auto add_scale = [&](CLI::App* s) {
-    s->add_option("--box-factor", scale.box_factor, "footprint scale of every preset, (0, 1] (default 0.3)")
-        ->check(CLI::Range(1e-3, 1.0));
-    s->add_option("--window-factor", scale.window_factor, "time-window scale of every preset, (0, 1] (default 0.5)")
-        ->check(CLI::Range(1e-3, 1.0));
-    s->add_option("--max-repeats", scale.max_repeats, "cap on every preset's repeats, 0 = none (default 2)")
-        ->check(CLI::Range(0, 1000));
-    s->add_option("--u-star-eval", u_eval, "u* in m/s where mu_u = a + b u* is compared, (0, 10] (default 0.45)")
-        ->check(CLI::Range(1e-3, 10.0));
-    s->add_option("--u-star-factors", u_factors, "comma-separated u* / u*t of the rate runs, each in (1, 100], at least 2 (default 1.3,2)")
-        ->delimiter(',');
-    s->add_option("--bootstrap", bootstrap, "bootstrap replicates of the noise estimates, [20, 100000] (default 400)")
-        ->check(CLI::Range(20, 100000));
-  };
-  auto* run = app.add_subcommand("run", "run (or resume) the study, then write the tables and the plot");
-  run->add_option("--out", out_dir, "study directory (results, runs, tables, plot)")->required();
-  run->add_option("--configs", configs, "comma-separated configurations to run (default all; see list); the reference is always run")
+// The options that shape the definition (run and list take them).
+void add_scale_options(CLI::App* s, StudyArgs& a) {
+  s->add_option("--box-factor", a.scale.box_factor, "footprint scale of every preset, (0, 1] (default 0.3)")
+      ->check(CLI::Range(1e-3, 1.0));
+  s->add_option("--window-factor", a.scale.window_factor, "time-window scale of every preset, (0, 1] (default 0.5)")
+      ->check(CLI::Range(1e-3, 1.0));
+  s->add_option("--max-repeats", a.scale.max_repeats, "cap on every preset's repeats, 0 = none (default 2)")
+      ->check(CLI::Range(0, 1000));
+  s->add_option("--u-star-eval", a.u_eval, "u* in m/s where mu_u = a + b u* is compared, (0, 10] (default 0.45)")
+      ->check(CLI::Range(1e-3, 10.0));
+  s->add_option("--u-star-factors", a.u_factors, "comma-separated u* / u*t of the rate runs, each in (1, 100], at least 2 (default 1.3,2)")
       ->delimiter(',');
-  run->add_option("--threads", threads, "worker threads, one case each, [1, 64] (default 2)")->check(CLI::Range(1, 64));
-  run->add_option("--progress-interval", progress_s, "seconds between progress lines, [0.05, 3600] (default 10)")
-      ->check(CLI::Range(0.05, 3600.0));
-  run->add_flag("--no-plot", no_plot, "write the tables and the gnuplot script but do not run gnuplot");
-  add_scale(run);
-  auto* rep = app.add_subcommand("report", "tables and plot from the saved results of a study directory");
-  rep->add_option("--out", out_dir, "study directory")->required();
-  rep->add_flag("--no-plot", no_plot, "do not run gnuplot");
-  auto* list = app.add_subcommand("list", "print the configurations (JSON) for the given scale");
-  add_scale(list);
+  s->add_option("--bootstrap", a.bootstrap, "bootstrap replicates of the noise estimates, [20, 100000] (default 400)")
+      ->check(CLI::Range(20, 100000));
+}
 
+struct StudyCommands {
+  CLI::App *run, *report, *list;
+};
+
+StudyCommands add_commands(CLI::App& app, StudyArgs& a) {
+  StudyCommands c{};
+  c.run = app.add_subcommand("run", "run (or resume) the study, then write the tables and the plot");
+  c.run->add_option("--out", a.out_dir, "study directory (results, runs, tables, plot)")->required();
+  c.run->add_option("--configs", a.configs, "comma-separated configurations to run (default all; see list); the reference is always run")
+      ->delimiter(',');
+  c.run->add_option("--threads", a.threads, "worker threads, one case each, [1, 64] (default 2)")->check(CLI::Range(1, 64));
+  c.run->add_option("--progress-interval", a.progress_s, "seconds between progress lines, [0.05, 3600] (default 10)")
+      ->check(CLI::Range(0.05, 3600.0));
+  c.run->add_flag("--no-plot", a.no_plot, "write the tables and the gnuplot script but do not run gnuplot");
+  add_scale_options(c.run, a);
+  c.report = app.add_subcommand("report", "tables and plot from the saved results of a study directory");
+  c.report->add_option("--out", a.out_dir, "study directory")->required();
+  c.report->add_flag("--no-plot", a.no_plot, "do not run gnuplot");
+  c.list = app.add_subcommand("list", "print the configurations (JSON) for the given scale");
+  add_scale_options(c.list, a);
+  return c;
+}
+
+// The definition the options give (run, list); StudyError for a bad value.
+StudyDefinition definition_of(const StudyArgs& a) {
+  StudyDefinition d = default_definition(a.scale);
+  d.case_spec.u_star_eval_m_s = a.u_eval;
+  d.case_spec.u_star_factors = a.u_factors;
+  d.bootstrap_replicates = a.bootstrap;
+  if (!a.configs.empty()) d = select_configs(d, a.configs);
+  validate_definition(d);
+  return d;
+}
+
+// `report`: the tables and plot of the study saved in --out.
+int report_saved(const StudyArgs& a, std::ostream& err) {
+  const std::string sj = (fs::path(a.out_dir) / "study.json").string();
+  if (!fs::exists(sj)) {
+    err << "entrain-study: error: --out " << a.out_dir << " holds no study (no study.json)\n";
+    return 2;
+  }
+  const StudyDefinition d = definition_from_json(nlohmann::json::parse(read_file(sj)));
+  return report(d, load_finished(a.out_dir, d), a.out_dir, !a.no_plot, err);
+}
+
+void print_progress(const StudyProgress& p, std::ostream& err) {
+  char head[160];
+  std::snprintf(head, sizeof head, "[entrain-study] %zu/%zu configs (%zu resumed)", p.configs_done, p.configs_total,
+                p.configs_resumed);
+  err << head;
+  if (!p.current.empty()) {
+    err << " | " << p.current << ": " << p.current_cases_done << "/" << p.current_cases_total << " cases";
+    for (const std::string& r : p.running) err << ", " << r;
+  } else if (!p.last_finished.empty()) {
+    err << " | finished " << p.last_finished;
+  }
+  err << " | elapsed " << hms(p.elapsed_s) << " | ETA " << (p.eta_s >= 0.0 ? hms(p.eta_s) : std::string("?")) << "\n";
+}
+
+// `run`: the study, then its tables and plot.
+int run_and_report(const StudyDefinition& d, const StudyArgs& a, const RunnerFactory& make_runner, std::ostream& err) {
+  StudyOptions o;
+  o.threads = a.threads;
+  o.progress_interval_s = a.progress_s;
+  o.on_progress = [&err](const StudyProgress& p) { print_progress(p, err); };
+  try {
+    err << "entrain-study: " << d.configs.size() << " configurations, reference \"" << d.reference << "\", "
+        << a.threads << " threads, results in " << a.out_dir << "\n";
+    const std::vector<ConfigResult> res = run_study(d, a.out_dir, make_runner, o);
+    return report(d, res, a.out_dir, !a.no_plot, err);
+  } catch (const std::exception& e) {
+    err << "entrain-study: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace
+
+int study_main(int argc, const char* const* argv, const RunnerFactory& make_runner, std::ostream& out,
+               std::ostream& err) {
+  CLI::App app{"entrain-study: what accuracy costs in time (docs/accuracy.md)"};
+  app.require_subcommand(1);
+  StudyArgs a;
+  const StudyCommands cmd = add_commands(app, a);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -104,21 +165,8 @@ int study_main(int argc, const char* const* argv, const RunnerFactory& make_runn
 
   StudyDefinition d;
   try {
-    if (rep->parsed()) {
-      const std::string sj = (fs::path(out_dir) / "study.json").string();
-      if (!fs::exists(sj)) {
-        err << "entrain-study: error: --out " << out_dir << " holds no study (no study.json)\n";
-        return 2;
-      }
-      d = definition_from_json(nlohmann::json::parse(read_file(sj)));
-      return report(d, load_finished(out_dir, d), out_dir, !no_plot, err);
-    }
-    d = default_definition(scale);
-    d.case_spec.u_star_eval_m_s = u_eval;
-    d.case_spec.u_star_factors = u_factors;
-    d.bootstrap_replicates = bootstrap;
-    if (!configs.empty()) d = select_configs(d, configs);
-    validate_definition(d);
+    if (cmd.report->parsed()) return report_saved(a, err);
+    d = definition_of(a);
   } catch (const StudyError& e) {
     err << "entrain-study: error: " << e.what() << "\n";
     return 2;
@@ -126,36 +174,11 @@ int study_main(int argc, const char* const* argv, const RunnerFactory& make_runn
     err << "entrain-study: error: " << e.what() << "\n";
     return 1;
   }
-  if (list->parsed()) {
+  if (cmd.list->parsed()) {
     out << definition_to_json(d).dump(2) << "\n";
     return 0;
   }
-
-  StudyOptions o;
-  o.threads = threads;
-  o.progress_interval_s = progress_s;
-  o.on_progress = [&err](const StudyProgress& p) {
-    char head[160];
-    std::snprintf(head, sizeof head, "[entrain-study] %zu/%zu configs (%zu resumed)", p.configs_done, p.configs_total,
-                  p.configs_resumed);
-    err << head;
-    if (!p.current.empty()) {
-      err << " | " << p.current << ": " << p.current_cases_done << "/" << p.current_cases_total << " cases";
-      for (const std::string& r : p.running) err << ", " << r;
-    } else if (!p.last_finished.empty()) {
-      err << " | finished " << p.last_finished;
-    }
-    err << " | elapsed " << hms(p.elapsed_s) << " | ETA " << (p.eta_s >= 0.0 ? hms(p.eta_s) : std::string("?")) << "\n";
-  };
-  try {
-    err << "entrain-study: " << d.configs.size() << " configurations, reference \"" << d.reference << "\", "
-        << threads << " threads, results in " << out_dir << "\n";
-    const std::vector<ConfigResult> res = run_study(d, out_dir, make_runner, o);
-    return report(d, res, out_dir, !no_plot, err);
-  } catch (const std::exception& e) {
-    err << "entrain-study: error: " << e.what() << "\n";
-    return 1;
-  }
+  return run_and_report(d, a, make_runner, err);
 }
 
 }  // namespace entrain::cal::study

@@ -70,6 +70,119 @@ class CpuTimingRunner final : public CaseRunner {
   std::string run_;
 };
 
+// The study's progress and its ETA: the elapsed time scaled by the predicted cost of what is
+// left over the predicted cost of what this run has done.
+class ProgressTracker {
+ public:
+  ProgressTracker(const StudyDefinition& d, const std::vector<ConfigResult>& done, const StudyOptions& options)
+      : options_(options), t_start_(std::chrono::steady_clock::now()) {
+    prog_.configs_total = d.configs.size();
+    prog_.configs_resumed = done.size();
+    prog_.configs_done = done.size();
+    for (const StudyConfig& c : d.configs)
+      if (!is_done(done, c.name)) remaining_cost_ += predicted_cost(d, c);
+  }
+
+  void report() const {
+    if (options_.on_progress) options_.on_progress(prog_);
+  }
+
+  // Progress inside configuration `name`, of predicted cost `cost`.
+  void config_progress(const std::string& name, double cost, const ExecProgress& e) {
+    if (!options_.on_progress) return;
+    prog_.current = name;
+    prog_.current_cases_total = e.total;
+    prog_.current_cases_done = e.already_done + e.done;
+    prog_.running = e.running;
+    prog_.elapsed_s = elapsed();
+    double frac = e.total > 0 ? static_cast<double>(e.already_done + e.done) / static_cast<double>(e.total) : 0.0;
+    if (e.eta_s >= 0.0 && e.elapsed_s + e.eta_s > 0.0) frac = e.elapsed_s / (e.elapsed_s + e.eta_s);
+    const double work = done_cost_ + frac * cost;
+    prog_.eta_s = work > 0.0 && prog_.elapsed_s > 1.0 ? prog_.elapsed_s * (remaining_cost_ - work) / work : -1.0;
+    options_.on_progress(prog_);
+  }
+
+  void config_finished(const ConfigResult& r, double cost) {
+    done_cost_ += cost;
+    ++prog_.configs_done;
+    prog_.current.clear();
+    prog_.running.clear();
+    prog_.elapsed_s = elapsed();
+    prog_.eta_s = done_cost_ > 0.0 ? prog_.elapsed_s * (remaining_cost_ - done_cost_) / done_cost_ : -1.0;
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%s (%.1f CPU s)", r.name.c_str(), r.cpu_s);
+    prog_.last_finished = buf;
+  }
+
+  static bool is_done(const std::vector<ConfigResult>& done, const std::string& n) {
+    for (const ConfigResult& r : done)
+      if (r.name == n) return true;
+    return false;
+  }
+
+ private:
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start_).count();
+  }
+
+  const StudyOptions& options_;
+  const std::chrono::steady_clock::time_point t_start_;
+  StudyProgress prog_;
+  double remaining_cost_ = 0.0;
+  double done_cost_ = 0.0;  // predicted cost of what this run has finished
+};
+
+// The CPU times recorded for the cases of a configuration, in the cases' order.
+std::vector<double> case_cpu_times(const std::vector<CaseResult>& results, const std::string& cpu_dir,
+                                   const std::string& run) {
+  std::vector<double> cpu;
+  for (const CaseResult& k : results) {
+    const std::string p = cpu_path(cpu_dir, k.id);
+    if (!fs::exists(p))
+      throw StudyError(p + ": CPU time of case " + k.id + " is missing; delete " + run + " to recompute the configuration");
+    try {
+      cpu.push_back(json::parse(read_file(p)).at("cpu_s").get<double>());
+    } catch (const json::exception& e) {
+      throw StudyError(p + ": malformed CPU record (" + e.what() + ")");
+    }
+  }
+  return cpu;
+}
+
+// Runs (or resumes) one configuration's campaign and summarises it.
+ConfigResult run_config(const StudyDefinition& d, const StudyConfig& c, const std::string& out_dir,
+                        const RunnerFactory& make_runner, const StudyOptions& options, ProgressTracker& progress) {
+  const Campaign campaign = campaign_of(d, c);
+  const std::string run = run_dir(out_dir, c.name);
+  const std::string cpu_dir = (fs::path(out_dir) / "cpu" / c.name).string();
+  fs::create_directories(cpu_dir);
+  const ResultStore store = ResultStore::open_or_create(run, campaign);
+  // Each configuration builds its own beds (its own cache), so its CPU time includes them.
+  RunnerContext ctx;
+  ctx.store_dir = store.dir();
+  ctx.bed_cache_dir = (fs::path(run) / "bed-cache").string();
+  CpuTimingRunner runner(make_runner(campaign, ctx), cpu_dir);
+  const std::vector<CaseSpec> cases = enumerate_cases(campaign);
+  const double cost = predicted_cost(d, c);
+
+  ExecOptions eo;
+  eo.threads = options.threads;
+  eo.progress_interval_s = options.progress_interval_s;
+  eo.on_progress = [&](const ExecProgress& e) { progress.config_progress(c.name, cost, e); };
+  const ExecSummary s = execute(campaign, cases, store, runner, eo);
+  if (s.failed > 0) {
+    std::string list;
+    for (const std::string& e : s.errors) list += "\n  " + e;
+    throw StudyError("configuration \"" + c.name + "\": " + std::to_string(s.failed) +
+                     " cases failed (finished ones are saved; a rerun retries the others):" + list);
+  }
+  const std::vector<CaseResult> results = store.load_all();
+  ConfigResult r = summarise(d, c, results, case_cpu_times(results, cpu_dir, run));
+  write_file_atomic(result_path(out_dir, c.name), to_json(r).dump(1) + "\n");
+  progress.config_finished(r, cost);
+  return r;
+}
+
 }  // namespace
 
 json to_json(const ConfigResult& r) {
@@ -208,93 +321,18 @@ std::vector<ConfigResult> run_study(const StudyDefinition& d, const std::string&
   write_file_atomic((fs::path(out_dir) / "study.json").string(), definition_to_json(d).dump(1) + "\n");
 
   std::vector<ConfigResult> done = load_finished(out_dir, d);
-  auto is_done = [&](const std::string& n) {
-    for (const ConfigResult& r : done)
-      if (r.name == n) return true;
-    return false;
-  };
-  StudyProgress prog;
-  prog.configs_total = d.configs.size();
-  prog.configs_resumed = done.size();
-  prog.configs_done = done.size();
-  double remaining_cost = 0.0;
-  for (const StudyConfig& c : d.configs)
-    if (!is_done(c.name)) remaining_cost += predicted_cost(d, c);
-  double done_cost = 0.0;  // predicted cost of what this run has finished
-  const auto t_start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
-  if (options.on_progress) options.on_progress(prog);
-
+  ProgressTracker progress(d, done, options);
+  progress.report();
   // The reference first: the noise floor and every error need it.
   std::vector<const StudyConfig*> order;
   for (const StudyConfig& c : d.configs)
     if (c.name == d.reference) order.push_back(&c);
   for (const StudyConfig& c : d.configs)
     if (c.name != d.reference) order.push_back(&c);
-  for (const StudyConfig* cp : order) {
-    const StudyConfig& c = *cp;
-    if (is_done(c.name)) continue;
-    const Campaign campaign = campaign_of(d, c);
-    const std::string run = run_dir(out_dir, c.name);
-    const std::string cpu_dir = (fs::path(out_dir) / "cpu" / c.name).string();
-    fs::create_directories(cpu_dir);
-    const ResultStore store = ResultStore::open_or_create(run, campaign);
-    // Each configuration builds its own beds (its own cache), so its CPU time includes them.
-    RunnerContext ctx;
-    ctx.store_dir = store.dir();
-    ctx.bed_cache_dir = (fs::path(run) / "bed-cache").string();
-    CpuTimingRunner runner(make_runner(campaign, ctx), cpu_dir);
-    const std::vector<CaseSpec> cases = enumerate_cases(campaign);
-    const double cost = predicted_cost(d, c);
-
-    ExecOptions eo;
-    eo.threads = options.threads;
-    eo.progress_interval_s = options.progress_interval_s;
-    eo.on_progress = [&](const ExecProgress& e) {
-      if (!options.on_progress) return;
-      prog.current = c.name;
-      prog.current_cases_total = e.total;
-      prog.current_cases_done = e.already_done + e.done;
-      prog.running = e.running;
-      prog.elapsed_s = elapsed();
-      double frac = e.total > 0 ? static_cast<double>(e.already_done + e.done) / static_cast<double>(e.total) : 0.0;
-      if (e.eta_s >= 0.0 && e.elapsed_s + e.eta_s > 0.0) frac = e.elapsed_s / (e.elapsed_s + e.eta_s);
-      const double work = done_cost + frac * cost;
-      prog.eta_s = work > 0.0 && prog.elapsed_s > 1.0 ? prog.elapsed_s * (remaining_cost - work) / work : -1.0;
-      options.on_progress(prog);
-    };
-    const ExecSummary s = execute(campaign, cases, store, runner, eo);
-    if (s.failed > 0) {
-      std::string list;
-      for (const std::string& e : s.errors) list += "\n  " + e;
-      throw StudyError("configuration \"" + c.name + "\": " + std::to_string(s.failed) +
-                       " cases failed (finished ones are saved; a rerun retries the others):" + list);
-    }
-    std::vector<CaseResult> results = store.load_all();
-    std::vector<double> cpu;
-    for (const CaseResult& k : results) {
-      const std::string p = cpu_path(cpu_dir, k.id);
-      if (!fs::exists(p))
-        throw StudyError(p + ": CPU time of case " + k.id + " is missing; delete " + run + " to recompute the configuration");
-      try {
-        cpu.push_back(json::parse(read_file(p)).at("cpu_s").get<double>());
-      } catch (const json::exception& e) {
-        throw StudyError(p + ": malformed CPU record (" + e.what() + ")");
-      }
-    }
-    ConfigResult r = summarise(d, c, results, cpu);
-    write_file_atomic(result_path(out_dir, c.name), to_json(r).dump(1) + "\n");
-    done_cost += cost;
-    ++prog.configs_done;
-    prog.current.clear();
-    prog.running.clear();
-    prog.elapsed_s = elapsed();
-    prog.eta_s = done_cost > 0.0 ? prog.elapsed_s * (remaining_cost - done_cost) / done_cost : -1.0;
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "%s (%.1f CPU s)", c.name.c_str(), r.cpu_s);
-    prog.last_finished = buf;
-    done.push_back(std::move(r));
-    if (options.on_progress) options.on_progress(prog);
+  for (const StudyConfig* c : order) {
+    if (ProgressTracker::is_done(done, c->name)) continue;
+    done.push_back(run_config(d, *c, out_dir, make_runner, options, progress));
+    progress.report();
   }
   // Definition order.
   std::vector<ConfigResult> out;
