@@ -11,7 +11,7 @@ add_library(entrain_calibrate_fit STATIC
   fit/stats.cpp)
 add_library(entrain::calibrate_fit ALIAS entrain_calibrate_fit)
 target_include_directories(entrain_calibrate_fit PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(entrain_calibrate_fit PUBLIC GSL::gsl PRIVATE entrain::common entrain_warnings)
+target_link_libraries(entrain_calibrate_fit PUBLIC GSL::gsl entrain::common PRIVATE entrain_warnings)
 
 # core/: campaigns, result store, execution (threads, shards, MPI), scheme writer, report,
 # command line. Runner-agnostic: the DEM runner is linked into the executable only, so the

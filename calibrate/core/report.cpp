@@ -354,6 +354,14 @@ void write_speed_csv(Writer& w, const ReportData& r) {
   w.csv("fig7b_fitted_lines.csv", "material,u_star_m_s,fitted_mean_m_s,fitted_median_m_s", curve);
 }
 
+// The plot of one material's histogram (column 3, boxes) and its fitted PDF (column 4).
+std::string histogram_and_fit(const std::string& file, const std::string& sel, int lt, const std::string& material,
+                              const std::string& fit_title) {
+  return quote(file) + " skip 1 using 2:" + sel + "$3 : NaN) with boxes lt " + std::to_string(lt) + " title '" +
+         material + " runs', " + quote(file) + " skip 1 using 2:" + sel + "$4 : NaN) with lines lw 2 lt " +
+         std::to_string(lt) + " title '" + material + " " + fit_title + "'";
+}
+
 // Fig. 7: take-off speed PDF and mean vs u*.
 void figure_speed(Writer& w, const ReportData& r) {
   write_speed_csv(w, r);
@@ -365,10 +373,7 @@ void figure_speed(Writer& w, const ReportData& r) {
   int lt = 1;
   for (const auto& m : r.sf.materials) {
     const std::string sel = "(strcol(1) eq '" + m.material + "' ? ";
-    pa += std::string(first ? "" : ", ") + quote(w.path("fig7a_speed_pdf.csv")) + " skip 1 using 2:" + sel +
-          "$3 : NaN) with boxes lt " + std::to_string(lt) + " title '" + m.material + " runs', " +
-          quote(w.path("fig7a_speed_pdf.csv")) + " skip 1 using 2:" + sel + "$4 : NaN) with lines lw 2 lt " +
-          std::to_string(lt) + " title '" + m.material + " lognormal fit'";
+    pa += std::string(first ? "" : ", ") + histogram_and_fit(w.path("fig7a_speed_pdf.csv"), sel, lt, m.material, "lognormal fit");
     pb += std::string(first ? "" : ", ") + quote(w.path("fig7b_speed_vs_ustar.csv")) + " skip 1 using 4:" + sel +
           "$5 : NaN) with points pt 7 lt " + std::to_string(lt) + " title '" + m.material + " groups', " +
           quote(w.path("fig7b_fitted_lines.csv")) + " skip 1 using 2:" + sel + "$3 : NaN) with lines lw 2 lt " +
@@ -418,9 +423,7 @@ void figure_angles(Writer& w, const ReportData& r) {
     const std::string sel = "(strcol(1) eq '" + m.material + "' ? ";
     for (auto* pp : {&pa, &pb}) {
       const std::string file = pp == &pa ? w.path("fig8a_alpha_pdf.csv") : w.path("fig8b_beta_pdf.csv");
-      *pp += std::string(first ? "" : ", ") + quote(file) + " skip 1 using 2:" + sel + "$3 : NaN) with boxes lt " +
-             std::to_string(lt) + " title '" + m.material + " runs', " + quote(file) + " skip 1 using 2:" + sel +
-             "$4 : NaN) with lines lw 2 lt " + std::to_string(lt) + " title '" + m.material + " fit'";
+      *pp += std::string(first ? "" : ", ") + histogram_and_fit(file, sel, lt, m.material, "fit");
     }
     first = false;
     ++lt;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "calibrate/core/degrees.hpp"
+#include "common/constants.hpp"
 #include "entrain/entrain.h"
 
 #ifndef ENTRAIN_CALIBRATE_VERSION
@@ -52,10 +53,11 @@ fit::FitOptions fit_options_of(const Campaign& c) {
   return o;
 }
 
-json scheme_json(const fit::SchemeFit& f, const Campaign& c, const std::vector<CaseResult>& results,
-                 const SchemeWriteInfo& info) {
-  json mats = json::object();
-  std::vector<std::string> notes = {
+namespace {
+
+// How each value was fitted, for the scheme's notes (docs/calibration.md).
+std::vector<std::string> method_notes() {
+  return {
       "Fitted by entrain-calibrate from DEM runs; 95% intervals are percentile intervals of a "
       "bootstrap over beds (whole beds resampled, never single grains), expanded for the number of "
       "beds (Hesterberg); n is the number of samples behind each value (docs/calibration.md).",
@@ -67,42 +69,53 @@ json scheme_json(const fit::SchemeFit& f, const Campaign& c, const std::vector<C
       "median = a + b u* (weights n); sigma_ln is the log-width about that line.",
       "alpha: lognormal MLE of all take-offs with alpha > 0, alpha = atan2(w, u); beta = atan(v/u): "
       "normal MLE."};
-  for (const fit::MaterialFit& m : f.materials) {
-    const std::string& n = m.material;
-    json mj;
-    mj["constants"] = {{"particle_density_kg_m3", m.density_kg_m3},
-                       {"air_density_kg_m3", f.options.rho_f_kg_m3},
-                       {"gravity_m_s2", f.options.g_m_s2},
-                       {"air_kinematic_viscosity_m2_s", 1.5e-5}};
-    json an = fitted(n, "A_N", m.A_N);
-    an["form"] = "sqrt";
-    mj["threshold"] = {{"law", "shao_lu_2000"}, {"A_N", an}};
-    mj["cohesion"] = {{"rule", "F_phi_over_d"}, {"default_F_phi_over_weight", 0.0}};
-    mj["rate"] = {{"law", "shao_2008"}, {"xi", fitted(n, "xi", m.xi)}};
-    mj["takeoff_speed"] = {
-        {"distribution", "lognormal"},
-        {"location", {{"statistic", "median"},
-                      {"a_m_s", fitted(n, "take-off speed intercept a", m.speed_median_a)},
-                      {"b", fitted(n, "take-off speed slope b", m.speed_median_b)}}},
-        {"spread", {{"rule", "constant_sigma_ln"},
-                    {"sigma_ln", fitted(n, "take-off speed sigma_ln", m.speed_sigma_ln)}}}};
-    mj["takeoff_angle_alpha"] = {{"distribution", "lognormal"},
-                                 {"parameterization", "median_sigma_ln"},
-                                 {"median_deg", fitted(n, "alpha median", m.alpha_median_rad, kDegPerRad)},
-                                 {"sigma_ln", fitted(n, "alpha sigma_ln", m.alpha_sigma_ln)}};
-    mj["lateral_angle_beta"] = {{"distribution", "normal"},
-                                {"mean_deg", fitted(n, "beta mean", m.beta_mean_rad, kDegPerRad)},
-                                {"std_deg", fitted(n, "beta std", m.beta_std_rad, kDegPerRad)}};
-    mats[n] = mj;
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "%s: %zu case results on %zu beds, %zu without a threshold; goodness of fit (KS p, "
-                  "parameters estimated, so conservative): speed %.3g, alpha %.3g, beta %.3g; %zu take-offs "
-                  "with alpha <= 0 left out of the alpha fit.",
-                  n.c_str(), m.beds, m.physical_beds, m.beds_without_threshold, m.speed_sigma_ln.ks_p,
-                  m.alpha_median_rad.ks_p, m.beta_std_rad.ks_p, m.alpha_excluded);
-    notes.push_back(buf);
-  }
+}
+
+// One material of the scheme: constants, threshold, cohesion, rate, take-off speed and angles.
+json material_json(const fit::MaterialFit& m, const fit::FitOptions& o) {
+  const std::string& n = m.material;
+  json mj;
+  mj["constants"] = {{"particle_density_kg_m3", m.density_kg_m3},
+                     {"air_density_kg_m3", o.rho_f_kg_m3},
+                     {"gravity_m_s2", o.g_m_s2},
+                     {"air_kinematic_viscosity_m2_s", common::kAirKinematicViscosity_m2_s}};
+  json an = fitted(n, "A_N", m.A_N);
+  an["form"] = "sqrt";
+  mj["threshold"] = {{"law", "shao_lu_2000"}, {"A_N", an}};
+  mj["cohesion"] = {{"rule", "F_phi_over_d"}, {"default_F_phi_over_weight", 0.0}};
+  mj["rate"] = {{"law", "shao_2008"}, {"xi", fitted(n, "xi", m.xi)}};
+  mj["takeoff_speed"] = {
+      {"distribution", "lognormal"},
+      {"location", {{"statistic", "median"},
+                    {"a_m_s", fitted(n, "take-off speed intercept a", m.speed_median_a)},
+                    {"b", fitted(n, "take-off speed slope b", m.speed_median_b)}}},
+      {"spread", {{"rule", "constant_sigma_ln"},
+                  {"sigma_ln", fitted(n, "take-off speed sigma_ln", m.speed_sigma_ln)}}}};
+  mj["takeoff_angle_alpha"] = {{"distribution", "lognormal"},
+                               {"parameterization", "median_sigma_ln"},
+                               {"median_deg", fitted(n, "alpha median", m.alpha_median_rad, kDegPerRad)},
+                               {"sigma_ln", fitted(n, "alpha sigma_ln", m.alpha_sigma_ln)}};
+  mj["lateral_angle_beta"] = {{"distribution", "normal"},
+                              {"mean_deg", fitted(n, "beta mean", m.beta_mean_rad, kDegPerRad)},
+                              {"std_deg", fitted(n, "beta std", m.beta_std_rad, kDegPerRad)}};
+  return mj;
+}
+
+// The note on what a material's fit rests on.
+std::string material_note(const fit::MaterialFit& m) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%s: %zu case results on %zu beds, %zu without a threshold; goodness of fit (KS p, "
+                "parameters estimated, so conservative): speed %.3g, alpha %.3g, beta %.3g; %zu take-offs "
+                "with alpha <= 0 left out of the alpha fit.",
+                m.material.c_str(), m.beds, m.physical_beds, m.beds_without_threshold, m.speed_sigma_ln.ks_p,
+                m.alpha_median_rad.ks_p, m.beta_std_rad.ks_p, m.alpha_excluded);
+  return buf;
+}
+
+// The provenance: producer, date, the campaign and fit settings, and every seed used.
+json provenance_json(const fit::SchemeFit& f, const Campaign& c, const std::vector<CaseResult>& results,
+                     const SchemeWriteInfo& info) {
   std::set<std::uint64_t> seeds_set;
   for (const CaseResult& r : results) {
     seeds_set.insert(r.bed_seed);
@@ -120,12 +133,25 @@ json scheme_json(const fit::SchemeFit& f, const Campaign& c, const std::vector<C
   json seeds = json::array();
   seeds.push_back(c.seed);
   for (std::uint64_t s : seeds_set) seeds.push_back(s);
+  return {{"producer", info.producer}, {"date", info.date_utc}, {"settings", settings}, {"seeds", seeds}};
+}
+
+}  // namespace
+
+json scheme_json(const fit::SchemeFit& f, const Campaign& c, const std::vector<CaseResult>& results,
+                 const SchemeWriteInfo& info) {
+  json mats = json::object();
+  std::vector<std::string> notes = method_notes();
+  for (const fit::MaterialFit& m : f.materials) {
+    mats[m.material] = material_json(m, f.options);
+    notes.push_back(material_note(m));
+  }
   return json{{"format", "entrain-scheme"},
               {"version", 1},
               {"name", "calibrated-" + c.name},
               {"description", "Entrainment scheme fitted by entrain-calibrate to the DEM campaign \"" + c.name +
                                   "\" (" + c.accuracy.name + " preset). " + c.description},
-              {"provenance", {{"producer", info.producer}, {"date", info.date_utc}, {"settings", settings}, {"seeds", seeds}}},
+              {"provenance", provenance_json(f, c, results, info)},
               {"notes", notes},
               {"materials", mats}};
 }

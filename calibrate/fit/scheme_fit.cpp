@@ -255,12 +255,80 @@ Estimate make(double value, const std::vector<double>& boot, double level, std::
 double shao_lu_regressor(double diameter_m, double density_kg_m3, double cohesion_G,
                          double rho_f_kg_m3, double g_m_s2) {
   const double d = diameter_m;
-  // Grain mass m = pi d^3 rho_p / 6, in this order: common::sphere_mass_kg multiplies in another
-  // order and differs in the last bit for most grains, which would move the fitted A_N.
+  // Grain mass m = pi d^3 rho_p / 6, multiplied in this order. common::sphere_mass_kg
+  // (rho pi d^3 / 6) rounds differently: the regressor then moves in its last bit for 10 of the
+  // 24 (material, d, cohesion) of campaigns/jia-wang-table2.json, and with it the fitted A_N.
   const double m = common::kPi * d * d * d * density_kg_m3 / 6.0;
   const double gamma = cohesion_G * m * g_m_s2 / d;  // gamma = F_Phi / d
   return std::sqrt((density_kg_m3 - rho_f_kg_m3) / rho_f_kg_m3 * g_m_s2 * d + gamma / (rho_f_kg_m3 * d));
 }
+
+namespace {
+
+// Refits of o.bootstrap_replicates resamples of whole physical beds (records sharing a bed_key, in
+// sorted order); a degenerate refit is a Point of NaNs and counts in `failed`. Sets
+// `units_out` to the number of physical beds.
+std::vector<Point> bootstrap(const std::vector<const BedRecord*>& beds, const FitOptions& o, gsl_rng* rng,
+                             std::size_t& units_out, int& failed) {
+  std::map<std::string, std::vector<const BedRecord*>> by_bed;
+  for (std::size_t i = 0; i < beds.size(); ++i)
+    by_bed[beds[i]->bed_key.empty() ? "#" + std::to_string(i) : beds[i]->bed_key].push_back(beds[i]);
+  std::vector<const std::vector<const BedRecord*>*> units;
+  for (const auto& [key, recs] : by_bed) units.push_back(&recs);
+  units_out = units.size();
+  std::vector<Point> boot;
+  std::vector<const BedRecord*> pick;
+  for (int r = 0; r < o.bootstrap_replicates; ++r) {
+    pick.clear();
+    for (std::size_t k = 0; k < units.size(); ++k) {
+      const auto* u = units[gsl_rng_uniform_int(rng, units.size())];
+      pick.insert(pick.end(), u->begin(), u->end());
+    }
+    try {
+      boot.push_back(fit_point(pick, o, nullptr));
+    } catch (const std::invalid_argument&) {
+      ++failed;  // e.g. a replicate holding a single u* level
+      boot.push_back(Point{});
+    }
+  }
+  return boot;
+}
+
+// One material's estimates: the point fit, with its intervals (at level L) from the bootstrap
+// replicates over `nu` physical beds.
+MaterialFit material_fit(const std::string& name, const std::vector<const BedRecord*>& beds, const Point& p,
+                         const Detail& d, const std::vector<Point>& boot, std::size_t nu, double L) {
+  auto col = [&](double Point::*f) {
+    std::vector<double> v;
+    v.reserve(boot.size());
+    for (const Point& q : boot) v.push_back(q.*f);
+    return v;
+  };
+  MaterialFit m;
+  m.material = name;
+  m.density_kg_m3 = beds.front()->density_kg_m3;
+  m.beds = beds.size();
+  m.beds_without_threshold = d.beds_without_threshold;
+  m.alpha_excluded = d.alpha_excluded;
+  m.speed_groups = d.groups;
+  const std::size_t ng = d.groups.size();
+  m.physical_beds = nu;
+  m.A_N = make(p.A_N, col(&Point::A_N), L, nu, d.an_beds, d.an_beds);
+  m.xi = make(p.xi, col(&Point::xi), L, nu, d.xi_points, d.xi_beds);
+  m.speed_median_a = make(p.med_a, col(&Point::med_a), L, nu, d.speed_samples, d.beds_with_takeoffs);
+  m.speed_median_b = make(p.med_b, col(&Point::med_b), L, nu, d.speed_samples, d.beds_with_takeoffs);
+  m.speed_mean_a = make(p.mean_a, col(&Point::mean_a), L, nu, d.speed_samples, d.beds_with_takeoffs);
+  m.speed_mean_b = make(p.mean_b, col(&Point::mean_b), L, nu, d.speed_samples, d.beds_with_takeoffs);
+  m.speed_sigma_ln = make(p.sigma_ln, col(&Point::sigma_ln), L, nu, d.speed_samples, d.beds_with_takeoffs, d.speed_ks_p);
+  m.speed_cv = make(p.cv, col(&Point::cv), L, nu, ng, d.beds_with_takeoffs);
+  m.alpha_median_rad = make(p.alpha_med, col(&Point::alpha_med), L, nu, d.alpha_samples, d.beds_with_takeoffs, d.alpha_ks_p);
+  m.alpha_sigma_ln = make(p.alpha_sig, col(&Point::alpha_sig), L, nu, d.alpha_samples, d.beds_with_takeoffs, d.alpha_ks_p);
+  m.beta_mean_rad = make(p.beta_mean, col(&Point::beta_mean), L, nu, d.beta_samples, d.beds_with_takeoffs, d.beta_ks_p);
+  m.beta_std_rad = make(p.beta_std, col(&Point::beta_std), L, nu, d.beta_samples, d.beds_with_takeoffs, d.beta_ks_p);
+  return m;
+}
+
+}  // namespace
 
 SchemeFit fit_scheme(const std::vector<BedRecord>& beds_in, const FitOptions& o) {
   if (beds_in.empty()) throw std::invalid_argument("fit_scheme: no bed records");
@@ -287,57 +355,9 @@ SchemeFit fit_scheme(const std::vector<BedRecord>& beds_in, const FitOptions& o)
     Detail d;
     const Point p = fit_point(beds, o, &d);
     gsl_rng_set(rng.get(), static_cast<unsigned long>((o.bootstrap_seed ^ common::fnv1a64(name)) & 0xffffffffull));
-    // Resampling units: physical beds (records sharing a bed_key), in sorted order.
-    std::map<std::string, std::vector<const BedRecord*>> by_bed;
-    for (std::size_t i = 0; i < beds.size(); ++i)
-      by_bed[beds[i]->bed_key.empty() ? "#" + std::to_string(i) : beds[i]->bed_key].push_back(beds[i]);
-    std::vector<const std::vector<const BedRecord*>*> units;
-    for (const auto& [key, recs] : by_bed) units.push_back(&recs);
-    std::vector<Point> boot;
-    std::vector<const BedRecord*> pick;
-    for (int r = 0; r < o.bootstrap_replicates; ++r) {
-      pick.clear();
-      for (std::size_t k = 0; k < units.size(); ++k) {
-        const auto* u = units[gsl_rng_uniform_int(rng.get(), units.size())];
-        pick.insert(pick.end(), u->begin(), u->end());
-      }
-      try {
-        boot.push_back(fit_point(pick, o, nullptr));
-      } catch (const std::invalid_argument&) {
-        ++out.bootstrap_failed;  // e.g. a replicate holding a single u* level
-        boot.push_back(Point{});
-      }
-    }
-    auto col = [&](double Point::*f) {
-      std::vector<double> v;
-      v.reserve(boot.size());
-      for (const Point& q : boot) v.push_back(q.*f);
-      return v;
-    };
-    MaterialFit m;
-    m.material = name;
-    m.density_kg_m3 = beds.front()->density_kg_m3;
-    m.beds = beds.size();
-    m.beds_without_threshold = d.beds_without_threshold;
-    m.alpha_excluded = d.alpha_excluded;
-    m.speed_groups = d.groups;
-    const double L = o.level;
-    const std::size_t ng = d.groups.size();
-    const std::size_t nu = units.size();
-    m.physical_beds = nu;
-    m.A_N = make(p.A_N, col(&Point::A_N), L, nu, d.an_beds, d.an_beds);
-    m.xi = make(p.xi, col(&Point::xi), L, nu, d.xi_points, d.xi_beds);
-    m.speed_median_a = make(p.med_a, col(&Point::med_a), L, nu, d.speed_samples, d.beds_with_takeoffs);
-    m.speed_median_b = make(p.med_b, col(&Point::med_b), L, nu, d.speed_samples, d.beds_with_takeoffs);
-    m.speed_mean_a = make(p.mean_a, col(&Point::mean_a), L, nu, d.speed_samples, d.beds_with_takeoffs);
-    m.speed_mean_b = make(p.mean_b, col(&Point::mean_b), L, nu, d.speed_samples, d.beds_with_takeoffs);
-    m.speed_sigma_ln = make(p.sigma_ln, col(&Point::sigma_ln), L, nu, d.speed_samples, d.beds_with_takeoffs, d.speed_ks_p);
-    m.speed_cv = make(p.cv, col(&Point::cv), L, nu, ng, d.beds_with_takeoffs);
-    m.alpha_median_rad = make(p.alpha_med, col(&Point::alpha_med), L, nu, d.alpha_samples, d.beds_with_takeoffs, d.alpha_ks_p);
-    m.alpha_sigma_ln = make(p.alpha_sig, col(&Point::alpha_sig), L, nu, d.alpha_samples, d.beds_with_takeoffs, d.alpha_ks_p);
-    m.beta_mean_rad = make(p.beta_mean, col(&Point::beta_mean), L, nu, d.beta_samples, d.beds_with_takeoffs, d.beta_ks_p);
-    m.beta_std_rad = make(p.beta_std, col(&Point::beta_std), L, nu, d.beta_samples, d.beds_with_takeoffs, d.beta_ks_p);
-    out.materials.push_back(std::move(m));
+    std::size_t units = 0;
+    const std::vector<Point> boot = bootstrap(beds, o, rng.get(), units, out.bootstrap_failed);
+    out.materials.push_back(material_fit(name, beds, p, d, boot, units, o.level));
   }
   return out;
 }

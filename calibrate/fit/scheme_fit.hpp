@@ -4,6 +4,7 @@
 #pragma once
 
 #include "calibrate/fit/stats.hpp"
+#include "common/constants.hpp"
 
 #include <cstdint>
 #include <string>
@@ -43,8 +44,8 @@ struct BedRecord {
 };
 
 struct FitOptions {
-  double rho_f_kg_m3 = 1.225;  // Table 1
-  double g_m_s2 = 9.8;         // Table 1
+  double rho_f_kg_m3 = common::kAirDensity_kg_m3;  // Table 1
+  double g_m_s2 = common::kGravity_m_s2;           // Table 1
   int bootstrap_replicates = 1000;
   std::uint64_t bootstrap_seed = 20240613;
   double level = 0.95;
