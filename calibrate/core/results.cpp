@@ -21,6 +21,30 @@ T field(const json& j, const char* key, const std::string& where) {
   }
 }
 
+// One rate run of a case result; `wr` names it in errors.
+RateRecord rate_from_json(const json& q, const std::string& wr) {
+  RateRecord x;
+  x.u_star_m_s = field<double>(q, "u_star_m_s", wr);
+  x.rate_per_m2_s = field<double>(q, "rate_per_m2_s", wr);
+  x.rate_sigma_per_m2_s = field<double>(q, "rate_sigma_per_m2_s", wr);
+  x.count_in_window = field<std::int64_t>(q, "count_in_window", wr);
+  x.window_start_s = field<double>(q, "window_start_s", wr);
+  x.window_end_s = field<double>(q, "window_end_s", wr);
+  x.steady = field<bool>(q, "steady", wr);
+  // Absent in stores written by versions whose rate runs had no erosion end: those never ended so.
+  x.ended_eroded = q.contains("ended_eroded") ? field<bool>(q, "ended_eroded", wr) : false;
+  x.t_first_s = field<double>(q, "t_first_s", wr);
+  const json t = field<json>(q, "takeoffs", wr);
+  const auto sp = field<std::vector<double>>(t, "speed_m_s", wr + " takeoffs");
+  const auto al = field<std::vector<double>>(t, "alpha_deg", wr + " takeoffs");
+  const auto be = field<std::vector<double>>(t, "beta_deg", wr + " takeoffs");
+  const auto ti = field<std::vector<double>>(t, "time_s", wr + " takeoffs");
+  if (al.size() != sp.size() || be.size() != sp.size() || ti.size() != sp.size())
+    throw std::invalid_argument(wr + " takeoffs: columns differ in length");
+  for (std::size_t i = 0; i < sp.size(); ++i) x.takeoffs.push_back({sp[i], al[i], be[i], ti[i]});
+  return x;
+}
+
 }  // namespace
 
 json to_json(const CaseResult& r) {
@@ -109,29 +133,7 @@ CaseResult case_result_from_json(const json& j) {
   r.bed_from_cache = field<bool>(bed, "from_cache", wi + " bed");
   const json rates = field<json>(j, "rates", wi);
   if (!rates.is_array()) throw std::invalid_argument(wi + ": \"rates\" must be an array");
-  for (const json& q : rates) {
-    RateRecord x;
-    const std::string wr = wi + " rates[]";
-    x.u_star_m_s = field<double>(q, "u_star_m_s", wr);
-    x.rate_per_m2_s = field<double>(q, "rate_per_m2_s", wr);
-    x.rate_sigma_per_m2_s = field<double>(q, "rate_sigma_per_m2_s", wr);
-    x.count_in_window = field<std::int64_t>(q, "count_in_window", wr);
-    x.window_start_s = field<double>(q, "window_start_s", wr);
-    x.window_end_s = field<double>(q, "window_end_s", wr);
-    x.steady = field<bool>(q, "steady", wr);
-    // Absent in stores written by versions whose rate runs had no erosion end: those never ended so.
-    x.ended_eroded = q.contains("ended_eroded") ? field<bool>(q, "ended_eroded", wr) : false;
-    x.t_first_s = field<double>(q, "t_first_s", wr);
-    const json t = field<json>(q, "takeoffs", wr);
-    const auto sp = field<std::vector<double>>(t, "speed_m_s", wr + " takeoffs");
-    const auto al = field<std::vector<double>>(t, "alpha_deg", wr + " takeoffs");
-    const auto be = field<std::vector<double>>(t, "beta_deg", wr + " takeoffs");
-    const auto ti = field<std::vector<double>>(t, "time_s", wr + " takeoffs");
-    if (al.size() != sp.size() || be.size() != sp.size() || ti.size() != sp.size())
-      throw std::invalid_argument(wr + " takeoffs: columns differ in length");
-    for (std::size_t i = 0; i < sp.size(); ++i) x.takeoffs.push_back({sp[i], al[i], be[i], ti[i]});
-    r.rates.push_back(std::move(x));
-  }
+  for (const json& q : rates) r.rates.push_back(rate_from_json(q, wi + " rates[]"));
   const json cost = field<json>(j, "cost", wi);
   r.wall_s = field<double>(cost, "wall_s", wi + " cost");
   r.particle_steps = field<double>(cost, "particle_steps", wi + " cost");

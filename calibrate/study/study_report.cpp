@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -205,9 +206,65 @@ std::string summary_markdown(const Comparison& c, const StudyDefinition& d) {
   return o.str();
 }
 
+namespace {
+
+// The plot's x range: every configuration and the reference line, with a margin.
+std::pair<double, double> cpu_range(const Comparison& c) {
+  double cpu_lo = std::numeric_limits<double>::infinity(), cpu_hi = 0.0;
+  for (const ComparisonRow& r : c.rows)
+    if (std::isfinite(r.cpu_s) && r.cpu_s > 0.0) {
+      cpu_lo = std::min(cpu_lo, r.cpu_s);
+      cpu_hi = std::max(cpu_hi, r.cpu_s);
+    }
+  if (!(cpu_hi > 0.0)) cpu_lo = cpu_hi = 1.0;
+  cpu_lo /= 2.0;
+  cpu_hi *= 2.0;
+  return {cpu_lo, cpu_hi};
+}
+
+// Panel p (a quantity, or the combined error at p == kQuantityCount): its points and Pareto
+// front as data files beside the script, and its plot command.
+void write_panel(std::ostringstream& gp, const Comparison& c, int p, double ref_cpu,
+                 const std::function<std::string(const std::string&)>& path) {
+  const std::string tag = p < kQuantityCount ? quantity_name(p) : "combined";
+  std::vector<double> cost, err;
+  std::ostringstream pts;
+  pts << "# cpu_s rel_err config\n";
+  for (const ComparisonRow& r : c.rows) {
+    const double e = p < kQuantityCount ? r.error.v[p] : r.combined_error;
+    cost.push_back(r.cpu_s);
+    err.push_back(r.is_reference ? kNaN : e);
+    // An error of exactly 0 cannot be drawn on a log axis: shown at 1e-4.
+    if (!r.is_reference && std::isfinite(e)) pts << num(r.cpu_s) << " " << num(std::max(e, 1e-4)) << " " << r.name << "\n";
+  }
+  std::ostringstream fr;
+  fr << "# cpu_s rel_err config (Pareto front)\n";
+  for (std::size_t i : pareto_front(cost, err))
+    fr << num(cost[i]) << " " << num(std::max(err[i], 1e-4)) << " " << c.rows[i].name << "\n";
+  write_file_atomic(path("wp-" + tag + ".dat"), pts.str());
+  write_file_atomic(path("wp-" + tag + "-front.dat"), fr.str());
+  const double floor = p < kQuantityCount ? c.floor.floor.v[p] : c.floor.combined;
+  gp << "set title '" << (p < kQuantityCount ? quantity_label(p) : "combined (RMS of the five)") << "'\n";
+  gp << "unset arrow\n";
+  if (std::isfinite(ref_cpu))
+    gp << "set arrow from " << num(ref_cpu) << ", graph 0 to " << num(ref_cpu)
+       << ", graph 1 nohead dashtype 3 lc rgb 'gray40'\n";
+  gp << "plot 'wp-" << tag << ".dat' using 1:2 with points pt 7 ps 1.2 lc rgb '#1f77b4' title 'configuration', "
+     << "'' using 1:2:3 with labels offset char 0.6,0.6 left font ',7' notitle, "
+     << "'wp-" << tag << "-front.dat' using 1:2 with lines lw 2 lc rgb '#d62728' title 'Pareto front'";
+  if (std::isfinite(floor))
+    gp << ", " << num(floor) << " with lines dashtype 2 lw 2 lc rgb 'black' title 'noise floor " << pct(floor) << "'";
+  if (std::isfinite(ref_cpu)) gp << ", NaN with lines dashtype 3 lc rgb 'gray40' title 'reference CPU time'";
+  gp << "\n";
+}
+
+}  // namespace
+
 std::string write_outputs(const Comparison& c, const StudyDefinition& d, const std::string& out_dir) {
   fs::create_directories(out_dir);
-  auto path = [&](const std::string& f) { return (fs::path(out_dir) / f).string(); };
+  const std::function<std::string(const std::string&)> path = [&](const std::string& f) {
+    return (fs::path(out_dir) / f).string();
+  };
   write_file_atomic(path("accuracy.csv"), comparison_csv(c));
   write_file_atomic(path("noise-floor.csv"), noise_floor_csv(c));
   write_file_atomic(path("summary.md"), summary_markdown(c, d));
@@ -218,16 +275,7 @@ std::string write_outputs(const Comparison& c, const StudyDefinition& d, const s
   double ref_cpu = kNaN;
   for (const ComparisonRow& r : c.rows)
     if (r.is_reference) ref_cpu = r.cpu_s;
-  // The x range spans every configuration and the reference line, with a margin.
-  double cpu_lo = std::numeric_limits<double>::infinity(), cpu_hi = 0.0;
-  for (const ComparisonRow& r : c.rows)
-    if (std::isfinite(r.cpu_s) && r.cpu_s > 0.0) {
-      cpu_lo = std::min(cpu_lo, r.cpu_s);
-      cpu_hi = std::max(cpu_hi, r.cpu_s);
-    }
-  if (!(cpu_hi > 0.0)) cpu_lo = cpu_hi = 1.0;
-  cpu_lo /= 2.0;
-  cpu_hi *= 2.0;
+  const auto [cpu_lo, cpu_hi] = cpu_range(c);
   std::ostringstream gp;
   gp << "# Work-precision plot of the accuracy study (entrain-study); run: gnuplot work-precision.gp\n"
      << "set terminal pngcairo size 1500,900 font ',10'\n"
@@ -237,38 +285,7 @@ std::string write_outputs(const Comparison& c, const StudyDefinition& d, const s
      << "set termoption noenhanced\nset logscale xy\nset grid\nset key top right font ',8'\n"
      << "set xrange [" << num(cpu_lo) << ":" << num(cpu_hi) << "]\n"
      << "set xlabel 'CPU time of the configuration [s]'\nset ylabel 'relative error'\n";
-  for (int p = 0; p < panels; ++p) {
-    const std::string tag = p < kQuantityCount ? quantity_name(p) : "combined";
-    std::vector<double> cost, err;
-    std::ostringstream pts;
-    pts << "# cpu_s rel_err config\n";
-    for (const ComparisonRow& r : c.rows) {
-      const double e = p < kQuantityCount ? r.error.v[p] : r.combined_error;
-      cost.push_back(r.cpu_s);
-      err.push_back(r.is_reference ? kNaN : e);
-      // An error of exactly 0 cannot be drawn on a log axis: shown at 1e-4.
-      if (!r.is_reference && std::isfinite(e)) pts << num(r.cpu_s) << " " << num(std::max(e, 1e-4)) << " " << r.name << "\n";
-    }
-    std::ostringstream fr;
-    fr << "# cpu_s rel_err config (Pareto front)\n";
-    for (std::size_t i : pareto_front(cost, err))
-      fr << num(cost[i]) << " " << num(std::max(err[i], 1e-4)) << " " << c.rows[i].name << "\n";
-    write_file_atomic(path("wp-" + tag + ".dat"), pts.str());
-    write_file_atomic(path("wp-" + tag + "-front.dat"), fr.str());
-    const double floor = p < kQuantityCount ? c.floor.floor.v[p] : c.floor.combined;
-    gp << "set title '" << (p < kQuantityCount ? quantity_label(p) : "combined (RMS of the five)") << "'\n";
-    gp << "unset arrow\n";
-    if (std::isfinite(ref_cpu))
-      gp << "set arrow from " << num(ref_cpu) << ", graph 0 to " << num(ref_cpu)
-         << ", graph 1 nohead dashtype 3 lc rgb 'gray40'\n";
-    gp << "plot 'wp-" << tag << ".dat' using 1:2 with points pt 7 ps 1.2 lc rgb '#1f77b4' title 'configuration', "
-       << "'' using 1:2:3 with labels offset char 0.6,0.6 left font ',7' notitle, "
-       << "'wp-" << tag << "-front.dat' using 1:2 with lines lw 2 lc rgb '#d62728' title 'Pareto front'";
-    if (std::isfinite(floor))
-      gp << ", " << num(floor) << " with lines dashtype 2 lw 2 lc rgb 'black' title 'noise floor " << pct(floor) << "'";
-    if (std::isfinite(ref_cpu)) gp << ", NaN with lines dashtype 3 lc rgb 'gray40' title 'reference CPU time'";
-    gp << "\n";
-  }
+  for (int p = 0; p < panels; ++p) write_panel(gp, c, p, ref_cpu, path);
   gp << "unset multiplot\n";
   write_file_atomic(path("work-precision.gp"), gp.str());
   return path("work-precision.gp");
