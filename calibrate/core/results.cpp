@@ -3,11 +3,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/constants.hpp"
+
 namespace entrain::cal {
 namespace {
 
 using nlohmann::json;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 template <class T>
 T field(const json& j, const char* key, const std::string& where) {
@@ -18,6 +19,30 @@ T field(const json& j, const char* key, const std::string& where) {
   } catch (const json::exception& e) {
     throw std::invalid_argument(where + ": field \"" + key + "\" has the wrong type (" + e.what() + ")");
   }
+}
+
+// One rate run of a case result; `wr` names it in errors.
+RateRecord rate_from_json(const json& q, const std::string& wr) {
+  RateRecord x;
+  x.u_star_m_s = field<double>(q, "u_star_m_s", wr);
+  x.rate_per_m2_s = field<double>(q, "rate_per_m2_s", wr);
+  x.rate_sigma_per_m2_s = field<double>(q, "rate_sigma_per_m2_s", wr);
+  x.count_in_window = field<std::int64_t>(q, "count_in_window", wr);
+  x.window_start_s = field<double>(q, "window_start_s", wr);
+  x.window_end_s = field<double>(q, "window_end_s", wr);
+  x.steady = field<bool>(q, "steady", wr);
+  // Absent in stores written by versions whose rate runs had no erosion end: those never ended so.
+  x.ended_eroded = q.contains("ended_eroded") ? field<bool>(q, "ended_eroded", wr) : false;
+  x.t_first_s = field<double>(q, "t_first_s", wr);
+  const json t = field<json>(q, "takeoffs", wr);
+  const auto sp = field<std::vector<double>>(t, "speed_m_s", wr + " takeoffs");
+  const auto al = field<std::vector<double>>(t, "alpha_deg", wr + " takeoffs");
+  const auto be = field<std::vector<double>>(t, "beta_deg", wr + " takeoffs");
+  const auto ti = field<std::vector<double>>(t, "time_s", wr + " takeoffs");
+  if (al.size() != sp.size() || be.size() != sp.size() || ti.size() != sp.size())
+    throw std::invalid_argument(wr + " takeoffs: columns differ in length");
+  for (std::size_t i = 0; i < sp.size(); ++i) x.takeoffs.push_back({sp[i], al[i], be[i], ti[i]});
+  return x;
 }
 
 }  // namespace
@@ -108,29 +133,7 @@ CaseResult case_result_from_json(const json& j) {
   r.bed_from_cache = field<bool>(bed, "from_cache", wi + " bed");
   const json rates = field<json>(j, "rates", wi);
   if (!rates.is_array()) throw std::invalid_argument(wi + ": \"rates\" must be an array");
-  for (const json& q : rates) {
-    RateRecord x;
-    const std::string wr = wi + " rates[]";
-    x.u_star_m_s = field<double>(q, "u_star_m_s", wr);
-    x.rate_per_m2_s = field<double>(q, "rate_per_m2_s", wr);
-    x.rate_sigma_per_m2_s = field<double>(q, "rate_sigma_per_m2_s", wr);
-    x.count_in_window = field<std::int64_t>(q, "count_in_window", wr);
-    x.window_start_s = field<double>(q, "window_start_s", wr);
-    x.window_end_s = field<double>(q, "window_end_s", wr);
-    x.steady = field<bool>(q, "steady", wr);
-    // Absent in stores written before the erosion end (2026-12-16): those runs never ended so.
-    x.ended_eroded = q.contains("ended_eroded") ? field<bool>(q, "ended_eroded", wr) : false;
-    x.t_first_s = field<double>(q, "t_first_s", wr);
-    const json t = field<json>(q, "takeoffs", wr);
-    const auto sp = field<std::vector<double>>(t, "speed_m_s", wr + " takeoffs");
-    const auto al = field<std::vector<double>>(t, "alpha_deg", wr + " takeoffs");
-    const auto be = field<std::vector<double>>(t, "beta_deg", wr + " takeoffs");
-    const auto ti = field<std::vector<double>>(t, "time_s", wr + " takeoffs");
-    if (al.size() != sp.size() || be.size() != sp.size() || ti.size() != sp.size())
-      throw std::invalid_argument(wr + " takeoffs: columns differ in length");
-    for (std::size_t i = 0; i < sp.size(); ++i) x.takeoffs.push_back({sp[i], al[i], be[i], ti[i]});
-    r.rates.push_back(std::move(x));
-  }
+  for (const json& q : rates) r.rates.push_back(rate_from_json(q, wi + " rates[]"));
   const json cost = field<json>(j, "cost", wi);
   r.wall_s = field<double>(cost, "wall_s", wi + " cost");
   r.particle_steps = field<double>(cost, "particle_steps", wi + " cost");
@@ -168,7 +171,7 @@ fit::BedRecord to_bed_record(const CaseResult& r) {
     p.rate_sigma_per_m2_s = q.rate_sigma_per_m2_s;
     p.events = q.takeoffs.size();
     for (const TakeoffRecord& t : q.takeoffs)
-      p.takeoffs.push_back({t.speed_m_s, t.alpha_deg * kDeg, t.beta_deg * kDeg});
+      p.takeoffs.push_back({t.speed_m_s, t.alpha_deg * common::kRadPerDegree, t.beta_deg * common::kRadPerDegree});
     b.rates.push_back(std::move(p));
   }
   return b;
