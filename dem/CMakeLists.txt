@@ -27,13 +27,17 @@ if(OpenMP_CXX_FOUND)
 endif()
 # sqrt is never called on negative values in the kernels: let it inline without the errno path.
 target_compile_options(entrain_dem PRIVATE -fno-math-errno)
-# The pair kernels: no contraction into FMA, so that the scalar kernel (engine.cpp) and the
+# The pair kernels: no contraction into FMA, so that the scalar pass (force_pass.cpp) and the
 # vectorised pass in every ISA perform the same correctly rounded operations (bit-identical
 # forces). The pass is compiled once per ISA and chosen at run time (core/pair_pass.cpp);
 # -fno-trapping-math only lets the vectoriser evaluate both sides of a select (values unchanged).
 set(ENTRAIN_PAIR_PASS_FLAGS -ffp-contract=off -fno-trapping-math)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/engine.cpp
-  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The engine's own sources (everything the engine did in one file before it was split into
+# rooms): no contraction either, so that every operation rounds as the passes' do.
+set(ENTRAIN_ENGINE_SOURCES engine.cpp force_pass.cpp walls.cpp neighbour_list.cpp integrator.cpp
+  diagnostics.cpp state_file.cpp)
+list(TRANSFORM ENTRAIN_ENGINE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/core/)
+set_source_files_properties(${ENTRAIN_ENGINE_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/pair_pass_baseline.cpp
   PROPERTIES COMPILE_OPTIONS "${ENTRAIN_PAIR_PASS_FLAGS}")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64|i.86")
@@ -46,8 +50,8 @@ endif()
 
 if(ENTRAIN_NATIVE_ARCH)
   # Every source but the pair passes, whose ISA is their own (above): the baseline copy stays
-  # the portable reference (it has no AVX-512 path to compile). APPEND keeps engine.cpp's
-  # -ffp-contract=off, so the scalar kernel still matches the passes bit for bit.
+  # the portable reference (it has no AVX-512 path to compile). APPEND keeps the engine sources'
+  # -ffp-contract=off, so the scalar pass still matches the vectorised ones bit for bit.
   set(ENTRAIN_DEM_NATIVE_SOURCES ${ENTRAIN_DEM_SOURCES})
   list(FILTER ENTRAIN_DEM_NATIVE_SOURCES EXCLUDE REGEX "core/pair_pass_(baseline|avx2|avx512)\\.cpp$")
   set_property(SOURCE ${ENTRAIN_DEM_NATIVE_SOURCES} APPEND PROPERTY COMPILE_OPTIONS -march=native)

@@ -2,13 +2,15 @@
 // listed pairs it gathers the grains' data, computes the pair force, the two torques and the new history, branch-free,
 // over the structure-of-arrays pair list; the engine then scatters the results to grains in list
 // order. The same body is compiled three times (baseline x86-64, AVX2, AVX-512) in separate
-// translation units with -ffp-contract=off and picked at run time: every lane performs the same
-// correctly rounded IEEE operations in the same order as the scalar reference kernel in
-// engine.cpp, so all variants give bit-identical forces.
+// translation units with -ffp-contract=off and picked at run time: every lane evaluates the
+// contact law of dem/contact/ as the scalar reference pass (force_pass.cpp) does, the same
+// correctly rounded IEEE operations in the same order, so all variants give bit-identical forces.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+
+#include "dem/contact/law.hpp"
 
 namespace entrain::dem::detail {
 
@@ -26,7 +28,8 @@ struct PairPassArgs {
   std::size_t n = 0;  ///< at most kMaxPassBlock
   double Lx = 0.0, Ly = 0.0;    ///< periodic lengths
   double hLx = 0.0, hLy = 0.0;  ///< half lengths, +inf on a non-periodic axis
-  double two_bn = 0.0, inv_kstar = 0.0, two_bs_sqrt = 0.0, mu = 0.0, dt = 0.0;
+  contact::LawConstants law;  ///< from the material
+  double dt = 0.0;
   /// Per pair: force on i (j gets the opposite), and with rotation and friction the torques
   /// on i and on j. Zero for pairs apart.
   double *fx = nullptr, *fy = nullptr, *fz = nullptr;

@@ -9,11 +9,11 @@
 //      transpose of the packed grain lines (one load per 4 values and two shuffles per 4x4),
 //      where the compiler would emit a load and an insert per value and lane for A[4 * i + c];
 //   2. the per-pair pass over those rows (contiguous vector loads only).
-// Every expression repeats the scalar kernel of engine.cpp (pair_kernel) operation for
-// operation; the branches there become selects here. A select between a value and 1.0 (a
-// skipped rescale) or between a value and the unchanged input is exact, so the results are
-// bit-identical to the scalar kernel. Divisions and square roots are given safe operands in the
-// lanes whose result is discarded, so no lane computes NaN or traps.
+// The per-pair arithmetic is the contact law of dem/contact/, the functions the scalar pass
+// (force_pass.cpp) calls: written as conditional expressions, they become selects here. A select
+// between a value and 1.0 (a skipped rescale) or between a value and the unchanged input is
+// exact, so the results are bit-identical to the scalar pass. Divisions and square roots are
+// given safe operands in the lanes whose result is discarded, so no lane computes NaN or traps.
 
 // Rows of G (stride gs): 0-3 x y z r of j, 4-7 of i, 8-13 v and omega of i, 14-19 of j.
 // With AVX-512, rows 20-25 hold hx hy hz fn kn sq of the pairs in contact, in their order.
@@ -122,11 +122,13 @@ void gather(const entrain::dem::detail::PairPassArgs& a) {
   gather_scalar<ROT>(a, k);
 }
 
-/// The per-pair pass over the gathered rows.
+/// The per-pair pass over the gathered rows: the contact law (dem/contact/) in every lane.
 template <bool ROT, bool FRIC>
 void pass_rows(const entrain::dem::detail::PairPassArgs& a) {
+  namespace ct = entrain::dem::contact;
   const double* __restrict G = a.G;
   const std::size_t S = a.gs;
+  const std::ptrdiff_t Sd = static_cast<std::ptrdiff_t>(S);
   double* __restrict HX = a.HX;
   double* __restrict HY = a.HY;
   double* __restrict HZ = a.HZ;
@@ -143,78 +145,32 @@ void pass_rows(const entrain::dem::detail::PairPassArgs& a) {
   double* __restrict Tjy = a.tjy;
   double* __restrict Tjz = a.tjz;
   const double Lx = a.Lx, Ly = a.Ly, hLx = a.hLx, hLy = a.hLy;
-  const double two_bn = a.two_bn, inv_kstar = a.inv_kstar, two_bs_sqrt = a.two_bs_sqrt;
-  const double mu = a.mu, h = a.dt;
+  const ct::LawConstants law = a.law;
+  const double h = a.dt;
   const std::size_t n = a.n;
 #pragma omp simd
   for (std::size_t k = 0; k < n; ++k) {
-    double dx = G[kGxj * S + k] - G[kGxi * S + k];
-    double dy = G[(kGxj + 1) * S + k] - G[(kGxi + 1) * S + k];
+    const double dx = ct::minimum_image(G[kGxj * S + k] - G[kGxi * S + k], Lx, hLx);
+    const double dy = ct::minimum_image(G[(kGxj + 1) * S + k] - G[(kGxi + 1) * S + k], Ly, hLy);
     const double dz = G[(kGxj + 2) * S + k] - G[(kGxi + 2) * S + k];
-    dx = dx > hLx ? dx - Lx : (dx < -hLx ? dx + Lx : dx);
-    dy = dy > hLy ? dy - Ly : (dy < -hLy ? dy + Ly : dy);
     const double r2 = dx * dx + dy * dy + dz * dz;
     const double Ri = G[(kGxi + 3) * S + k], Rj = G[(kGxj + 3) * S + k];
-    const double rs = Ri + Rj;
-    const bool touch = r2 < rs * rs;
-    const double r = __builtin_sqrt(r2);
-    const bool pos = r > 0.0;
-    const double inv_r = 1.0 / (pos ? r : 1.0);
-    const double nx = pos ? dx * inv_r : 0.0, ny = pos ? dy * inv_r : 0.0,
-                 nz = pos ? dz * inv_r : 1.0;  // n points from i to j
-    const double delta = rs - r;
-    const double ai = Ri - 0.5 * delta, aj = Rj - 0.5 * delta;  // arms to the contact point
-    double vrx = G[kGvi * S + k] - G[kGvj * S + k], vry = G[(kGvi + 1) * S + k] - G[(kGvj + 1) * S + k],
-           vrz = G[(kGvi + 2) * S + k] - G[(kGvj + 2) * S + k];
-    if (ROT) {
-      const double sx = ai * G[(kGvi + 3) * S + k] + aj * G[(kGvj + 3) * S + k],
-                   sy = ai * G[(kGvi + 4) * S + k] + aj * G[(kGvj + 4) * S + k],
-                   sz = ai * G[(kGvi + 5) * S + k] + aj * G[(kGvj + 5) * S + k];
-      vrx += sy * nz - sz * ny;
-      vry += sz * nx - sx * nz;
-      vrz += sx * ny - sy * nx;
-    }
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    const double kn = KN[k];
-    const double Fn = kn * delta + (two_bn * SQ[k]) * vn;
+    const bool touch = ct::touching(r2, Ri, Rj);
+    const ct::PairContact c = ct::pair_contact(dx, dy, dz, r2, Ri, Rj);
+    double vrx, vry, vrz;
+    ct::pair_contact_velocity<ROT>(G + kGvi * S + k, G + kGvj * S + k, Sd, c, vrx, vry, vrz);
+    const double vn = ct::normal_velocity(vrx, vry, vrz, c.nx, c.ny, c.nz);
+    const ct::Coefficients co = ct::coefficients(law, KN[k], SQ[k]);
+    const double Fn = ct::normal_force(co.kn, co.cn, c.delta, vn);
     double ftx = 0.0, fty = 0.0, ftz = 0.0;
     double hx = HX[k], hy = HY[k], hz = HZ[k];
     if (FRIC) {
-      const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-      // rotate_history (tangential.hpp): drop the normal part, keep |h|.
-      const double hn = hx * nx + hy * ny + hz * nz;
-      const double old2 = hx * hx + hy * hy + hz * hz;
-      const bool turn = hn != 0.0;  // hn != 0 implies old2 > 0
-      const double x = hn * hn / (turn ? old2 : 1.0);
-      const double s = x < 1e-4 ? 1.0 + x * (0.5 + 0.375 * x)
-                                : (x < 1.0 ? 1.0 / __builtin_sqrt(x < 1.0 ? 1.0 - x : 1.0) : 0.0);
-      hx = turn ? (hx - hn * nx) * s : hx;
-      hy = turn ? (hy - hn * ny) * s : hy;
-      hz = turn ? (hz - hn * nz) * s : hz;
-      hx += vtx * h;
-      hy += vty * h;
-      hz += vtz * h;
-      const double ks = kn * inv_kstar;
-      const double cs = two_bs_sqrt * SQ[k];
-      // tangential_force (tangential.hpp): trial force, Coulomb cap, spring shrunk to the cap.
-      ftx = -ks * hx - cs * vtx;
-      fty = -ks * hy - cs * vty;
-      ftz = -ks * hz - cs * vtz;
-      const double cap = mu * __builtin_fabs(Fn);
-      const double f2 = ftx * ftx + fty * fty + ftz * ftz;
-      const bool slide = !(f2 <= cap * cap);  // implies f2 > 0
-      const double sf = slide ? cap / __builtin_sqrt(slide ? f2 : 1.0) : 1.0;
-      ftx *= sf;
-      fty *= sf;
-      ftz *= sf;
-      const double h2 = hx * hx + hy * hy + hz * hz;
-      const bool shrink = slide && ks * ks * h2 > cap * cap;  // implies h2 > 0
-      const double sh = shrink ? cap / (ks * __builtin_sqrt(shrink ? h2 : 1.0)) : 1.0;
-      hx *= sh;
-      hy *= sh;
-      hz *= sh;
+      double vtx, vty, vtz;
+      ct::advance_spring<true>(hx, hy, hz, vrx, vry, vrz, vn, c.nx, c.ny, c.nz, h, vtx, vty, vtz);
+      ct::tangential_force(co.ks, co.cs, ct::coulomb_limit(law.mu, Fn), hx, hy, hz, vtx, vty,
+                           vtz, ftx, fty, ftz);
     }
-    // Pairs apart forget their history (as the scalar kernel: zeroed only when some of it is
+    // Pairs apart forget their history (as the scalar pass: zeroed only when some of it is
     // non-zero, which keeps the sign of a zero) and exert nothing (+0 added to a sum is exact).
     const double fn_in = FN[k], hx_in = HX[k], hy_in = HY[k], hz_in = HZ[k];
     const bool keep = fn_in == 0.0 && hx_in == 0.0 && hy_in == 0.0 && hz_in == 0.0;
@@ -222,22 +178,23 @@ void pass_rows(const entrain::dem::detail::PairPassArgs& a) {
     HY[k] = touch ? hy : (keep ? hy_in : 0.0);
     HZ[k] = touch ? hz : (keep ? hz_in : 0.0);
     FN[k] = touch ? Fn : (keep ? fn_in : 0.0);
-    const double Fx = -Fn * nx + ftx, Fy = -Fn * ny + fty, Fz = -Fn * nz + ftz;
+    double Fx, Fy, Fz;
+    ct::force_on_i(Fn, c.nx, c.ny, c.nz, ftx, fty, ftz, Fx, Fy, Fz);
     Ox[k] = touch ? Fx : 0.0;
     Oy[k] = touch ? Fy : 0.0;
     Oz[k] = touch ? Fz : 0.0;
     if (ROT && FRIC) {
-      const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-      Tix[k] = touch ? ai * cx : 0.0;
-      Tiy[k] = touch ? ai * cy : 0.0;
-      Tiz[k] = touch ? ai * cz : 0.0;
-      Tjx[k] = touch ? aj * cx : 0.0;
-      Tjy[k] = touch ? aj * cy : 0.0;
-      Tjz[k] = touch ? aj * cz : 0.0;
+      double cx, cy, cz;
+      ct::torque_direction(c.nx, c.ny, c.nz, ftx, fty, ftz, cx, cy, cz);
+      Tix[k] = touch ? c.ai * cx : 0.0;
+      Tiy[k] = touch ? c.ai * cy : 0.0;
+      Tiz[k] = touch ? c.ai * cz : 0.0;
+      Tjx[k] = touch ? c.aj * cx : 0.0;
+      Tjy[k] = touch ? c.aj * cy : 0.0;
+      Tjz[k] = touch ? c.aj * cz : 0.0;
     }
   }
 }
-
 
 // The scatter, in list order: grain i's force and torque summed over its run and added to its
 // line when the run ends; grain j's line gets -F and its torque at once. The vector versions
