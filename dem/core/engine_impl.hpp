@@ -17,6 +17,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "dem/contact/coefficients.hpp"
+#include "dem/contact/geometry.hpp"
 #include "dem/core/engine.hpp"
 #include "dem/core/force_buffers.hpp"
 #include "dem/core/grains.hpp"
@@ -96,6 +98,9 @@ struct Engine::Impl {
   template <bool ROT, bool FRIC>
   void pair_kernel_simd(std::size_t kb, std::size_t ke, const KernelOut& o, detail::PairPassFn pass,
                         double* scratch, std::int32_t* iscratch);
+  bool bond_breaks(const contact::Coefficients& co, const contact::PairContact& c,
+                   const double* xi, double hx, double hy, double hz, std::uint64_t id_i,
+                   std::uint64_t id_j, const KernelOut& o) const;
   void reduce_thread_forces(std::size_t n);
   void add_gravity();
   void add_external_forces();

@@ -93,13 +93,26 @@ void Engine::Impl::pack() {
   }
 }
 
+/// A bonded pair's breaking test (bond.hpp); a broken bond is recorded at the contact point.
+bool Engine::Impl::bond_breaks(const contact::Coefficients& co, const contact::PairContact& c,
+                               const double* xi, double hx, double hy, double hz,
+                               std::uint64_t id_i, std::uint64_t id_j, const KernelOut& o) const {
+  double fb = 0.0;
+  const contact::BondCheck bc =
+      contact::check_bond(co, c.delta, hx, hy, hz, cfg.bond_strength_N, fb);
+  if (bc == contact::BondCheck::intact) return false;
+  const Vec3 at{xi[0] + c.ai * c.nx, xi[1] + c.ai * c.ny, xi[2] + c.ai * c.nz};
+  const BondBreak mode = bc == contact::BondCheck::tension ? BondBreak::tension : BondBreak::shear;
+  o.broken->push_back(broken_bond(id_i, id_j, at, time, steps, mode, fb));
+  return true;
+}
+
 /// The scalar pair pass, the reference (and the only pass with bonds): the contact law per
 /// listed pair, in list order.
 template <bool ROT, bool FRIC, bool BOND>
 void Engine::Impl::pair_kernel(std::size_t kb, std::size_t ke, const KernelOut& o) {
   const PeriodicImage im = periodic_image(cfg.box);
   const contact::LawConstants law = law_of(cfg.material);
-  const double Fphi = cfg.bond_strength_N;
   const double h = dt;
   const double* __restrict A = pk_a.data();
   const double* __restrict B = pk_b.data();
@@ -152,20 +165,12 @@ void Engine::Impl::pair_kernel(std::size_t kb, std::size_t ke, const KernelOut& 
       double hx = qhx, hy = qhy, hz = qhz, vtx, vty, vtz;
       contact::advance_spring<true>(hx, hy, hz, vrx, vry, vrz, vn, c.nx, c.ny, c.nz, h, vtx, vty,
                                     vtz);
-      if (BOND && bonded) {
-        double fb = 0.0;
-        const contact::BondCheck bc = contact::check_bond(co, c.delta, hx, hy, hz, Fphi, fb);
-        if (bc != contact::BondCheck::intact) {
-          const Vec3 at{ai4[0] + c.ai * c.nx, ai4[1] + c.ai * c.ny, ai4[2] + c.ai * c.nz};
-          o.broken->push_back(broken_bond(
-              p.id[i], p.id[j], at, time, steps,
-              bc == contact::BondCheck::tension ? BondBreak::tension : BondBreak::shear, fb));
-          flags &= ~kBonded;
-          bonded = false;
-          if (c.delta < 0.0) {
-            qhx = qhy = qhz = qfn = 0.0;
-            continue;
-          }
+      if (BOND && bonded && bond_breaks(co, c, ai4, hx, hy, hz, p.id[i], p.id[j], o)) {
+        flags &= ~kBonded;
+        bonded = false;
+        if (c.delta < 0.0) {
+          qhx = qhy = qhz = qfn = 0.0;
+          continue;
         }
       }
       if (bonded) {

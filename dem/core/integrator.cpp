@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "common/constants.hpp"
 #include "dem/contact/normal.hpp"
 #include "dem/core/engine_impl.hpp"
 #include "dem/core/parallel.hpp"
@@ -26,7 +27,7 @@ void Engine::Impl::update_dt() {
   }
   // An emptied engine keeps its last contact time, so time still advances by the last step
   // (a wind run that strips the whole bed runs to its end instead of standing at dt = 0).
-  if (p.size()) t_c = contact::kPi * std::sqrt(worst);
+  if (p.size()) t_c = common::kPi * std::sqrt(worst);
   const TimeStepRule& r = cfg.time_step;
   if (r.dt_s > 0.0) {
     if (!r.force && t_c > 0.0 && r.dt_s > TimeStepRule::max_fraction * t_c * (1.0 + 1e-12)) {

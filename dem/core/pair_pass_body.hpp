@@ -123,8 +123,9 @@ void gather(const entrain::dem::detail::PairPassArgs& a) {
 }
 
 /// The per-pair pass over the gathered rows: the contact law (dem/contact/) in every lane.
+/// Inlined into pass_body, as the compiler chooses to when the law is written out in place.
 template <bool ROT, bool FRIC>
-void pass_rows(const entrain::dem::detail::PairPassArgs& a) {
+[[gnu::always_inline]] inline void pass_rows(const entrain::dem::detail::PairPassArgs& a) {
   namespace ct = entrain::dem::contact;
   const double* __restrict G = a.G;
   const std::size_t S = a.gs;

@@ -1,12 +1,20 @@
-# DEM engine tests (issue 3): contact law against analytics, bonds, periodic box, scenes, state.
+# DEM engine tests, one folder per part: contact/ (the contact law on its own and against
+# analytics: collisions, friction, bonds) and core/ (engine mechanics, periodic crossings, the
+# pair kernels). One executable; test names are the suites' own.
 if(NOT TARGET entrain_dem)
   return()
 endif()
-file(GLOB ENTRAIN_DEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB ENTRAIN_DEM_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/contact/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/test_*.cpp)
 add_executable(entrain_dem_tests ${ENTRAIN_DEM_TEST_SOURCES})
 target_link_libraries(entrain_dem_tests PRIVATE entrain_dem GTest::gtest_main entrain_warnings)
+target_include_directories(entrain_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(entrain_dem_tests PRIVATE
   ENTRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The law's bit-for-bit checks round as the engine's passes do.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/contact/test_law.cpp
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 gtest_discover_tests(entrain_dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dem")
 if(TARGET entrain-dem)
   add_test(NAME dem.cli.smoke

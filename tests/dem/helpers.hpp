@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "common/constants.hpp"
 #include "dem/contact/normal.hpp"
 #include "dem/core/engine.hpp"
 
@@ -22,7 +23,7 @@ inline EngineConfig free_space() {
   return c;
 }
 
-inline double grain_mass(double d, double rho) { return rho * contact::kPi * d * d * d / 6.0; }
+inline double grain_mass(double d, double rho) { return common::sphere_mass_kg(rho, d); }
 
 /// Force hook: a constant force on one grain (by id), optionally ramped linearly in time.
 class PushForce : public ExternalForce {

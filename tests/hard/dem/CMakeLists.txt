@@ -1,4 +1,4 @@
-# Hard cases of the DEM engine (issue 6 list): extreme stiffness, time steps, cohesion, impacts,
+# Hard cases of the DEM engine: extreme stiffness, time steps, cohesion, impacts,
 # overlaps, fast periodic crossings, top wall, polydispersity. ctest -L hard.
 if(NOT TARGET entrain_dem)
   return()

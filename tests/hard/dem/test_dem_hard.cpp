@@ -82,7 +82,7 @@ TEST(DemHard, StiffContactsAtAutomaticDt) {
   cfg.material.youngs_modulus_Pa = 1e8;  // 100 x default
   Engine e(cfg);
   deposit(e, 40, 0.6, 4.0, 1, kD, kD);
-  EXPECT_NEAR(e.dt_s(), 0.05 * contact::kPi * std::sqrt(0.5 * grain_mass(kD, 2650) / (contact::kPi * kD * 1e8 / 4)),
+  EXPECT_NEAR(e.dt_s(), 0.05 * common::kPi * std::sqrt(0.5 * grain_mass(kD, 2650) / (common::kPi * kD * 1e8 / 4)),
               1e-15);
   const double E0 = total_energy(e);
   std::size_t seen = 0;
@@ -270,7 +270,7 @@ TEST(DemHard, FastPeriodicCrossings) {
   EXPECT_GT(brute_total, 20u);     // there were collisions to find
   EXPECT_LT(worst, 2e-3);          // Verlet's (omega dt)^2 per collision at dt = t_c / 20
   // Head-on at the largest relative speed 2 sqrt(2) v: delta_max = v_rel / omega_0 (about 0.26 d).
-  const double m = grain_mass(kD, 2650), k = contact::kPi * kD * 1e8 / 4;
+  const double m = grain_mass(kD, 2650), k = common::kPi * kD * 1e8 / 4;
   EXPECT_LT(deepest, 2.0 * std::sqrt(2.0) * v / std::sqrt(k / (0.5 * m)) / kD * 1.05);
 }
 
@@ -292,7 +292,7 @@ TEST(DemHard, GrainsHittingTopWall) {
     }
     // Reflect: the surface never passes the lid. Wall: at most the undamped wall overlap
     // v / sqrt(k / m) of the launch speed.
-    const double m = grain_mass(kD, 2650), k = contact::kPi * kD * 1e6 / 4;
+    const double m = grain_mass(kD, 2650), k = common::kPi * kD * 1e6 / 4;
     const double allowed = top == Boundary::reflect ? 1e-12 : 1.0 / std::sqrt(k / m);
     EXPECT_LT(zmax, 5 * kD + allowed) << to_string(top);
     EXPECT_LT(e.max_speed_m_s(), 1.5);
@@ -310,7 +310,7 @@ TEST(DemHard, PolydisperseBedSizeRatio3) {
   }
   EXPECT_GT(dmax / dmin, 2.5);
   const double m = grain_mass(dmin, 2650);
-  EXPECT_NEAR(e.contact_time_s(), contact::kPi * std::sqrt(0.5 * m / (contact::kPi * dmin * 1e6 / 4)), 1e-15);
+  EXPECT_NEAR(e.contact_time_s(), common::kPi * std::sqrt(0.5 * m / (common::kPi * dmin * 1e6 / 4)), 1e-15);
   const double E0 = total_energy(e);
   run_bounded(e, 60000, E0, 1e-6 * std::fabs(E0));
   EXPECT_GT(e.contact_count() + e.wall_contacts().size(), 60u);

@@ -74,7 +74,7 @@ TEST(HeadOn, SeedDampingGivesRestitutionOfPoint53) {
 
 TEST(HeadOn, HarmonicMeanStiffnessForUnequalGrains) {
   const double E = 1e6;
-  const double ka = contact::kPi * 200e-6 * E / 4, kb = contact::kPi * 600e-6 * E / 4;
+  const double ka = common::kPi * 200e-6 * E / 4, kb = common::kPi * 600e-6 * E / 4;
   EXPECT_NEAR(contact::pair_normal_stiffness(100e-6, 300e-6, E), 2 * ka * kb / (ka + kb), 1e-12);
   EXPECT_NEAR(contact::pair_normal_stiffness(100e-6, 100e-6, E), 157.0796, 1e-3);  // pi d E / 4
 }

@@ -74,8 +74,8 @@ TEST(TimeStep, FractionOfContactTime) {
   Engine e(cfg);
   e.add_grain({kR, {0, 0, 0}, {}, {}});
   e.add_grain({3 * kR, {1e-3, 0, 0}, {}, {}});
-  const double m = grain_mass(kD, 2650), k = contact::kPi * kD * 1e6 / 4;
-  const double tc = contact::kPi * std::sqrt(0.5 * m / k);  // lightest pair, no walls
+  const double m = grain_mass(kD, 2650), k = common::kPi * kD * 1e6 / 4;
+  const double tc = common::kPi * std::sqrt(0.5 * m / k);  // lightest pair, no walls
   EXPECT_NEAR(e.contact_time_s(), tc, 1e-12 * tc);
   EXPECT_NEAR(e.dt_s(), 0.05 * tc, 1e-12 * tc);
   EXPECT_NEAR(tc, 1.8674e-5, 1e-8);  // 200 um sand, E = 1 MPa (reference value)

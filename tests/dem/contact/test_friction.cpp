@@ -13,7 +13,7 @@ namespace {
 using namespace testing;
 
 constexpr double kG = 9.8;
-constexpr double kPi = contact::kPi;
+constexpr double kPi = common::kPi;
 
 struct Incline {
   double theta_deg;
