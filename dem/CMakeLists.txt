@@ -32,8 +32,9 @@ target_compile_options(entrain_dem PRIVATE -fno-math-errno)
 # forces). The pass is compiled once per ISA and chosen at run time (core/pair_pass.cpp);
 # -fno-trapping-math only lets the vectoriser evaluate both sides of a select (values unchanged).
 set(ENTRAIN_PAIR_PASS_FLAGS -ffp-contract=off -fno-trapping-math)
-# The engine's own sources (everything the engine did in one file before it was split into
-# rooms): no contraction either, so that every operation rounds as the passes' do.
+# The engine's own sources (force pass, walls, neighbour list, integrator, queries, state): no
+# contraction either, so that the scalar pass and the wall pass round as the vectorised pass does
+# and every other expression gives the same bits whatever the target's FMA support.
 set(ENTRAIN_ENGINE_SOURCES engine.cpp force_pass.cpp walls.cpp neighbour_list.cpp integrator.cpp
   diagnostics.cpp state_file.cpp)
 list(TRANSFORM ENTRAIN_ENGINE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/core/)

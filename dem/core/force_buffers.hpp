@@ -7,7 +7,7 @@
 #include <new>
 #include <vector>
 
-#include "dem/core/engine.hpp"
+#include "dem/core/engine_types.hpp"
 
 namespace entrain::dem {
 

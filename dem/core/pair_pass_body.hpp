@@ -123,7 +123,8 @@ void gather(const entrain::dem::detail::PairPassArgs& a) {
 }
 
 /// The per-pair pass over the gathered rows: the contact law (dem/contact/) in every lane.
-/// Inlined into pass_body, as the compiler chooses to when the law is written out in place.
+/// Forced inline into pass_body: GCC's size estimate counts the law's inlined calls and would
+/// otherwise keep it out of line.
 template <bool ROT, bool FRIC>
 [[gnu::always_inline]] inline void pass_rows(const entrain::dem::detail::PairPassArgs& a) {
   namespace ct = entrain::dem::contact;
