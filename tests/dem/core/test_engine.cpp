@@ -167,8 +167,8 @@ TEST(State, ResumeIsBitIdentical) {
 }
 
 // Identical engines write identical state files, byte for byte, whatever the memory their
-// configuration was built in held: the raw-written structs have no implicit padding (there were
-// 2 bytes in Box, which made two identical beds' state hashes differ).
+// configuration was built in held: the raw-written structs have no implicit padding (padding
+// bytes, e.g. in Box, would make two identical beds' state hashes differ).
 TEST(State, IdenticalEnginesWriteIdenticalBytes) {
   auto bytes_of = [](const std::string& path) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
