@@ -135,7 +135,7 @@ int run_scene(ExperimentScene x, bool quiet, bool bed_only, const std::string& d
   fs::create_directories(x.output_dir);
   nlohmann::json res = {{"bed", to_json(b.stats)}, {"bed_key", b.key_hash}};
   res["u_star_shao_lu_m_s"] = shao_lu_threshold_m_s(x.spec);
-  res["relaxation_time_s"] = fluid::relaxation_time_s(x.spec.density_kg_m3, d, x.spec.air);
+  res["relaxation_time_s"] = fluid::relaxation_time_s(x.spec.material.density_kg_m3, d, x.spec.air);
   if (x.threshold) {
     const ThresholdResult t = find_threshold(x.spec, b, x.search, pp.fn());
     std::printf("threshold u*t = %.4f m/s, bracket [%.4f, %.4f] (width %.4f), t_crit = %.4f s, "

@@ -6,19 +6,15 @@
 #include <random>
 #include <string>
 
+#include "common/constants.hpp"
+#include "common/field_ranges.hpp"
+#include "common/range.hpp"
+#include "dem/bed/bed_ranges.hpp"
 #include "dem/core/error.hpp"
 
 namespace entrain::dem::bed {
 
 namespace {
-
-void check_range(double v, double lo, double hi, const char* field, bool lo_open = false) {
-  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
-  if (!ok)
-    throw ConfigError(std::string("bed.") + field + " must be in " + (lo_open ? "(" : "[") +
-                      std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                      std::to_string(v));
-}
 
 // Uniform double in [0, 1) from the 53 high bits: the same sequence on every platform
 // (std::uniform_real_distribution is implementation-defined).
@@ -128,19 +124,27 @@ void trim(Engine& e, double h0, BedStats& st) {
 }  // namespace
 
 void validate_bed_spec(const BedSpec& s) {
-  check_range(s.diameter_m, 0.0, 0.1, "diameter_m", true);
-  check_range(s.box_x_d, 3.0, 1000.0, "box_x_d");
-  check_range(s.box_y_d, 3.0, 1000.0, "box_y_d");
-  check_range(s.box_z_d, 3.0, 1000.0, "box_z_d");
-  check_range(static_cast<double>(s.grain_count), 1.0, 1e7, "grain_count");
-  check_range(s.h0_d, 1.0, s.box_z_d, "h0_d", true);
-  check_range(s.trims, 0, 10, "trims");
-  check_range(s.calm_threshold, 0.0, 1.0, "calm_threshold", true);
-  check_range(s.dt_fraction, 0.0, TimeStepRule::max_fraction, "dt_fraction", true);
-  if (s.insert_height_d != 0.0) check_range(s.insert_height_d, 2.0, s.box_z_d, "insert_height_d");
-  check_range(s.max_calm_time_s, 0.0, 100.0, "max_calm_time_s", true);
-  check_range(s.gravity_m_s2, 0.0, 1000.0, "gravity_m_s2", true);
-  check_range(s.threads, 0, 1024, "threads");
+  using common::check_range;
+  using common::Range;
+  try {
+    check_range("bed.diameter_m", s.diameter_m, common::ranges::kDiameter_m, "m");
+    check_range("bed.box_x_d", s.box_x_d, ranges::kBoxSide_d);
+    check_range("bed.box_y_d", s.box_y_d, ranges::kBoxSide_d);
+    check_range("bed.box_z_d", s.box_z_d, ranges::kBoxSide_d);
+    check_range("bed.grain_count", static_cast<double>(s.grain_count), ranges::kGrainCount);
+    check_range("bed.h0_d", s.h0_d, Range::open_closed(ranges::kH0_d.lo, s.box_z_d));
+    check_range("bed.trims", s.trims, ranges::kTrims);
+    check_range("bed.calm_threshold", s.calm_threshold, ranges::kCalmThreshold);
+    check_range("bed.dt_fraction", s.dt_fraction, ranges::kDtFraction);
+    if (s.insert_height_d != 0.0)
+      check_range("bed.insert_height_d", s.insert_height_d,
+                  Range::closed(ranges::kMinInsertHeight_d, s.box_z_d));
+    check_range("bed.max_calm_time_s", s.max_calm_time_s, ranges::kMaxCalmTime_s, "s");
+    check_range("bed.gravity_m_s2", s.gravity_m_s2, ranges::kGravity_m_s2, "m/s^2");
+    check_range("bed.threads", s.threads, ranges::kThreads);
+  } catch (const common::FieldError& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 EngineConfig bed_engine_config(const BedSpec& s) {
@@ -223,7 +227,7 @@ Engine build_bed(const BedSpec& s, BedStats& st, const ProgressFn& progress) {
   measure(fin, 2.0 * d, std::max(st.h0_m - 2.0 * d, 3.0 * d), st.porosity, st.coordination);
   st.h_bed_m = st.h0_m - st.porosity * d;
   st.grains = static_cast<std::int64_t>(e.size());
-  for (double r : fin.r) st.solid_volume_m3 += 4.0 / 3.0 * M_PI * r * r * r;
+  for (double r : fin.r) st.solid_volume_m3 += 4.0 / 3.0 * common::kPi * r * r * r;
   st.simulated_time_s = e.time_s();
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return e;

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "common/constants.hpp"
 #include "dem/bed/bed_metrics.hpp"
 #include "dem/core/config.hpp"
 #include "dem/core/engine.hpp"
@@ -40,7 +41,7 @@ struct BedSpec {
   /// a validated faster route to the seed's bed (docs/physics.md (part 2)).
   double insert_height_d = 0.0;
   double max_calm_time_s = 2.0;     ///< per calm phase; beyond it the build fails, (0, 100]
-  double gravity_m_s2 = 9.8;
+  double gravity_m_s2 = common::kGravity_m_s2;
   int threads = 1;                  ///< OpenMP threads (in the key: the sum order shapes the bed)
 };
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "common/hash.hpp"
 #include "dem/core/error.hpp"
 
 namespace entrain::dem::bed {
@@ -15,14 +16,6 @@ namespace entrain::dem::bed {
 namespace {
 
 constexpr const char* kProcedureVersion = "entrain-bed-v1";
-
-std::uint64_t fnv1a(const std::string& s, std::uint64_t h = 1469598103934665603ULL) {
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
 
 std::string hex16(std::uint64_t v) {
   char buf[17];
@@ -124,24 +117,17 @@ std::string bed_key(const BedSpec& s) {
   return k.str();
 }
 
-std::string bed_key_hash(const BedSpec& s) { return hex16(fnv1a(bed_key(s))); }
+std::string bed_key_hash(const BedSpec& s) { return hex16(common::fnv1a64(bed_key(s))); }
 
 std::uint64_t file_checksum(const std::string& path, std::uint64_t& size_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw RuntimeError("bed cache: cannot read " + path);
-  std::uint64_t h = 1469598103934665603ULL;
-  size_bytes = 0;
-  char buf[1 << 16];
-  while (in) {
-    in.read(buf, sizeof buf);
-    const std::streamsize n = in.gcount();
-    for (std::streamsize i = 0; i < n; ++i) {
-      h ^= static_cast<unsigned char>(buf[i]);
-      h *= 1099511628211ULL;
-    }
-    size_bytes += static_cast<std::uint64_t>(n);
-  }
-  return h;
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw RuntimeError("bed cache: cannot read " + path);
+  const std::string content = bytes.str();
+  size_bytes = content.size();
+  return common::fnv1a64(content);
 }
 
 std::string check_cached_bed(const BedSpec& spec, const std::string& cache_dir) {

@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/constants.hpp"
+
 namespace entrain::dem::bed {
 
 double sphere_slab_volume(double zc, double r, double a, double b) {
   const double lo = std::max(a, zc - r) - zc;
   const double hi = std::min(b, zc + r) - zc;
   if (!(hi > lo)) return 0.0;
-  auto F = [r](double t) { return M_PI * (r * r * t - t * t * t / 3.0); };
+  auto F = [r](double t) { return common::kPi * (r * r * t - t * t * t / 3.0); };
   return F(hi) - F(lo);
 }
 

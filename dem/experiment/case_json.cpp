@@ -1,9 +1,14 @@
 #include "dem/experiment/case_json.hpp"
 
 #include <fstream>
+#include <limits>
+#include <string_view>
 
+#include "common/field_ranges.hpp"
+#include "common/json_fields.hpp"
+#include "dem/bed/bed_ranges.hpp"
 #include "dem/core/error.hpp"
-#include "dem/scene/scene.hpp"
+#include "dem/experiment/case_ranges.hpp"
 
 namespace entrain::dem::experiment {
 
@@ -11,160 +16,206 @@ using nlohmann::json;
 
 namespace {
 
-std::vector<double> number_array(const json& obj, const std::string& ptr, const std::string& key) {
-  if (!obj.contains(key)) return {};
-  const json& a = obj[key];
-  if (!a.is_array()) throw ConfigError(ptr + "/" + key + ": must be an array of numbers");
-  std::vector<double> v;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].is_number())
-      throw ConfigError(ptr + "/" + key + "/" + std::to_string(i) + ": must be a number");
-    v.push_back(a[i].get<double>());
+using common::check_keys;
+using common::child_pointer;
+using common::get_bool_or;
+using common::get_number_or;
+using common::Range;
+namespace cr = common::ranges;
+namespace br = bed::ranges;
+namespace er = ranges;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// An optional integer field in the closed range r; `fallback` when absent.
+std::int64_t get_integer_or(const json& obj, const std::string& ptr, std::string_view key,
+                            std::int64_t fallback, const Range& r) {
+  auto it = obj.find(std::string(key));
+  if (it == obj.end()) return fallback;
+  return common::integer_value(*it, child_pointer(ptr, key), static_cast<std::int64_t>(r.lo),
+                               static_cast<std::int64_t>(r.hi));
+}
+
+// An array of numbers, each in r.
+std::vector<double> number_list(const json& v, const std::string& ptr, const Range& r,
+                                const std::string& unit) {
+  if (!v.is_array())
+    throw common::FieldError(common::FieldProblem::wrong_type, ptr,
+                             "expected an array of numbers in " + r.str() + " " + unit +
+                                 ", found " + common::json_type_name(v));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out.push_back(common::number_value(v[i], ptr + "/" + std::to_string(i), r, unit));
+  return out;
+}
+
+void parse_material(const json& m, const std::string& p, CaseSpec& s) {
+  check_keys(m, p, {"density_kg_m3", "diameter_m", "youngs_modulus_Pa", "stiffness_ratio",
+                    "friction", "damping_normal", "damping_tangential", "bond_strength_G"});
+  Material& x = s.material;
+  x.density_kg_m3 = get_number_or(m, p, "density_kg_m3", x.density_kg_m3, cr::kDensity_kg_m3, "kg/m^3");
+  s.diameter_m = get_number_or(m, p, "diameter_m", s.diameter_m, cr::kDiameter_m, "m");
+  x.youngs_modulus_Pa =
+      get_number_or(m, p, "youngs_modulus_Pa", x.youngs_modulus_Pa, cr::kYoungsModulus_Pa, "Pa");
+  x.stiffness_ratio = get_number_or(m, p, "stiffness_ratio", x.stiffness_ratio, cr::kStiffnessRatio);
+  x.friction = get_number_or(m, p, "friction", x.friction, cr::kFriction);
+  x.damping_normal = get_number_or(m, p, "damping_normal", x.damping_normal, cr::kDampingRatio);
+  x.damping_tangential =
+      get_number_or(m, p, "damping_tangential", x.damping_tangential, cr::kDampingRatio);
+  s.bond_strength_G =
+      get_number_or(m, p, "bond_strength_G", s.bond_strength_G, cr::kBondStrength_G, "G");
+}
+
+void parse_bed(const json& b, const std::string& p, CaseSpec& s) {
+  check_keys(b, p, {"box_d", "grain_count", "seed", "h0_rule", "h0_d", "insert_height_d",
+                    "dt_fraction"});
+  if (b.contains("box_d")) {
+    const std::vector<double> box = number_list(b["box_d"], p + "/box_d", br::kBoxSide_d, "d");
+    if (box.size() != 3)
+      throw common::FieldError(common::FieldProblem::wrong_type, p + "/box_d",
+                               "expected [x, y, z], found " + std::to_string(box.size()) +
+                                   " numbers");
+    s.box_x_d = box[0];
+    s.box_y_d = box[1];
+    s.box_z_d = box[2];
   }
-  return v;
+  s.grain_count = get_integer_or(b, p, "grain_count", s.grain_count, br::kGrainCount);
+  s.bed_seed = static_cast<std::uint64_t>(get_integer_or(
+      b, p, "seed", static_cast<std::int64_t>(s.bed_seed), Range::closed(0.0, 9.007e15)));
+  if (b.contains("h0_rule"))
+    s.h0_rule = common::choice_value(b["h0_rule"], p + "/h0_rule", {"from_bed", "fixed"}) == 0
+                    ? bed::H0Rule::from_bed
+                    : bed::H0Rule::fixed;
+  s.h0_d = get_number_or(b, p, "h0_d", s.h0_d, br::kH0_d, "d");
+  s.insert_height_d = get_number_or(b, p, "insert_height_d", s.insert_height_d,
+                                    br::kInsertHeight_d, "d (0: the whole box)");
+  s.dt_fraction = get_number_or(b, p, "dt_fraction", s.dt_fraction, br::kDtFraction);
+}
+
+void parse_wind(const json& w, const std::string& p, CaseSpec& s) {
+  check_keys(w, p, {"kappa", "z0_d", "table"});
+  s.kappa = get_number_or(w, p, "kappa", s.kappa, cr::kKarman);
+  s.z0_d = get_number_or(w, p, "z0_d", s.z0_d, cr::kRoughness_d, "d");
+  if (!w.contains("table")) return;
+  const json& t = w["table"];
+  const std::string pt = p + "/table";
+  check_keys(t, pt, {"z_m", "u_m_s", "u_star_m_s"});
+  const Range non_negative = Range::closed(0.0, kInf);
+  s.wind_table_z_m = t.contains("z_m") ? number_list(t["z_m"], pt + "/z_m", non_negative, "m")
+                                       : std::vector<double>{};
+  s.wind_table_u_m_s = t.contains("u_m_s")
+                           ? number_list(t["u_m_s"], pt + "/u_m_s", non_negative, "m/s")
+                           : std::vector<double>{};
+  s.table_u_star_m_s = common::get_number(t, pt, "u_star_m_s", er::kTableUStar_m_s,
+                                          "m/s (the u* the table was given at)");
+  try {
+    fluid::WindProfile::table(s.wind_table_z_m, s.wind_table_u_m_s);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(pt + ": " + e.what());
+  }
+}
+
+void parse_air_and_effects(const json& c, const std::string& P, CaseSpec& s) {
+  if (c.contains("air")) {
+    const json& a = c["air"];
+    const std::string p = P + "/air";
+    check_keys(a, p, {"density_kg_m3", "kinematic_viscosity_m2_s"});
+    s.air.density_kg_m3 =
+        get_number_or(a, p, "density_kg_m3", s.air.density_kg_m3, cr::kAirDensity_kg_m3, "kg/m^3");
+    s.air.kinematic_viscosity_m2_s = get_number_or(a, p, "kinematic_viscosity_m2_s",
+                                                   s.air.kinematic_viscosity_m2_s,
+                                                   cr::kKinematicViscosity_m2_s, "m^2/s");
+  }
+  if (c.contains("effects")) {
+    const json& e = c["effects"];
+    const std::string p = P + "/effects";
+    check_keys(e, p, {"lift", "lift_coefficient", "shading", "shading_slope"});
+    s.aero.lift = get_bool_or(e, p, "lift", s.aero.lift);
+    s.aero.lift_coefficient =
+        get_number_or(e, p, "lift_coefficient", s.aero.lift_coefficient, er::kLiftCoefficient);
+    s.aero.shading = get_bool_or(e, p, "shading", s.aero.shading);
+    s.aero.shading_slope =
+        get_number_or(e, p, "shading_slope", s.aero.shading_slope, er::kShadingSlope);
+  }
+}
+
+void parse_windows(const json& w, const std::string& p, CaseSpec& s) {
+  check_keys(w, p, {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks",
+                    "rate_max_erosion_d"});
+  s.threshold_window_s = get_number_or(w, p, "threshold_s", s.threshold_window_s, er::kWindow_s, "s");
+  s.rate_duration_s = get_number_or(w, p, "rate_duration_s", s.rate_duration_s, er::kWindow_s, "s");
+  s.rate_transient_s =
+      get_number_or(w, p, "rate_transient_s", s.rate_transient_s, er::kTransient_s, "s");
+  s.rate_blocks = static_cast<int>(get_integer_or(w, p, "rate_blocks", s.rate_blocks, er::kRateBlocks));
+  s.rate_max_erosion_d =
+      get_number_or(w, p, "rate_max_erosion_d", s.rate_max_erosion_d, er::kMaxErosion_d, "d");
 }
 
 void parse_case(const json& c, CaseSpec& s) {
   const std::string P = "/case";
   check_keys(c, P, {"material", "bed", "air", "wind", "effects", "windows", "frozen_depth_d",
                     "refreeze_every_steps", "threads"});
-  if (c.contains("material")) {
-    const json& m = c["material"];
-    const std::string p = P + "/material";
-    check_keys(m, p, {"density_kg_m3", "diameter_m", "youngs_modulus_Pa", "stiffness_ratio",
-                      "friction", "damping_normal", "damping_tangential", "bond_strength_G"});
-    s.density_kg_m3 = get_number(m, p, "density_kg_m3", s.density_kg_m3, 1e-3, 1e5);
-    s.diameter_m = get_number(m, p, "diameter_m", s.diameter_m, 1e-7, 0.1);
-    s.youngs_modulus_Pa = get_number(m, p, "youngs_modulus_Pa", s.youngs_modulus_Pa, 1.0, 1e12);
-    s.stiffness_ratio = get_number(m, p, "stiffness_ratio", s.stiffness_ratio, 1.0, 100.0);
-    s.friction = get_number(m, p, "friction", s.friction, 0.0, 10.0);
-    s.damping_normal = get_number(m, p, "damping_normal", s.damping_normal, 0.0, 0.999);
-    s.damping_tangential = get_number(m, p, "damping_tangential", s.damping_tangential, 0.0, 0.999);
-    s.bond_strength_G = get_number(m, p, "bond_strength_G", s.bond_strength_G, 0.0, 1000.0);
+  if (c.contains("material")) parse_material(c["material"], P + "/material", s);
+  if (c.contains("bed")) parse_bed(c["bed"], P + "/bed", s);
+  parse_air_and_effects(c, P, s);
+  if (c.contains("wind")) parse_wind(c["wind"], P + "/wind", s);
+  if (c.contains("windows")) parse_windows(c["windows"], P + "/windows", s);
+  s.frozen_depth_d = get_number_or(c, P, "frozen_depth_d", s.frozen_depth_d, er::kFrozenDepth_d, "d");
+  s.refreeze_every_steps =
+      get_integer_or(c, P, "refreeze_every_steps", s.refreeze_every_steps, er::kEverySteps);
+  s.threads = static_cast<int>(get_integer_or(c, P, "threads", s.threads, br::kThreads));
+}
+
+void parse_threshold(const json& t, ExperimentScene& x) {
+  const std::string p = "/threshold";
+  check_keys(t, p, {"enabled", "u_star_guess_m_s", "growth", "relative_tolerance", "max_probes"});
+  x.threshold = get_bool_or(t, p, "enabled", true);
+  x.search.u_star_guess_m_s =
+      get_number_or(t, p, "u_star_guess_m_s", 0.0, er::kUStar_m_s, "m/s (0: Shao & Lu)");
+  x.search.growth = get_number_or(t, p, "growth", x.search.growth, er::kGrowth);
+  x.search.relative_tolerance =
+      get_number_or(t, p, "relative_tolerance", x.search.relative_tolerance, er::kRelativeTolerance);
+  x.search.max_probes =
+      static_cast<int>(get_integer_or(t, p, "max_probes", x.search.max_probes, er::kMaxProbes));
+}
+
+void parse_outputs(const json& o, ExperimentScene& x) {
+  const std::string p = "/outputs";
+  check_keys(o, p, {"directory", "trajectory_sample", "trajectory_every_steps", "progress"});
+  if (o.contains("directory")) x.output_dir = common::string_value(o["directory"], p + "/directory");
+  x.spec.trajectory_sample =
+      static_cast<int>(get_integer_or(o, p, "trajectory_sample", 0, er::kTrajectorySample));
+  x.spec.trajectory_every_steps =
+      get_integer_or(o, p, "trajectory_every_steps", 20, er::kEverySteps);
+  x.progress = get_bool_or(o, p, "progress", true);
+}
+
+ExperimentScene parse_scene_fields(const json& j) {
+  ExperimentScene x;
+  check_keys(j, "", {"case", "cache_dir", "threshold", "rate", "outputs"});
+  if (j.contains("case")) parse_case(j["case"], x.spec);
+  if (j.contains("cache_dir")) x.cache_dir = common::string_value(j["cache_dir"], "/cache_dir");
+  if (j.contains("threshold")) parse_threshold(j["threshold"], x);
+  if (j.contains("rate")) {
+    const json& r = j["rate"];
+    check_keys(r, "/rate", {"u_star_m_s"});
+    if (r.contains("u_star_m_s"))
+      x.rate_u_star_m_s = number_list(r["u_star_m_s"], "/rate/u_star_m_s", er::kUStar_m_s, "m/s");
   }
-  if (c.contains("bed")) {
-    const json& b = c["bed"];
-    const std::string p = P + "/bed";
-    check_keys(b, p, {"box_d", "grain_count", "seed", "h0_rule", "h0_d", "insert_height_d",
-                      "dt_fraction"});
-    const Vec3 box = get_vec3(b, p, "box_d", {s.box_x_d, s.box_y_d, s.box_z_d});
-    s.box_x_d = box.x;
-    s.box_y_d = box.y;
-    s.box_z_d = box.z;
-    s.grain_count = static_cast<std::int64_t>(
-        get_number(b, p, "grain_count", static_cast<double>(s.grain_count), 1.0, 1e7));
-    s.bed_seed = static_cast<std::uint64_t>(
-        get_number(b, p, "seed", static_cast<double>(s.bed_seed), 0.0, 9.007e15));
-    if (b.contains("h0_rule")) {
-      const std::string r = b["h0_rule"].is_string() ? b["h0_rule"].get<std::string>() : "";
-      if (r == "from_bed") s.h0_rule = bed::H0Rule::from_bed;
-      else if (r == "fixed") s.h0_rule = bed::H0Rule::fixed;
-      else throw ConfigError(p + "/h0_rule: must be \"from_bed\" or \"fixed\"");
-    }
-    s.h0_d = get_number(b, p, "h0_d", s.h0_d, 1.0, 1000.0);
-    s.insert_height_d = get_number(b, p, "insert_height_d", s.insert_height_d, 0.0, 1000.0);
-    s.dt_fraction = get_number(b, p, "dt_fraction", s.dt_fraction, 1e-6, 0.2);
-  }
-  if (c.contains("air")) {
-    const json& a = c["air"];
-    const std::string p = P + "/air";
-    check_keys(a, p, {"density_kg_m3", "kinematic_viscosity_m2_s"});
-    s.air.density_kg_m3 = get_number(a, p, "density_kg_m3", s.air.density_kg_m3, 1e-6, 1e4);
-    s.air.kinematic_viscosity_m2_s =
-        get_number(a, p, "kinematic_viscosity_m2_s", s.air.kinematic_viscosity_m2_s, 1e-9, 1.0);
-  }
-  if (c.contains("wind")) {
-    const json& w = c["wind"];
-    const std::string p = P + "/wind";
-    check_keys(w, p, {"kappa", "z0_d", "table"});
-    s.kappa = get_number(w, p, "kappa", s.kappa, 1e-3, 2.0);
-    s.z0_d = get_number(w, p, "z0_d", s.z0_d, 1e-6, 10.0);
-    if (w.contains("table")) {
-      const json& t = w["table"];
-      const std::string pt = p + "/table";
-      check_keys(t, pt, {"z_m", "u_m_s", "u_star_m_s"});
-      s.wind_table_z_m = number_array(t, pt, "z_m");
-      s.wind_table_u_m_s = number_array(t, pt, "u_m_s");
-      if (!t.contains("u_star_m_s"))
-        throw ConfigError(pt + "/u_star_m_s: required (the u* the table was given at)");
-      s.table_u_star_m_s = get_number(t, pt, "u_star_m_s", 0.0, 1e-6, 100.0);
-      try {
-        fluid::WindProfile::table(s.wind_table_z_m, s.wind_table_u_m_s);
-      } catch (const std::invalid_argument& e) {
-        throw ConfigError(pt + ": " + e.what());
-      }
-    }
-  }
-  if (c.contains("effects")) {
-    const json& e = c["effects"];
-    const std::string p = P + "/effects";
-    check_keys(e, p, {"lift", "lift_coefficient", "shading", "shading_slope"});
-    s.aero.lift = get_bool(e, p, "lift", s.aero.lift);
-    s.aero.lift_coefficient = get_number(e, p, "lift_coefficient", s.aero.lift_coefficient, 0.0, 10.0);
-    s.aero.shading = get_bool(e, p, "shading", s.aero.shading);
-    s.aero.shading_slope = get_number(e, p, "shading_slope", s.aero.shading_slope, 1e-6, 100.0);
-  }
-  if (c.contains("windows")) {
-    const json& w = c["windows"];
-    const std::string p = P + "/windows";
-    check_keys(w, p, {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks",
-                      "rate_max_erosion_d"});
-    s.threshold_window_s = get_number(w, p, "threshold_s", s.threshold_window_s, 1e-6, 100.0);
-    s.rate_duration_s = get_number(w, p, "rate_duration_s", s.rate_duration_s, 1e-6, 100.0);
-    s.rate_transient_s = get_number(w, p, "rate_transient_s", s.rate_transient_s, 0.0, 100.0);
-    s.rate_blocks = static_cast<int>(get_number(w, p, "rate_blocks", s.rate_blocks, 2, 100));
-    s.rate_max_erosion_d = get_number(w, p, "rate_max_erosion_d", s.rate_max_erosion_d, 0.0, 1000.0);
-  }
-  s.frozen_depth_d = get_number(c, P, "frozen_depth_d", s.frozen_depth_d, 0.0, 1000.0);
-  s.refreeze_every_steps = static_cast<std::int64_t>(get_number(
-      c, P, "refreeze_every_steps", static_cast<double>(s.refreeze_every_steps), 1.0, 1e9));
-  s.threads = static_cast<int>(get_number(c, P, "threads", s.threads, 0, 1024));
+  if (j.contains("outputs")) parse_outputs(j["outputs"], x);
+  x.spec.trajectory_dir = x.output_dir;
+  return x;
 }
 
 }  // namespace
 
 ExperimentScene parse_experiment_scene(const json& j) {
   ExperimentScene x;
-  check_keys(j, "", {"case", "cache_dir", "threshold", "rate", "outputs"});
-  if (j.contains("case")) parse_case(j["case"], x.spec);
-  if (j.contains("cache_dir")) {
-    if (!j["cache_dir"].is_string()) throw ConfigError("/cache_dir: must be a string");
-    x.cache_dir = j["cache_dir"].get<std::string>();
+  try {
+    x = parse_scene_fields(j);
+  } catch (const common::FieldError& e) {
+    throw ConfigError(e.what());
   }
-  if (j.contains("threshold")) {
-    const json& t = j["threshold"];
-    const std::string p = "/threshold";
-    check_keys(t, p, {"enabled", "u_star_guess_m_s", "growth", "relative_tolerance", "max_probes"});
-    x.threshold = get_bool(t, p, "enabled", true);
-    x.search.u_star_guess_m_s = get_number(t, p, "u_star_guess_m_s", 0.0, 0.0, 100.0);
-    x.search.growth = get_number(t, p, "growth", x.search.growth, 1.0001, 10.0);
-    x.search.relative_tolerance =
-        get_number(t, p, "relative_tolerance", x.search.relative_tolerance, 1e-6, 0.99);
-    x.search.max_probes = static_cast<int>(get_number(t, p, "max_probes", x.search.max_probes, 2, 1000));
-  }
-  if (j.contains("rate")) {
-    const json& r = j["rate"];
-    check_keys(r, "/rate", {"u_star_m_s"});
-    x.rate_u_star_m_s = number_array(r, "/rate", "u_star_m_s");
-    for (std::size_t i = 0; i < x.rate_u_star_m_s.size(); ++i)
-      if (!(x.rate_u_star_m_s[i] >= 0.0 && x.rate_u_star_m_s[i] <= 100.0))
-        throw ConfigError("/rate/u_star_m_s/" + std::to_string(i) + ": must be in [0, 100]");
-  }
-  if (j.contains("outputs")) {
-    const json& o = j["outputs"];
-    const std::string p = "/outputs";
-    check_keys(o, p, {"directory", "trajectory_sample", "trajectory_every_steps", "progress"});
-    if (o.contains("directory")) {
-      if (!o["directory"].is_string()) throw ConfigError("/outputs/directory: must be a string");
-      x.output_dir = o["directory"].get<std::string>();
-    }
-    x.spec.trajectory_sample =
-        static_cast<int>(get_number(o, p, "trajectory_sample", 0, 0, 100000));
-    x.spec.trajectory_every_steps = static_cast<std::int64_t>(
-        get_number(o, p, "trajectory_every_steps", 20, 1, 1e9));
-    x.progress = get_bool(o, p, "progress", true);
-  }
-  x.spec.trajectory_dir = x.output_dir;
   try {
     validate_case_spec(x.spec);
   } catch (const ConfigError& e) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/constants.hpp"
 #include "dem/fluid/exposure.hpp"
 
 namespace entrain::dem::fluid {
@@ -34,7 +35,7 @@ AeroForce aero_force(const GrainKinematics& g, double cut_height_m, double h_bed
   const double a = ex.z_action_m - zc;
   out.torque_N_m = {-a * out.force_N[1], a * out.force_N[0], 0.0};
   if (opt.lift) {
-    const double area_e = ex.fraction * M_PI * g.radius_m * g.radius_m;
+    const double area_e = ex.fraction * common::kPi * g.radius_m * g.radius_m;
     const double ut = wind.u_x(ex.z_high_m - h_bed_m) - g.velocity_m_s[0];
     const double ub = wind.u_x(ex.z_low_m - h_bed_m) - g.velocity_m_s[0];
     out.force_N[2] += opt.lift_coefficient * 0.5 * air.density_kg_m3 * area_e * (ut * ut - ub * ub);

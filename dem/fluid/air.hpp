@@ -1,13 +1,15 @@
 // Air properties and the particle relaxation time of the seed's Eq. 7.
 #pragma once
 
+#include "common/constants.hpp"
+
 namespace entrain::dem::fluid {
 
 /// Air at the seed's Table 1 values. The seed lists nu "in m s^-2": it is a kinematic
 /// viscosity, so it is stored in m^2/s.
 struct Air {
-  double density_kg_m3 = 1.225;
-  double kinematic_viscosity_m2_s = 1.5e-5;
+  double density_kg_m3 = common::kAirDensity_kg_m3;
+  double kinematic_viscosity_m2_s = common::kAirKinematicViscosity_m2_s;
 };
 
 /// T_p = rho_p d^2 / (18 rho_f nu) (Eq. 7). Computed, never the seed's "~1e-2 s":

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/constants.hpp"
+
 namespace entrain::dem::fluid {
 
 double segment_fraction(double s, double r) {
@@ -10,7 +12,7 @@ double segment_fraction(double s, double r) {
   const double x = s / r;
   if (x >= 1.0) return 0.0;
   if (x <= -1.0) return 1.0;
-  const double f = (std::acos(x) - x * std::sqrt(1.0 - x * x)) / M_PI;
+  const double f = (std::acos(x) - x * std::sqrt(1.0 - x * x)) / common::kPi;
   return std::clamp(f, 0.0, 1.0);
 }
 

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "common/constants.hpp"
+
 namespace entrain::dem::fluid {
 
 /// Stream-wise wind u_x(z) with z measured above the bed height H_bed (Eq. 10's origin).
@@ -15,7 +17,7 @@ class WindProfile {
  public:
   /// Eq. 10. Errors (std::invalid_argument naming the field) unless u_star >= 0,
   /// z0 > 0 and kappa > 0.
-  static WindProfile log_law(double u_star_m_s, double z0_m, double kappa = 0.4);
+  static WindProfile log_law(double u_star_m_s, double z0_m, double kappa = common::kKarman);
   /// Tabulated profile. Errors unless >= 2 points, z strictly increasing and >= 0,
   /// u finite and >= 0, sizes equal.
   static WindProfile table(std::vector<double> z_m, std::vector<double> u_m_s);
@@ -38,7 +40,7 @@ class WindProfile {
   WindProfile() = default;
   double u_star_ = 0.0;
   double z0_ = 1.0;
-  double kappa_ = 0.4;
+  double kappa_ = common::kKarman;
   std::vector<double> table_z_;
   std::vector<double> table_u_;
 };

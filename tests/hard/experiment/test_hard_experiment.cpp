@@ -16,7 +16,7 @@ namespace {
 
 CaseSpec small_case(double density) {
   CaseSpec s;
-  s.density_kg_m3 = density;
+  s.material.density_kg_m3 = density;
   s.box_x_d = 8.0;
   s.box_y_d = 8.0;
   s.box_z_d = 20.0;
@@ -134,7 +134,7 @@ TEST(HardExperiment, SnowAt200um) {
   EXPECT_GT(r.run.events.size(), 5u);
 }
 
-// Strong cohesion under wind (issue 6): with every contact of the calm bed bonded, a wind far
+// Strong cohesion under wind: with every contact of the calm bed bonded, a wind far
 // above the cohesionless threshold (about 0.6 m/s on this bed) lifts no grain at 1000 G (Shao &
 // Lu's Eq. 12 puts that threshold near 5 m/s) and fewer at 50 G than without bonds; nothing
 // turns non-finite. The cohesionless run at the same wind is the control that makes it fail.

@@ -93,7 +93,8 @@ TEST(Entrainment, ARunWhoseBedComesToRestEndsThereWithTheSameOutcome) {
     run_wind(s, small_bed(), 0.2, o);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("rest_speed_v_ref must be in (0, 0.01]"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("rest_speed_v_ref"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(0, 0.01]"), std::string::npos) << e.what();
   }
   o.rest_speed_v_ref = 1e-4;
   o.rest_hold_t_ref = 0.01;
@@ -105,8 +106,8 @@ TEST(Entrainment, ARunWhoseBedComesToRestEndsThereWithTheSameOutcome) {
 // preset's fraction of the contact time.
 TEST(Entrainment, TheTimeStepFollowsTheFastestGrainNotTheWind) {
   const CaseSpec s = small_case();
-  const double m = M_PI / 6.0 * s.density_kg_m3 * std::pow(s.diameter_m, 3);
-  const double kn = M_PI * s.diameter_m * s.youngs_modulus_Pa / 4.0;
+  const double m = M_PI / 6.0 * s.material.density_kg_m3 * std::pow(s.diameter_m, 3);
+  const double kn = M_PI * s.diameter_m * s.material.youngs_modulus_Pa / 4.0;
   const double tc = M_PI * std::sqrt(0.5 * m / kn);
   const double skin = 0.1 * s.diameter_m;
   WindRunOptions o;

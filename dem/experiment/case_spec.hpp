@@ -1,0 +1,113 @@
+// The spec of one entrainment case (seed Sec. 2.2-2.4): material, bed, air and wind, time
+// windows, cost controls and outputs; its validation and the bed it shapes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem/bed/bed_builder.hpp"
+#include "dem/bed/bed_cache.hpp"
+#include "dem/core/config.hpp"
+#include "dem/fluid/aero.hpp"
+#include "dem/fluid/air.hpp"
+
+namespace entrain::dem::experiment {
+
+using bed::Progress;
+using bed::ProgressFn;
+
+struct CaseSpec {
+  // ---- grains (Table 1) ----
+  /// The engine's contact material (density, E, k*, mu, damping ratios), as the bed and the
+  /// wind run's engine use it.
+  Material material;
+  double diameter_m = 200e-6;
+  /// F_Phi in units of the grain weight G = m g, [0, 1000]. Bonds form on every contact of the
+  /// calm bed when the wind starts (docs/physics.md (part 2)). 0 = no cohesion.
+  double bond_strength_G = 0.0;
+
+  // ---- bed (shapes the cached bed) ----
+  double box_x_d = 40.0, box_y_d = 20.0, box_z_d = 60.0;
+  std::int64_t grain_count = 8000;
+  std::uint64_t bed_seed = 1;
+  bed::H0Rule h0_rule = bed::H0Rule::from_bed;
+  double h0_d = 12.0;
+  double insert_height_d = 0.0;    ///< 0 = whole box (seed); see BedSpec
+  double dt_fraction = 0.05;       ///< dt = fraction * contact time, (0, 0.2]
+
+  // ---- air and wind ----
+  fluid::Air air;
+  double kappa = common::kKarman;
+  double z0_d = 1.0 / 30.0;        ///< z0 = d / 30 (Bagnold), in diameters
+  /// Optional tabulated profile (z above H_bed in m, u in m/s) given at u* = table_u_star_m_s;
+  /// other u* scale it linearly. Empty = Eq. 10 log law.
+  std::vector<double> wind_table_z_m, wind_table_u_m_s;
+  double table_u_star_m_s = 0.0;
+  fluid::AeroOptions aero;         ///< lift, shading: off by default
+
+  // ---- time windows ----
+  /// Threshold: a u* entrains when the first take-off happens within this window, (0, 100] s.
+  /// Default 0.1 s, chosen by convergence: on the test bed the threshold found with windows of
+  /// 0.02 / 0.05 / 0.1 / 0.2 s is 0.44 / 0.296 / 0.268 / 0.268 m/s, so 0.1 s is the shortest
+  /// window whose doubling leaves it inside the 3% bracket (docs/physics.md (part 2)).
+  double threshold_window_s = 0.1;
+  /// Rate run: total simulated time after wind start, (0, 100] s.
+  double rate_duration_s = 0.05;
+  /// Rate run: the steady window starts this long after the first take-off, [0, duration).
+  double rate_transient_s = 0.01;
+  /// Number of blocks the steady window is cut into for the steadiness test, [2, 100].
+  int rate_blocks = 5;
+  /// Rate run: the run and its window end once the bed surface has come down this many
+  /// diameters (Eq. 11, from the take-offs), so that the rate is that of the bed the threshold
+  /// was found on, not of a bed blown down towards its floor: a bonded bed above its threshold
+  /// is lifted whole within the run, and a window that runs on past that counts the bed's
+  /// inventory, not its rate (docs/physics.md (part 2), "A bed that erodes"). 0 = off,
+  /// else [0.25, 1000].
+  double rate_max_erosion_d = 2.0;
+
+  // ---- cost ----
+  /// Grains whose centre lies deeper than frozen_depth_d * d below H_bed are frozen (not
+  /// integrated, still contact partners), re-evaluated every refreeze_every_steps as H_bed
+  /// lowers. Grains more than 2 d below the frozen layer's top touch only frozen grains: they
+  /// are parked out of the engine (exact) and brought back, frozen, as the bed lowers.
+  /// 0 = no freezing. [0, 1000].
+  double frozen_depth_d = 0.0;
+  std::int64_t refreeze_every_steps = 200;
+  int threads = 1;
+
+  // ---- outputs ----
+  /// Trajectories (CSV + VTK polylines) of up to this many entrained grains, from rest to
+  /// take-off, written to trajectory_dir by measure_rate. 0 = none.
+  int trajectory_sample = 0;
+  std::int64_t trajectory_every_steps = 20;
+  std::string trajectory_dir;
+};
+
+/// Throws ConfigError naming the field and its allowed range.
+void validate_case_spec(const CaseSpec& s);
+
+/// The bed spec of a case (the fields that shape the bed).
+bed::BedSpec bed_spec_of(const CaseSpec& s);
+
+/// Mass of one grain of the case. Evaluated as pi / 6 d^3 rho, the order the experiment has
+/// always used: common::sphere_mass_kg (rho pi d^3 / 6, the engine's order) rounds differently
+/// for some diameters (200 um sand: one unit in the last place), and the bond strength and the
+/// Shao & Lu guess computed from it would move the outputs of cohesive cases.
+double grain_mass_kg(const CaseSpec& s);
+
+/// Solid volume of one grain, pi / 6 d^3 (Eq. 11's V_p).
+double grain_volume_m3(const CaseSpec& s);
+
+struct PreparedBed {
+  std::string state_path;  ///< engine state of the calm bed
+  bed::BedStats stats;     ///< porosity p, coordination, H0, H_bed = H0 - p d, ...
+  bool from_cache = false;
+  std::string key_hash;
+};
+
+/// Builds the case's bed or loads it from cache_dir (keyed by every parameter that shapes it).
+PreparedBed prepare_bed(const CaseSpec& s, const std::string& cache_dir,
+                        const ProgressFn& progress = {});
+
+}  // namespace entrain::dem::experiment

@@ -1,0 +1,37 @@
+// Deep grains (CaseSpec::frozen_depth_d): grains deeper than the frozen depth below H_bed are
+// frozen (still contact partners, not integrated); frozen grains more than the support depth
+// below the frozen layer's top touch only frozen grains and are parked out of the engine
+// (exact); as H_bed lowers, parked grains come back frozen and frozen ones thaw.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/core/engine.hpp"
+#include "dem/experiment/bed_height.hpp"
+#include "dem/experiment/wind_observer.hpp"
+
+namespace entrain::dem::experiment {
+
+class DeepGrains final : public WindObserver {
+ public:
+  DeepGrains(double depth_m, double support_m, std::int64_t every_steps,
+             const BedHeight& bed_height)
+      : depth_(depth_m), support_(support_m), every_(every_steps), bed_height_(bed_height) {}
+  /// Before the first step: freeze, then park what was frozen.
+  void settle(Engine& engine);
+  /// Re-evaluates the layers every `every_steps` steps.
+  bool after_step(Engine& engine, const WindStep& step) override;
+  std::int64_t parked() const { return static_cast<std::int64_t>(parked_.size()); }
+
+ private:
+  void update(Engine& engine, double h_bed_m);
+  void bring_back(Engine& engine, double park_below_m);
+
+  double depth_, support_;
+  std::int64_t every_;
+  const BedHeight& bed_height_;
+  std::vector<GrainInit> parked_;
+};
+
+}  // namespace entrain::dem::experiment

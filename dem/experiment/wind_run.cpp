@@ -1,0 +1,211 @@
+#include "dem/experiment/wind_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "common/range.hpp"
+#include "dem/core/error.hpp"
+#include "dem/experiment/adaptive_step.hpp"
+#include "dem/experiment/aero_drag.hpp"
+#include "dem/experiment/bed_height.hpp"
+#include "dem/experiment/bond_tally.hpp"
+#include "dem/experiment/case_ranges.hpp"
+#include "dem/experiment/deep_grains.hpp"
+#include "dem/experiment/path_lengths.hpp"
+#include "dem/experiment/rest_detector.hpp"
+#include "dem/experiment/run_stops.hpp"
+#include "dem/experiment/step_motion.hpp"
+#include "dem/experiment/takeoff_detector.hpp"
+#include "dem/experiment/trajectory_recorder.hpp"
+#include "dem/experiment/wind_progress.hpp"
+
+namespace entrain::dem::experiment {
+
+namespace {
+
+void validate_wind_options(double u_star, const WindRunOptions& opt) {
+  using common::check_range;
+  using common::Range;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  try {
+    check_range("u_star_m_s", u_star, Range::closed(0.0, inf), "m/s");
+    check_range("duration_s", opt.duration_s, Range::open_closed(0.0, inf), "s");
+    if (opt.stop_at_rest) {
+      check_range("rest_speed_v_ref", opt.rest_speed_v_ref, ranges::kRestSpeed_v_ref);
+      check_range("rest_hold_t_ref", opt.rest_hold_t_ref, ranges::kRestHold_t_ref);
+    }
+    check_range("max_erosion_m", opt.max_erosion_m, Range::closed(0.0, inf), "m (0 = no limit)");
+  } catch (const common::FieldError& e) {
+    throw ConfigError(e.what());
+  }
+}
+
+fluid::WindProfile wind_at(const CaseSpec& s, double u_star) {
+  if (s.wind_table_z_m.empty())
+    return fluid::WindProfile::log_law(u_star, s.z0_d * s.diameter_m, s.kappa);
+  return fluid::WindProfile::table(s.wind_table_z_m, s.wind_table_u_m_s)
+      .at_u_star(u_star, s.table_u_star_m_s);
+}
+
+// Gravity as the engine carries it, and the speed scale sqrt(g d) of rest and motion.
+double gravity_of(const Engine& e) { return norm(e.config().gravity_m_s2); }
+double reference_speed(const CaseSpec& s, const Engine& e) {
+  return std::sqrt(gravity_of(e) * s.diameter_m);
+}
+
+/// The calm bed's engine, set for the wind: external forces on, the case's time-step rule, and
+/// bonds on every contact of the calm bed when F_Phi > 0 (docs/physics.md (part 2)), F_Phi in
+/// weights of a grain under the engine's gravity.
+Engine wind_engine(const CaseSpec& s, const PreparedBed& bed, const TimeStepRule& rule) {
+  Engine e = Engine::load_state(bed.state_path);
+  Effects eff = e.config().effects;
+  eff.external_forces = true;
+  eff.bonds = s.bond_strength_G > 0.0;
+  e.set_effects(eff);
+  e.set_time_step(rule);
+  if (eff.bonds) {
+    e.set_bond_strength(s.bond_strength_G * grain_mass_kg(s) * gravity_of(e));
+    e.form_bonds();
+  }
+  e.clear_broken_bonds();
+  return e;
+}
+
+/// The counts and heights of the run's end.
+void close_run(WindRun& run, const Engine& e, double t0, const BedHeight& hb,
+               const DeepGrains* deep) {
+  run.duration_s = e.time_s() - t0;
+  run.h_bed_end_m = hb.value_m();
+  run.parked_end = deep ? deep->parked() : 0;
+  // Parked grains are part of the bed: the count balance includes them.
+  run.grains_end = static_cast<std::int64_t>(e.size()) + run.parked_end;
+  run.frozen_end = 0;
+  for (std::size_t i = 0; i < e.particles().size(); ++i) run.frozen_end += e.particles().frozen[i];
+}
+
+// The run's observers, in the order they are called after each step: the motion survey, the
+// bond tally and the take-off detector first (the take-off reads both), then the deep grains,
+// the progress, the ends of the run, and last the adaptive step (skipped by a step that ends
+// the run). Built after the deep grains have settled (the adaptive step starts from the
+// engine's step then).
+class RunObservers {
+ public:
+  struct Parts {
+    Engine& engine;
+    BedHeight& bed_height;
+    AeroDrag& drag;
+    DeepGrains* deep;
+    const PathLengths& path;
+    TrajectoryRecorder* trajectories;
+    WindRun& run;
+  };
+  RunObservers(const CaseSpec& s, const WindRunOptions& opt, double u_star, const TimeStepRule& rule,
+               const ProgressFn& progress, const Parts& x)
+      : motion_(x.run),
+        takeoff_(s.diameter_m, grain_volume_m3(s), x.bed_height, x.drag,
+                 {x.path, bonds_, x.trajectories}, x.run),
+        first_takeoff_(x.run),
+        eroded_(opt.max_erosion_m, x.bed_height, x.run),
+        rest_(opt.rest_speed_v_ref * reference_speed(s, x.engine),
+              opt.rest_hold_t_ref * std::sqrt(s.diameter_m / gravity_of(x.engine)), motion_, x.run),
+        step_rule_(rule, skin_of(s, x.engine), x.engine, motion_, x.run) {
+    if (progress) report_.emplace(progress, u_star, opt.duration_s);
+    in_order_ = {&motion_, &bonds_, &takeoff_};
+    if (x.deep) in_order_.push_back(x.deep);
+    if (report_) in_order_.push_back(&*report_);
+    if (opt.stop_at_first_takeoff) in_order_.push_back(&first_takeoff_);
+    if (opt.max_erosion_m > 0.0) in_order_.push_back(&eroded_);
+    if (opt.stop_at_rest) in_order_.push_back(&rest_);
+    in_order_.push_back(&step_rule_);
+  }
+  const std::vector<WindObserver*>& in_order() const { return in_order_; }
+  AdaptiveStep& step_rule() { return step_rule_; }
+
+ private:
+  static double skin_of(const CaseSpec& s, const Engine& e) {
+    return e.config().skin_m > 0.0 ? e.config().skin_m : 0.1 * s.diameter_m;  // engine default
+  }
+
+  StepMotion motion_;
+  BondTally bonds_;
+  TakeoffDetector takeoff_;
+  std::optional<WindProgress> report_;
+  FirstTakeoffStop first_takeoff_;
+  ErosionStop eroded_;
+  RestDetector rest_;
+  AdaptiveStep step_rule_;
+  std::vector<WindObserver*> in_order_;
+};
+
+// The recorders that run inside the engine's step: path lengths always, trajectories when the
+// case samples them (started at 0.02 sqrt(g d), dropped below 2e-3 sqrt(g d)).
+std::shared_ptr<TrajectoryRecorder> attach_trajectories(const CaseSpec& s, Engine& e,
+                                                        const BedHeight& hb) {
+  if (s.trajectory_sample <= 0) return nullptr;
+  const double v_ref = reference_speed(s, e);
+  auto t = std::make_shared<TrajectoryRecorder>(
+      TrajectoryRecorder::Settings{s.trajectory_sample, s.trajectory_every_steps, 0.02 * v_ref,
+                                   2.0e-3 * v_ref},
+      hb, e);
+  e.add_observer(t);
+  return t;
+}
+
+}  // namespace
+
+WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
+                 const WindRunOptions& opt, const ProgressFn& progress) {
+  validate_case_spec(s);
+  validate_wind_options(u_star, opt);
+  const auto wall0 = std::chrono::steady_clock::now();
+  TimeStepRule rule;
+  rule.fraction = s.dt_fraction;
+  Engine e = wind_engine(s, bed, rule);
+
+  const Box& box = e.config().box;
+  const double lx = box.hi.x - box.lo.x, ly = box.hi.y - box.lo.y;
+  BedHeight hb(bed.stats.h_bed_m + box.lo.z, bed.stats.porosity, lx * ly);
+  auto drag = std::make_shared<AeroDrag>(wind_at(s, u_star), s.air, s.aero,
+                                         s.material.density_kg_m3, lx, ly);
+  drag->set_h_bed(hb.value_m());
+  e.add_external_force(drag);
+
+  WindRun run;
+  run.u_star_m_s = u_star;
+  run.dt_s = e.dt_s();
+  run.dt_min_s = run.dt_s;
+  run.h_bed_start_m = hb.value_m();
+  run.grains_start = static_cast<std::int64_t>(e.size());
+  std::optional<DeepGrains> deep;
+  if (s.frozen_depth_d > 0.0) {
+    deep.emplace(s.frozen_depth_d * s.diameter_m, 2.0 * s.diameter_m, s.refreeze_every_steps, hb);
+    deep->settle(e);
+  }
+  const double t0 = e.time_s();
+  auto path = std::make_shared<PathLengths>();
+  e.add_observer(path);
+  const std::shared_ptr<TrajectoryRecorder> trajectories = attach_trajectories(s, e, hb);
+  RunObservers observers(s, opt, u_star, rule, progress,
+                         {e, hb, *drag, deep ? &*deep : nullptr, *path, trajectories.get(), run});
+
+  // Same step count as ceil(duration / dt - 1e-9) while dt stays at the contact rule's step.
+  AdaptiveStep& step_rule = observers.step_rule();
+  double elapsed = 0.0;
+  for (std::int64_t k = 0; elapsed < opt.duration_s - 1e-9 * step_rule.dt_s(); ++k) {
+    const double dt = step_rule.next_dt_s(e);
+    if (!(dt > 0.0)) break;  // an engine that never held a grain has no step: nothing to blow
+    e.step();
+    elapsed = e.time_s() - t0;
+    if (notify(observers.in_order(), e, {k, elapsed, dt})) break;
+  }
+  close_run(run, e, t0, hb, deep ? &*deep : nullptr);
+  if (trajectories) run.trajectories = trajectories->take();
+  run.cost.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return run;
+}
+
+}  // namespace entrain::dem::experiment

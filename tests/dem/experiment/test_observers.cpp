@@ -1,0 +1,192 @@
+// The wind run's observers one by one, on engines of a few grains: path lengths, bond tally,
+// rest detection, the adaptive step, and the steadiness test of the rate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "dem/core/engine.hpp"
+#include "dem/experiment/adaptive_step.hpp"
+#include "dem/experiment/bond_tally.hpp"
+#include "dem/experiment/path_lengths.hpp"
+#include "dem/experiment/rest_detector.hpp"
+#include "dem/experiment/steadiness.hpp"
+#include "dem/experiment/step_motion.hpp"
+
+using namespace entrain::dem;
+using namespace entrain::dem::experiment;
+
+namespace {
+
+constexpr double kD = 200e-6;
+
+// Grains far apart in a large periodic box without gravity: each moves at its own velocity.
+Engine free_grains(const std::vector<Vec3>& velocities, std::vector<std::uint64_t>* ids = nullptr) {
+  EngineConfig c;
+  c.box.lo = {0.0, 0.0, 0.0};
+  c.box.hi = {0.1, 0.1, 0.1};
+  c.effects.gravity = false;
+  Engine e(c);
+  for (std::size_t i = 0; i < velocities.size(); ++i) {
+    GrainInit g;
+    g.radius_m = 0.5 * kD;
+    g.position_m = {0.01 + 0.02 * static_cast<double>(i), 0.05, 0.05};
+    g.velocity_m_s = velocities[i];
+    const std::uint64_t id = e.add_grain(g);
+    if (ids) ids->push_back(id);
+  }
+  return e;
+}
+
+TEST(PathLengths, IntegrateTheSpeedOfEachGrainAndFollowItThroughRemovals) {
+  std::vector<std::uint64_t> id;
+  Engine e = free_grains({{1e-3, 0.0, 0.0}, {0.0, 2e-3, 0.0}, {0.0, 0.0, 0.0}}, &id);
+  auto path = std::make_shared<PathLengths>();
+  e.add_observer(path);
+  for (int k = 0; k < 10; ++k) e.step();
+  const double t = e.time_s();
+  EXPECT_NEAR(path->at_slot(e.index_of(id[0])), 1e-3 * t, 1e-12 * t);
+  EXPECT_NEAR(path->at_slot(e.index_of(id[1])), 2e-3 * t, 1e-12 * t);
+  EXPECT_EQ(path->at_slot(e.index_of(id[2])), 0.0);  // at rest
+  e.remove_grain(id[0]);
+  e.step();
+  EXPECT_NEAR(path->at_slot(e.index_of(id[1])), 2e-3 * e.time_s(), 1e-12 * e.time_s());
+  EXPECT_EQ(path->at_slot(e.index_of(id[2])), 0.0);
+}
+
+TEST(BondTally, CountsBothGrainsOfABrokenBondAndClearsTheRecords) {
+  // Two touching grains, bonded, pulled apart: the bond breaks.
+  EngineConfig c;
+  c.box.lo = {0.0, 0.0, 0.0};
+  c.box.hi = {0.01, 0.01, 0.01};
+  c.effects.gravity = false;
+  c.effects.bonds = true;
+  c.bond_strength_N = 1e-12;
+  Engine e(c);
+  GrainInit g;
+  g.radius_m = 0.5 * kD;
+  g.position_m = {0.005, 0.005, 0.005};
+  g.velocity_m_s = {-0.05, 0.0, 0.0};
+  const std::uint64_t a = e.add_grain(g);
+  g.position_m.x += 0.99 * kD;  // overlapping: a contact to bond
+  g.velocity_m_s = {0.05, 0.0, 0.0};
+  const std::uint64_t b = e.add_grain(g);
+  ASSERT_EQ(e.form_bonds(), 1u);
+  BondTally tally;
+  for (int k = 0; k < 200 && tally.count(a) == 0; ++k) {
+    e.step();
+    tally.after_step(e, {k, e.time_s(), e.dt_s()});
+    EXPECT_TRUE(e.broken_bonds().empty());
+  }
+  EXPECT_EQ(tally.count(a), 1);
+  EXPECT_EQ(tally.count(b), 1);
+  tally.forget(a);
+  EXPECT_EQ(tally.count(a), 0);
+  EXPECT_EQ(tally.count(b), 1);
+}
+
+TEST(RestDetector, EndsAfterTheHoldWhenNothingSpeedsUpAndNotBefore) {
+  Engine e = free_grains({{1e-6, 0.0, 0.0}});
+  WindRun run;
+  StepMotion motion(run);
+  const double hold = 100.0 * e.dt_s();
+  RestDetector rest(1e-5, hold, motion, run);
+  int steps = 0;
+  for (int k = 0; k < 1000; ++k) {
+    e.step();
+    const WindStep s{k, e.time_s(), e.dt_s()};
+    motion.after_step(e, s);
+    ++steps;
+    if (rest.after_step(e, s)) break;
+  }
+  EXPECT_TRUE(run.ended_at_rest);
+  EXPECT_NEAR(run.at_rest_from_s, e.dt_s(), 1e-9 * e.dt_s());  // rest from the first step
+  EXPECT_NEAR(steps, 101, 1);
+  EXPECT_EQ(run.cost.steps, steps);
+}
+
+TEST(RestDetector, AGrainFasterThanTheRestSpeedKeepsTheRunGoing) {
+  Engine e = free_grains({{1e-4, 0.0, 0.0}});
+  WindRun run;
+  StepMotion motion(run);
+  RestDetector rest(1e-5, 10.0 * e.dt_s(), motion, run);
+  for (int k = 0; k < 100; ++k) {
+    e.step();
+    const WindStep s{k, e.time_s(), e.dt_s()};
+    motion.after_step(e, s);
+    ASSERT_FALSE(rest.after_step(e, s));
+  }
+  EXPECT_FALSE(run.ended_at_rest);
+}
+
+TEST(AdaptiveStep, HalvesForAFastGrainAndComesBackWhenItSlows) {
+  std::vector<std::uint64_t> id;
+  Engine e = free_grains({{0.0, 0.0, 0.0}}, &id);
+  TimeStepRule rule;
+  e.set_time_step(rule);
+  WindRun run;
+  const double dt0 = e.dt_s();
+  run.dt_min_s = dt0;
+  StepMotion motion(run);
+  const double skin = 0.1 * kD;  // the engine's default
+  AdaptiveStep step(rule, skin, e, motion, run);
+  // 0.8 skin in a base step: more than half the skin, so the step is halved once (0.4 skin).
+  e.set_velocity(id[0], {0.8 * skin / dt0, 0.0, 0.0});
+  e.step();
+  motion.after_step(e, {0, e.time_s(), dt0});
+  step.after_step(e, {0, e.time_s(), dt0});
+  EXPECT_EQ(run.dt_changes, 1);
+  EXPECT_DOUBLE_EQ(step.dt_s(), dt0 / 2.0);
+  EXPECT_DOUBLE_EQ(run.dt_min_s, dt0 / 2.0);
+  EXPECT_DOUBLE_EQ(step.next_dt_s(e), dt0 / 2.0);
+  // At rest: back to the contact rule's step.
+  e.set_velocity(id[0], {0.0, 0.0, 0.0});
+  e.step();
+  motion.after_step(e, {1, e.time_s(), dt0 / 2.0});
+  step.after_step(e, {1, e.time_s(), dt0 / 2.0});
+  EXPECT_EQ(run.dt_changes, 2);
+  EXPECT_DOUBLE_EQ(step.next_dt_s(e), dt0);
+}
+
+TEST(Steadiness, GammaQMatchesClosedForms) {
+  for (double x : {0.1, 0.7, 1.5, 4.0, 12.0}) {
+    EXPECT_NEAR(regularized_gamma_q(1.0, x), std::exp(-x), 1e-12) << x;
+    EXPECT_NEAR(regularized_gamma_q(0.5, x), std::erfc(std::sqrt(x)), 1e-12) << x;
+  }
+  EXPECT_EQ(regularized_gamma_q(2.0, 0.0), 1.0);
+}
+
+std::vector<TakeoffEvent> events_at(const std::vector<double>& times) {
+  std::vector<TakeoffEvent> ev;
+  for (double t : times) {
+    TakeoffEvent e;
+    e.time_s = t;
+    ev.push_back(e);
+  }
+  return ev;
+}
+
+TEST(Steadiness, EvenTakeoffsAreSteadyABurstIsNot) {
+  std::vector<double> even, burst;
+  for (int i = 0; i < 50; ++i) {
+    even.push_back(0.1 + 0.9 * (i + 0.5) / 50.0);
+    burst.push_back(0.1 + 0.1 * (i + 0.5) / 50.0);
+  }
+  const Steadiness a = steadiness_of(events_at(even), 0.1, 1.0, 5);
+  EXPECT_EQ(a.count, 50);
+  EXPECT_EQ(a.block_counts, (std::vector<std::int64_t>{10, 10, 10, 10, 10}));
+  EXPECT_NEAR(a.p_value, 1.0, 1e-12);
+  EXPECT_TRUE(a.steady);
+  const Steadiness b = steadiness_of(events_at(burst), 0.1, 1.0, 5);
+  EXPECT_EQ(b.block_counts[0], 50);
+  EXPECT_LT(b.p_value, 1e-6);
+  EXPECT_FALSE(b.steady);
+  // Outside the window: not counted.
+  const Steadiness c = steadiness_of(events_at({0.05, 1.5}), 0.1, 1.0, 5);
+  EXPECT_EQ(c.count, 0);
+  EXPECT_EQ(c.p_value, 0.0);
+  EXPECT_FALSE(c.steady);
+}
+
+}  // namespace
