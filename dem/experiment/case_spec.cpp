@@ -108,8 +108,7 @@ double grain_volume_m3(const CaseSpec& s) {
 }
 
 double grain_mass_kg(const CaseSpec& s) {
-  const double d = s.diameter_m;
-  return common::kPi / 6.0 * d * d * d * s.material.density_kg_m3;
+  return common::sphere_mass_kg(s.material.density_kg_m3, s.diameter_m);
 }
 
 PreparedBed prepare_bed(const CaseSpec& s, const std::string& cache_dir,

@@ -90,10 +90,8 @@ void validate_case_spec(const CaseSpec& s);
 /// The bed spec of a case (the fields that shape the bed).
 bed::BedSpec bed_spec_of(const CaseSpec& s);
 
-/// Mass of one grain of the case. Evaluated as pi / 6 d^3 rho, the order the experiment has
-/// always used: common::sphere_mass_kg (rho pi d^3 / 6, the engine's order) rounds differently
-/// for some diameters (200 um sand: one unit in the last place), and the bond strength and the
-/// Shao & Lu guess computed from it would move the outputs of cohesive cases.
+/// Mass of one grain of the case, rho pi d^3 / 6 (common::sphere_mass_kg, the engine's own
+/// expression): the grain weight G = m g is the unit of the bond strength.
 double grain_mass_kg(const CaseSpec& s);
 
 /// Solid volume of one grain, pi / 6 d^3 (Eq. 11's V_p).
