@@ -66,6 +66,7 @@ if(ENTRAIN_BUILD_FORTRAN)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(EntrainPart)
 
 # Before any add_subdirectory: a folder that registers tests (calibrate/study) must see it.
 if(ENTRAIN_BUILD_TESTS)
@@ -79,20 +80,15 @@ add_subdirectory(common)
 add_subdirectory(src)
 
 if(ENTRAIN_BUILD_TOOLS)
-  foreach(part dem calibrate)
-    if(EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
-      add_subdirectory(${part})
-    endif()
-  endforeach()
+  add_subdirectory(dem)
+  add_subdirectory(calibrate)
 endif()
 
 if(ENTRAIN_BUILD_TESTS)
   add_subdirectory(tests)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
-    add_subdirectory(examples)
-  endif()
+  add_subdirectory(examples)
 endif()
 
-if(ENTRAIN_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(ENTRAIN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

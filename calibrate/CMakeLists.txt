@@ -6,12 +6,10 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 # fit/: the fitting code alone (GSL), so that its tests need neither DEM nor campaigns.
-add_library(entrain_calibrate_fit STATIC
-  fit/scheme_fit.cpp
-  fit/stats.cpp)
+entrain_part_library(entrain_calibrate_fit calibrate/fit
+  SOURCES fit/scheme_fit.cpp fit/stats.cpp
+  DEPENDS GSL::gsl entrain_common)
 add_library(entrain::calibrate_fit ALIAS entrain_calibrate_fit)
-target_include_directories(entrain_calibrate_fit PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(entrain_calibrate_fit PUBLIC GSL::gsl entrain::common PRIVATE entrain_warnings)
 
 # core/: campaigns, result store, execution (threads, shards, MPI), scheme writer, report,
 # command line. Runner-agnostic: the DEM runner is linked into the executable only, so the
@@ -24,14 +22,12 @@ set(ENTRAIN_CALIBRATE_CORE_IO_SOURCES
   core/results.cpp
   core/scheme_writer.cpp
   core/store.cpp)
-add_library(entrain_calibrate_core STATIC
-  ${ENTRAIN_CALIBRATE_CORE_IO_SOURCES}
-  core/execute.cpp)
+entrain_part_library(entrain_calibrate_core calibrate/core
+  SOURCES ${ENTRAIN_CALIBRATE_CORE_IO_SOURCES} core/execute.cpp
+  DEPENDS entrain_calibrate_fit entrain_common nlohmann_json::nlohmann_json CLI11::CLI11
+          Threads::Threads
+  PRIVATE_DEPENDS entrain::entrain)
 add_library(entrain::calibrate_core ALIAS entrain_calibrate_core)
-target_include_directories(entrain_calibrate_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(entrain_calibrate_core
-  PUBLIC entrain_calibrate_fit entrain::common nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads
-  PRIVATE entrain::entrain entrain_warnings)
 target_compile_definitions(entrain_calibrate_core PRIVATE
   ENTRAIN_CALIBRATE_VERSION="${PROJECT_VERSION}")
 entrain_sanitize_io_sources_at_O0(${ENTRAIN_CALIBRATE_CORE_IO_SOURCES})
@@ -41,11 +37,14 @@ if(ENTRAIN_MPI)
   target_compile_definitions(entrain_calibrate_core PUBLIC ENTRAIN_HAVE_MPI=1)
 endif()
 
-# app/: the command, with the DEM runner (the one place calibrate meets dem/).
-add_executable(entrain-calibrate
-  app/main.cpp
-  app/dem_runner.cpp)
-target_link_libraries(entrain-calibrate PRIVATE entrain_calibrate_core entrain_dem entrain_warnings)
+# app/: the DEM runner (the one place calibrate meets dem/) and the command. The study's command
+# runs the same runner.
+entrain_part_library(entrain_calibrate_app calibrate/app
+  SOURCES app/dem_runner.cpp
+  DEPENDS entrain_calibrate_core
+  PRIVATE_DEPENDS entrain_dem_experiment entrain_dem_bed entrain_dem_core)
+add_executable(entrain-calibrate app/main.cpp)
+target_link_libraries(entrain-calibrate PRIVATE entrain_calibrate_app entrain_warnings)
 
 # study/: the accuracy-cost study (docs/accuracy.md), its library and its command.
 add_subdirectory(study)

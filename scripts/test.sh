@@ -37,15 +37,15 @@ configure release -DCMAKE_BUILD_TYPE=Release -DENTRAIN_BUILD_BENCH=ON -DENTRAIN_
           -DCMAKE_CXX_FLAGS="-Werror"
 cmake --build build/release -j"$jobs"
 step "native-arch build of the DEM engine's kernels (ENTRAIN_NATIVE_ARCH=ON)"
-# The option mixes -march=native with the pair passes' own ISA flags; compiling those four
+# The option mixes -march=native with the pair passes' own ISA flags; compiling those five
 # sources is what it has broken before (docs/perf/dem.md). Only compiled here.
 configure native -DCMAKE_BUILD_TYPE=Release -DENTRAIN_NATIVE_ARCH=ON -DCMAKE_CXX_FLAGS="-Werror"
-native_objects="core/engine.cpp.o core/pair_pass_baseline.cpp.o core/pair_pass_avx2.cpp.o core/pair_pass_avx512.cpp.o"
-if [ -f build/native/dem/Makefile ]; then
+native_objects="engine.cpp.o force_pass.cpp.o pair_pass_baseline.cpp.o pair_pass_avx2.cpp.o pair_pass_avx512.cpp.o"
+if [ -f build/native/dem/core/Makefile ]; then
   # shellcheck disable=SC2086
-  make -C build/native/dem -j"$jobs" $native_objects
+  make -C build/native/dem/core -j"$jobs" $native_objects
 else
-  cmake --build build/native --target entrain_dem -j"$jobs"
+  cmake --build build/native --target entrain_dem_core -j"$jobs"
 fi
 step "release tests"
 ctest --test-dir build/release -j"$jobs" --timeout 900
@@ -64,9 +64,9 @@ if [ "$sanitize" -eq 1 ]; then
     ctest --test-dir build/sanitize -j"$jobs" --timeout 1800
   step "the sanitized build's test bed is the release build's, byte for byte"
   n=0
-  for f in build/sanitize/tests/experiment/bed-cache/*.state; do
+  for f in build/sanitize/tests/dem/bed-cache/*.state; do
     [ -e "$f" ] || continue
-    cmp "$f" "build/release/tests/experiment/bed-cache/${f##*/}" || exit 1
+    cmp "$f" "build/release/tests/dem/bed-cache/${f##*/}" || exit 1
     n=$((n + 1))
   done
   [ "$n" -gt 0 ] || { echo "test.sh: the sanitized tree built no test bed to compare" >&2; exit 1; }

@@ -47,8 +47,8 @@ target_include_directories(entrain
   PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR})
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+entrain_include_root(entrain PRIVATE src)
 target_include_directories(entrain SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DIR})
 # No FMA contraction: the same bits from every compiler, flag set and vector width.
 # -fopenmp-simd only honours the simd pragmas; it links no OpenMP runtime.
@@ -79,8 +79,8 @@ entrain_sanitize_io_sources_at_O0(${CMAKE_CURRENT_SOURCE_DIR}/loader.cpp)
 if(ENTRAIN_FUZZ)
   add_library(entrain_fuzz_runtime STATIC ${ENTRAIN_RUNTIME_SOURCES})
   target_include_directories(entrain_fuzz_runtime
-    PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated/include
-    PRIVATE ${PROJECT_SOURCE_DIR})
+    PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated/include)
+  entrain_include_root(entrain_fuzz_runtime PRIVATE src)
   target_include_directories(entrain_fuzz_runtime SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DIR})
   target_compile_options(entrain_fuzz_runtime PRIVATE -ffp-contract=off -fno-trapping-math
     -fopenmp-simd -fno-math-errno -fsanitize=fuzzer-no-link,address,undefined)

@@ -1,8 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# Each part of entrain keeps its tests in its own folder.
-foreach(part runtime dem experiment calibrate hard)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+# Each part of entrain keeps its tests in its own folder; the DEM and calibration tests need the
+# tools (ENTRAIN_BUILD_TOOLS).
+add_subdirectory(runtime)
+if(ENTRAIN_BUILD_TOOLS)
+  add_subdirectory(dem)
+  add_subdirectory(calibrate)
+endif()
+add_subdirectory(hard)

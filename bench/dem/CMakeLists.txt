@@ -1,6 +1,3 @@
 # DEM engine benchmarks: cost per particle-step of each effect set, and thread scaling.
-if(NOT TARGET entrain_dem)
-  return()
-endif()
 add_executable(entrain_dem_bench bench_effects.cpp)
-target_link_libraries(entrain_dem_bench PRIVATE entrain_dem benchmark::benchmark entrain_warnings)
+target_link_libraries(entrain_dem_bench PRIVATE entrain_dem_core benchmark::benchmark entrain_warnings)

@@ -5,17 +5,14 @@ set(ENTRAIN_CALIBRATE_STUDY_SOURCES
   study_cli.cpp
   study_report.cpp
   study_run.cpp)
-add_library(entrain_calibrate_study STATIC ${ENTRAIN_CALIBRATE_STUDY_SOURCES})
+entrain_part_library(entrain_calibrate_study calibrate/study
+  SOURCES ${ENTRAIN_CALIBRATE_STUDY_SOURCES}
+  DEPENDS entrain_calibrate_app entrain_calibrate_core entrain_calibrate_fit
+  PRIVATE_DEPENDS entrain_common)
 add_library(entrain::calibrate_study ALIAS entrain_calibrate_study)
-target_include_directories(entrain_calibrate_study PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(entrain_calibrate_study
-  PUBLIC entrain_calibrate_core entrain_calibrate_fit
-  PRIVATE entrain::common entrain_warnings)
 # All of the study's sources read or write JSON and command lines.
 entrain_sanitize_io_sources_at_O0(${ENTRAIN_CALIBRATE_STUDY_SOURCES})
 
-# The command runs the calibration's own DEM runner (calibrate/app/dem_runner.cpp).
-add_executable(entrain-study
-  study_main.cpp
-  ${PROJECT_SOURCE_DIR}/calibrate/app/dem_runner.cpp)
-target_link_libraries(entrain-study PRIVATE entrain_calibrate_study entrain_dem entrain_warnings)
+# The command runs the calibration's own DEM runner (entrain_calibrate_app).
+add_executable(entrain-study study_main.cpp)
+target_link_libraries(entrain-study PRIVATE entrain_calibrate_study entrain_warnings)

@@ -48,7 +48,7 @@ struct Box {
 static_assert(sizeof(Box) == 2 * sizeof(Vec3) + 8, "Box has no implicit padding (state file layout)");
 
 /// Effect switches. An effect that is off costs nothing in the inner loop: the force kernel
-/// and the integrator are compiled once per combination (engine.cpp).
+/// and the integrator are compiled once per combination (force_pass.cpp, integrator.cpp).
 struct Effects {
   bool gravity = true;          ///< body force m g
   bool rotation = true;         ///< integrate omega with I = m d^2 / 10; contact moments (Eq. 2)

@@ -1,26 +1,23 @@
 # Tests of calibrate/: one executable per part (fit, core, study) and the command-level test.
 # Fast: the whole folder runs in well under a minute. The parts' libraries are built with the
-# tools (ENTRAIN_BUILD_TOOLS).
-if(NOT ENTRAIN_BUILD_TOOLS)
-  return()
-endif()
+# tools (ENTRAIN_BUILD_TOOLS), which tests/CMakeLists.txt requires for this folder.
 set(ENTRAIN_CAL_TEST_DEFS ENTRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(test_calibrate_fit test_fit.cpp)
-target_include_directories(test_calibrate_fit PRIVATE ${PROJECT_SOURCE_DIR})
+entrain_include_root(test_calibrate_fit PRIVATE tests/calibrate)
 target_link_libraries(test_calibrate_fit PRIVATE entrain_calibrate_fit GTest::gtest_main entrain_warnings)
 gtest_discover_tests(test_calibrate_fit PROPERTIES LABELS calibrate)
 
 add_executable(test_calibrate_core test_campaign.cpp test_pipeline.cpp)
 entrain_sanitize_io_sources_at_O0(test_campaign.cpp test_pipeline.cpp)
-target_include_directories(test_calibrate_core PRIVATE ${PROJECT_SOURCE_DIR})
+entrain_include_root(test_calibrate_core PRIVATE tests/calibrate)
 target_compile_definitions(test_calibrate_core PRIVATE ${ENTRAIN_CAL_TEST_DEFS})
 target_link_libraries(test_calibrate_core PRIVATE entrain_calibrate_core entrain::entrain GTest::gtest_main entrain_warnings)
 gtest_discover_tests(test_calibrate_core PROPERTIES LABELS calibrate)
 
 # TEST-ONLY: the command line with the synthetic runner, for the command-level tests.
 add_executable(entrain-calibrate-synthetic synthetic_calibrate_main.cpp)
-target_include_directories(entrain-calibrate-synthetic PRIVATE ${PROJECT_SOURCE_DIR})
+entrain_include_root(entrain-calibrate-synthetic PRIVATE tests/calibrate)
 target_link_libraries(entrain-calibrate-synthetic PRIVATE entrain_calibrate_core entrain_warnings)
 
 find_program(ENTRAIN_MPIRUN NAMES mpirun mpiexec)

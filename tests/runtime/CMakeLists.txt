@@ -8,10 +8,10 @@ add_executable(entrain_runtime_tests
   test_sampler.cpp
   test_fastmath.cpp
   test_cpp_api.cpp)
-target_link_libraries(entrain_runtime_tests PRIVATE entrain::entrain GTest::gtest_main GSL::gsl
+target_link_libraries(entrain_runtime_tests PRIVATE entrain::entrain entrain_common GTest::gtest_main GSL::gsl
                       Threads::Threads entrain_warnings)
 # White-box tests of the fast transforms include the private header.
-target_include_directories(entrain_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR})
+entrain_include_root(entrain_runtime_tests PRIVATE src)
 target_include_directories(entrain_runtime_tests SYSTEM PRIVATE ${ENTRAIN_RANDOM123_INCLUDE_DIR})
 target_compile_options(entrain_runtime_tests PRIVATE -ffp-contract=off)
 entrain_sanitize_io_sources_at_O0(test_loader.cpp)

@@ -1,10 +1,7 @@
 # Hard cases of the entrainment experiment (ctest -L hard): violent wind, the threshold itself,
 # snow. Each test carries the label "hard".
-if(NOT TARGET entrain_dem)
-  return()
-endif()
 add_executable(entrain_experiment_hard_tests test_hard_experiment.cpp)
-target_link_libraries(entrain_experiment_hard_tests PRIVATE entrain_dem GTest::gtest
+target_link_libraries(entrain_experiment_hard_tests PRIVATE entrain_dem_experiment GTest::gtest
                       GTest::gtest_main entrain_warnings)
 # The engine builds a bed bit for bit alike in every build (no FMA contraction, the same pass
 # per CPU), so a tree may take its hard-case beds from another's cache: scripts/test.sh points
