@@ -24,9 +24,14 @@ inline constexpr Range kFriction = Range::closed(0.0, 10.0);
 inline constexpr Range kDampingRatio = Range::closed_open(0.0, 1.0);
 /// Bond strength F_phi in grain weights G (seed Table 2: 0 to 50).
 inline constexpr Range kBondStrength_G = Range::closed(0.0, 1000.0);
-/// Air (seed Table 1: 1.225 kg/m^3, 1.5e-5 m^2/s).
-inline constexpr Range kAirDensity_kg_m3 = Range::open_closed(0.0, 1e4);
+/// Air (seed Table 1: 1.225 kg/m^3, 1.5e-5 m^2/s). 100 kg/m^3 is air at some 80 bar: any
+/// atmosphere a saltation model meets lies far inside.
+inline constexpr Range kAirDensity_kg_m3 = Range::open_closed(0.0, 100.0);
 inline constexpr Range kKinematicViscosity_m2_s = Range::open_closed(0.0, 1.0);
+/// Magnitude of gravity (seed Table 1: 9.8). Positive where the grain weight G = m g is a unit
+/// (bond strength, threshold); 100 m/s^2 covers every planetary surface (Jupiter's is 24.8). The
+/// engine also accepts no gravity at all, up to the same magnitude.
+inline constexpr Range kGravity_m_s2 = Range::open_closed(0.0, 100.0);
 /// von Karman constant of the log law (seed Eq. 10: 0.4).
 inline constexpr Range kKarman = Range::open_closed(0.0, 2.0);
 /// Roughness length z0 in grain diameters (seed: 1/30).

@@ -13,13 +13,13 @@ using common::Range;
 // constants. The particle density must also exceed the air density (checked where both are
 // known).
 inline constexpr Range kParticleDensity_kg_m3 = common::ranges::kDensity_kg_m3;
-inline constexpr Range kAirDensity_kg_m3 = Range::open_closed(0.0, 100.0);
-inline constexpr Range kGravity_m_s2 = Range::open_closed(0.0, 100.0);
+inline constexpr Range kAirDensity_kg_m3 = common::ranges::kAirDensity_kg_m3;
+inline constexpr Range kGravity_m_s2 = common::ranges::kGravity_m_s2;
 inline constexpr Range kAirKinematicViscosity_m2_s = common::ranges::kKinematicViscosity_m2_s;
 
 // threshold (Eq. 12), cohesion, rate (Eq. 13).
 inline constexpr Range kA_N = Range::open_closed(0.0, 10.0);
-inline constexpr Range kDefaultFphiOverWeight = Range::closed(0.0, 1e6);
+inline constexpr Range kDefaultFphiOverWeight = common::ranges::kBondStrength_G;
 inline constexpr Range kGamma_N_m = Range::closed(0.0, 1.0);
 inline constexpr Range kXi = Range::open_closed(0.0, 10.0);
 

@@ -10,3 +10,6 @@ foreach(app entrain-dem entrain-experiment)
   entrain_dem_options(${app})
 endforeach()
 entrain_sanitize_io_sources_at_O0(dem_main.cpp experiment_main.cpp)
+# The commands stay where scripts and documents find them: <build>/dem/entrain-dem.
+set_target_properties(entrain-dem entrain-experiment PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/dem)

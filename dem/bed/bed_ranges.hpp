@@ -2,6 +2,7 @@
 // common/field_ranges.hpp). The bed validator and the experiment scene parser both use these.
 #pragma once
 
+#include "common/field_ranges.hpp"
 #include "common/range.hpp"
 #include "dem/core/config.hpp"
 
@@ -29,7 +30,7 @@ inline constexpr double kMinInsertHeight_d = 2.0;
 /// Longest calm phase.
 inline constexpr Range kMaxCalmTime_s = Range::open_closed(0.0, 100.0);
 /// Magnitude of gravity.
-inline constexpr Range kGravity_m_s2 = Range::open_closed(0.0, 1000.0);
+inline constexpr Range kGravity_m_s2 = common::ranges::kGravity_m_s2;
 /// OpenMP threads (0 = the OpenMP default).
 inline constexpr Range kThreads = Range::closed(0.0, 1024.0);
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/constants.hpp"
+#include "common/field_ranges.hpp"
 #include "common/range.hpp"
 #include "dem/core/vec3.hpp"
 
@@ -98,7 +99,7 @@ inline constexpr common::Range kTimeStepFraction =
 inline constexpr common::Range kForcedTimeStepFraction = common::Range::open_closed(0.0, 1.0);
 inline constexpr common::Range kTimeStep_s = common::Range::open_closed(0.0, 1.0);
 /// Largest |gravity_m_s2|.
-inline constexpr double kMaxGravity_m_s2 = 1e4;
+inline constexpr double kMaxGravity_m_s2 = common::ranges::kGravity_m_s2.hi;
 inline constexpr common::Range kBondStrength_N = common::Range::closed(0.0, 1e6);
 inline constexpr common::Range kSkin_m = common::Range::closed(0.0, 1.0);
 inline constexpr int kMaxThreads = 1024;
