@@ -118,7 +118,7 @@ void Engine::Impl::remove(const std::vector<std::uint64_t>& ids) {
   std::int64_t k = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (to[i] >= 0) to[i] = k++;
-  // Bonds of removed grains are broken (separation).
+  // Bonds of removed grains are broken (removal).
   if (cfg.effects.bonds) {
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const Pair q = pairs.get(k);
@@ -127,7 +127,7 @@ void Engine::Impl::remove(const std::vector<std::uint64_t>& ids) {
       if (a < 0 || b < 0) continue;
       if (to[a] >= 0 && to[b] >= 0) continue;
       const Vec3 mid = midpoint(p.x.data(), p.y.data(), p.z.data(), a, b);
-      broken.push_back(broken_bond(p.id[a], p.id[b], mid, time, steps, BondBreak::separation));
+      broken.push_back(broken_bond(p.id[a], p.id[b], mid, time, steps, BondBreak::removal));
     }
   }
   // Compose the list->current map with this removal.

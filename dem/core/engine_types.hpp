@@ -58,7 +58,8 @@ struct WallContactInfo {
 enum class BondBreak : std::uint8_t {
   tension,    ///< spring tension k_n |delta_n| exceeded F_Phi
   shear,      ///< tangential spring force exceeded F_Phi
-  separation  ///< the pair left the neighbour list (gap beyond the skin), or a grain was removed
+  separation,  ///< the pair left the neighbour list (gap beyond the skin)
+  removal      ///< one of the grains was removed (Engine::remove_grains)
 };
 
 struct BrokenBond {

@@ -4,6 +4,7 @@ namespace entrain::dem::experiment {
 
 bool BondTally::after_step(Engine& engine, const WindStep&) {
   for (const BrokenBond& b : engine.broken_bonds()) {
+    if (b.mode == BondBreak::removal) continue;
     ++broken_[b.id_a];
     ++broken_[b.id_b];
   }

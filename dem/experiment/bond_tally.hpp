@@ -1,5 +1,7 @@
 // Bonds broken per grain since the wind started (TakeoffEvent::bonds_broken): every record the
-// engine reports after a step is counted for both grains, then cleared.
+// engine reports after a step is counted for both grains, then cleared. Bonds that ended because
+// a grain was removed (BondBreak::removal) are not counted: the removal is the run's own doing
+// (a take-off leaving the box, the deep layer parked), not a bond the wind broke.
 #pragma once
 
 #include <cstdint>

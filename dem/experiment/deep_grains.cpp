@@ -35,7 +35,7 @@ void DeepGrains::update(Engine& engine, double h_bed) {
   const ParticleStore& p = engine.particles();
   std::vector<std::uint64_t> park, freeze, thaw;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.z[i] < park_below && p.frozen[i]) {
+    if (park_ && p.z[i] < park_below && p.frozen[i]) {
       park.push_back(p.id[i]);
       GrainInit g;
       g.radius_m = p.radius[i];

@@ -1,7 +1,9 @@
 // Deep grains (CaseSpec::frozen_depth_d): grains deeper than the frozen depth below H_bed are
 // frozen (still contact partners, not integrated); frozen grains more than the support depth
 // below the frozen layer's top touch only frozen grains and are parked out of the engine
-// (exact); as H_bed lowers, parked grains come back frozen and frozen ones thaw.
+// (exact for an unbonded bed); as H_bed lowers, parked grains come back frozen and frozen ones
+// thaw. A bonded bed is frozen but never parked: a parked grain would come back without its bonds
+// and their tangential history, and a thawed grain must still be held by the layer below.
 #pragma once
 
 #include <cstdint>
@@ -15,9 +17,11 @@ namespace entrain::dem::experiment {
 
 class DeepGrains final : public WindObserver {
  public:
+  /// park: whether grains below the support layer leave the engine (false for bonded beds).
   DeepGrains(double depth_m, double support_m, std::int64_t every_steps,
-             const BedHeight& bed_height)
-      : depth_(depth_m), support_(support_m), every_(every_steps), bed_height_(bed_height) {}
+             const BedHeight& bed_height, bool park)
+      : depth_(depth_m), support_(support_m), every_(every_steps), bed_height_(bed_height),
+        park_(park) {}
   /// Before the first step: freeze, then park what was frozen.
   void settle(Engine& engine);
   /// Re-evaluates the layers every `every_steps` steps.
@@ -31,6 +35,7 @@ class DeepGrains final : public WindObserver {
   double depth_, support_;
   std::int64_t every_;
   const BedHeight& bed_height_;
+  bool park_;
   std::vector<GrainInit> parked_;
 };
 

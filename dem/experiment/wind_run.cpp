@@ -182,7 +182,8 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   run.grains_start = static_cast<std::int64_t>(e.size());
   std::optional<DeepGrains> deep;
   if (s.frozen_depth_d > 0.0) {
-    deep.emplace(s.frozen_depth_d * s.diameter_m, 2.0 * s.diameter_m, s.refreeze_every_steps, hb);
+    deep.emplace(s.frozen_depth_d * s.diameter_m, 2.0 * s.diameter_m, s.refreeze_every_steps, hb,
+                 /*park=*/!e.config().effects.bonds);
     deep->settle(e);
   }
   const double t0 = e.time_s();

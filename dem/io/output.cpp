@@ -103,9 +103,10 @@ nlohmann::json to_json(const Summary& s) {
 }
 
 nlohmann::json to_json(const BrokenBond& b) {
-  const char* mode = b.mode == BondBreak::tension ? "tension"
-                     : b.mode == BondBreak::shear ? "shear"
-                                                  : "separation";
+  const char* mode = b.mode == BondBreak::tension      ? "tension"
+                     : b.mode == BondBreak::shear      ? "shear"
+                     : b.mode == BondBreak::separation ? "separation"
+                                                       : "removal";
   return {{"id_a", b.id_a},
           {"id_b", b.id_b},
           {"position_m", {b.position_m.x, b.position_m.y, b.position_m.z}},

@@ -2,13 +2,16 @@
 // rest detection, the adaptive step, and the steadiness test of the rate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
 
 #include "dem/core/engine.hpp"
 #include "dem/experiment/adaptive_step.hpp"
+#include "dem/experiment/bed_height.hpp"
 #include "dem/experiment/bond_tally.hpp"
+#include "dem/experiment/deep_grains.hpp"
 #include "dem/experiment/path_lengths.hpp"
 #include "dem/experiment/rest_detector.hpp"
 #include "dem/experiment/steadiness.hpp"
@@ -84,6 +87,86 @@ TEST(BondTally, CountsBothGrainsOfABrokenBondAndClearsTheRecords) {
   tally.forget(a);
   EXPECT_EQ(tally.count(a), 0);
   EXPECT_EQ(tally.count(b), 1);
+}
+
+TEST(BondTally, RemovingABondedGrainIsNoBrokenBond) {
+  EngineConfig c;
+  c.box.lo = {0.0, 0.0, 0.0};
+  c.box.hi = {0.01, 0.01, 0.01};
+  c.effects.gravity = false;
+  c.effects.bonds = true;
+  c.bond_strength_N = 1.0;
+  Engine e(c);
+  GrainInit g;
+  g.radius_m = 0.5 * kD;
+  g.position_m = {0.005, 0.005, 0.005};
+  const std::uint64_t a = e.add_grain(g);
+  g.position_m.x += 0.99 * kD;
+  const std::uint64_t b = e.add_grain(g);
+  ASSERT_EQ(e.form_bonds(), 1u);
+  e.step();
+  e.remove_grain(b);
+  // The engine records the bond's end, with the mode that says why.
+  ASSERT_EQ(e.broken_bonds().size(), 1u);
+  EXPECT_EQ(e.broken_bonds()[0].mode, BondBreak::removal);
+  BondTally tally;
+  tally.after_step(e, {0, e.time_s(), e.dt_s()});
+  EXPECT_EQ(tally.count(a), 0);
+  EXPECT_EQ(tally.count(b), 0);
+  EXPECT_TRUE(e.broken_bonds().empty());
+}
+
+// A column of touching grains, bonded (or not), all deep below a bed height far above them.
+Engine deep_column(bool bonded, int n) {
+  EngineConfig c;
+  c.box.lo = {0.0, 0.0, 0.0};
+  c.box.hi = {0.004, 0.004, 0.01};
+  c.effects.gravity = false;
+  c.effects.bonds = bonded;
+  c.bond_strength_N = 1.0;
+  Engine e(c);
+  for (int k = 0; k < n; ++k) {
+    GrainInit g;
+    g.radius_m = 0.5 * kD;
+    g.position_m = {0.002, 0.002, 0.001 + 0.99 * kD * k};
+    e.add_grain(g);
+  }
+  if (bonded) e.form_bonds();
+  return e;
+}
+
+std::vector<std::pair<std::uint64_t, std::uint64_t>> bonded_pairs(const Engine& e) {
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> v;
+  for (const ContactInfo& c : e.contacts())
+    if (c.bonded) v.emplace_back(std::min(c.id_a, c.id_b), std::max(c.id_a, c.id_b));
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+TEST(DeepGrains, ABondedBedIsFrozenButNeverParkedAndKeepsEveryBond) {
+  const int n = 8;
+  const BedHeight hb(0.009, 0.4, 0.004 * 0.004);  // every grain more than 3 d + 2 d deep
+  Engine unbonded = deep_column(false, n);
+  DeepGrains parking(3 * kD, 2 * kD, 1, hb, /*park=*/true);
+  parking.settle(unbonded);
+  EXPECT_EQ(unbonded.size(), 0u);  // the unbonded column leaves the engine
+  EXPECT_EQ(parking.parked(), n);
+
+  Engine bonded = deep_column(true, n);
+  for (int k = 0; k < 5; ++k) bonded.step();  // histories of the bonded pairs
+  const auto bonds0 = bonded_pairs(bonded);
+  ASSERT_EQ(bonds0.size(), static_cast<std::size_t>(n - 1));
+  DeepGrains frozen(3 * kD, 2 * kD, 1, hb, /*park=*/false);
+  frozen.settle(bonded);
+  for (int k = 0; k < 5; ++k) {
+    bonded.step();
+    frozen.after_step(bonded, {k, bonded.time_s(), bonded.dt_s()});
+  }
+  EXPECT_EQ(bonded.size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(frozen.parked(), 0);
+  EXPECT_EQ(bonded_pairs(bonded), bonds0);
+  EXPECT_TRUE(bonded.broken_bonds().empty());
+  for (std::size_t i = 0; i < bonded.size(); ++i) EXPECT_TRUE(bonded.particles().frozen[i]);
 }
 
 TEST(RestDetector, EndsAfterTheHoldWhenNothingSpeedsUpAndNotBefore) {
