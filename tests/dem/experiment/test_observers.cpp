@@ -58,23 +58,30 @@ TEST(PathLengths, IntegrateTheSpeedOfEachGrainAndFollowItThroughRemovals) {
   EXPECT_EQ(path->at_slot(e.index_of(id[2])), 0.0);
 }
 
-TEST(BondTally, CountsBothGrainsOfABrokenBondAndClearsTheRecords) {
-  // Two touching grains, bonded, pulled apart: the bond breaks.
+// Two overlapping grains without gravity, bonded with strength F_phi, moving apart at 2 v.
+Engine bonded_pair(double strength_N, double v_m_s, std::uint64_t& a, std::uint64_t& b) {
   EngineConfig c;
   c.box.lo = {0.0, 0.0, 0.0};
   c.box.hi = {0.01, 0.01, 0.01};
   c.effects.gravity = false;
   c.effects.bonds = true;
-  c.bond_strength_N = 1e-12;
+  c.bond_strength_N = strength_N;
   Engine e(c);
   GrainInit g;
   g.radius_m = 0.5 * kD;
   g.position_m = {0.005, 0.005, 0.005};
-  g.velocity_m_s = {-0.05, 0.0, 0.0};
-  const std::uint64_t a = e.add_grain(g);
+  g.velocity_m_s = {-v_m_s, 0.0, 0.0};
+  a = e.add_grain(g);
   g.position_m.x += 0.99 * kD;  // overlapping: a contact to bond
-  g.velocity_m_s = {0.05, 0.0, 0.0};
-  const std::uint64_t b = e.add_grain(g);
+  g.velocity_m_s = {v_m_s, 0.0, 0.0};
+  b = e.add_grain(g);
+  return e;
+}
+
+TEST(BondTally, CountsBothGrainsOfABrokenBondAndClearsTheRecords) {
+  // Two touching grains, bonded, pulled apart: the bond breaks.
+  std::uint64_t a = 0, b = 0;
+  Engine e = bonded_pair(1e-12, 0.05, a, b);
   ASSERT_EQ(e.form_bonds(), 1u);
   BondTally tally;
   for (int k = 0; k < 200 && tally.count(a) == 0; ++k) {
@@ -90,19 +97,8 @@ TEST(BondTally, CountsBothGrainsOfABrokenBondAndClearsTheRecords) {
 }
 
 TEST(BondTally, RemovingABondedGrainIsNoBrokenBond) {
-  EngineConfig c;
-  c.box.lo = {0.0, 0.0, 0.0};
-  c.box.hi = {0.01, 0.01, 0.01};
-  c.effects.gravity = false;
-  c.effects.bonds = true;
-  c.bond_strength_N = 1.0;
-  Engine e(c);
-  GrainInit g;
-  g.radius_m = 0.5 * kD;
-  g.position_m = {0.005, 0.005, 0.005};
-  const std::uint64_t a = e.add_grain(g);
-  g.position_m.x += 0.99 * kD;
-  const std::uint64_t b = e.add_grain(g);
+  std::uint64_t a = 0, b = 0;
+  Engine e = bonded_pair(1.0, 0.0, a, b);  // at rest, far below F_phi
   ASSERT_EQ(e.form_bonds(), 1u);
   e.step();
   e.remove_grain(b);
