@@ -62,6 +62,24 @@ std::size_t Engine::contact_count() const {
   return c;
 }
 
+void Engine::contact_counts(std::vector<std::uint32_t>& out) const {
+  const Impl& m = *impl_;
+  out.assign(m.p.size(), 0u);
+  const PairList& P = m.pairs;
+  for (std::size_t k = 0; k < P.size(); ++k) {
+    if (P.fn[k] == 0.0) continue;
+    const std::int64_t a = m.list_index(P.i[k]), b = m.list_index(P.j[k]);
+    if (a < 0 || b < 0) continue;
+    ++out[static_cast<std::size_t>(a)];
+    ++out[static_cast<std::size_t>(b)];
+  }
+  for (int w = 0; w < 6; ++w) {
+    if (!m.walls.active[w]) continue;
+    const std::vector<WallHist>& h = m.walls.hist[w];
+    for (std::size_t i = 0; i < h.size() && i < out.size(); ++i) out[i] += h[i].fn != 0.0;
+  }
+}
+
 std::size_t Engine::form_bonds() {
   return form_bonds([](std::uint64_t, std::uint64_t) { return true; });
 }

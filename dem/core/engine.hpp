@@ -113,6 +113,12 @@ class Engine {
   std::vector<ContactInfo> contacts() const;
   std::vector<WallContactInfo> wall_contacts() const;
   std::size_t contact_count() const;
+  /// Touching partners (grains and wall faces) of every grain at the last force evaluation,
+  /// indexed as particles(); `out` is resized to size(). Read from the normal forces the force
+  /// pass stores with each listed pair and wall contact (non-zero exactly while the pair touches
+  /// or is bonded): one pass over the list, no geometry, so it is cheap enough to call every step.
+  /// Grains added since the last evaluation count 0.
+  void contact_counts(std::vector<std::uint32_t>& out) const;
   /// Bond every current grain-grain contact (overlap >= 0). Needs effects.bonds on.
   /// Returns the number of new bonds.
   std::size_t form_bonds();

@@ -236,6 +236,36 @@ ExperimentScene load_experiment_scene(const std::string& path) {
   return parse_experiment_scene(j);
 }
 
+json to_json(const GrainState& s) {
+  const Vec3& v = s.velocity_m_s;
+  return {{"time_s", s.time_s},
+          {"position_m", {s.position_m.x, s.position_m.y, s.position_m.z}},
+          {"velocity_m_s", {v.x, v.y, v.z}},
+          {"speed_m_s", norm(v)},
+          {"alpha_deg", takeoff_alpha_deg(v)},
+          {"beta_deg", takeoff_beta_deg(v)},
+          {"h_bed_m", s.h_bed_m},
+          {"height_above_bed_d", s.height_above_bed_d}};
+}
+
+json last_contact_columns(const std::vector<TakeoffEvent>& events) {
+  json t = json::array(), pos = json::array(), vel = json::array(), sp = json::array(),
+       al = json::array(), be = json::array(), hb = json::array(), hd = json::array();
+  for (const TakeoffEvent& e : events) {
+    const GrainState& s = e.last_contact;
+    t.push_back(s.time_s);
+    pos.push_back({s.position_m.x, s.position_m.y, s.position_m.z});
+    vel.push_back({s.velocity_m_s.x, s.velocity_m_s.y, s.velocity_m_s.z});
+    sp.push_back(norm(s.velocity_m_s));
+    al.push_back(takeoff_alpha_deg(s.velocity_m_s));
+    be.push_back(takeoff_beta_deg(s.velocity_m_s));
+    hb.push_back(s.h_bed_m);
+    hd.push_back(s.height_above_bed_d);
+  }
+  return {{"time_s", t},  {"position_m", pos}, {"velocity_m_s", vel},     {"speed_m_s", sp},
+          {"alpha_deg", al}, {"beta_deg", be},  {"h_bed_m", hb}, {"height_above_bed_d", hd}};
+}
+
 json to_json(const TakeoffEvent& e) {
   return {{"grain_id", e.grain_id},
           {"time_s", e.time_s},
@@ -248,7 +278,8 @@ json to_json(const TakeoffEvent& e) {
           {"beta_deg", e.beta_deg},
           {"bonds_broken", e.bonds_broken},
           {"path_length_m", e.path_length_m},
-          {"h_bed_m", e.h_bed_m}};
+          {"h_bed_m", e.h_bed_m},
+          {"last_contact", to_json(e.last_contact)}};
 }
 
 json to_json(const bed::BedStats& s) { return bed::stats_to_json(s); }
@@ -288,7 +319,9 @@ json to_json(const RateResult& r) {
           {"parked_end", r.run.parked_end},
           {"steps", r.run.cost.steps},
           {"particle_steps", r.run.cost.particle_steps},
-          {"wall_s", r.run.cost.wall_s}};
+          {"wall_s", r.run.cost.wall_s},
+          {"takeoff_criterion_height_d", kTakeoffCriterionHeight_d},
+          {"last_contact", last_contact_columns(r.run.events)}};
 }
 
 void write_events_csv(const std::string& path, const std::vector<TakeoffEvent>& ev) {

@@ -44,10 +44,16 @@ struct ExperimentScene {
 ExperimentScene parse_experiment_scene(const nlohmann::json& j);
 ExperimentScene load_experiment_scene(const std::string& path);
 
+/// The launch at last contact of one event, with its speed, alpha and beta as TakeoffEvent
+/// defines them.
+nlohmann::json to_json(const GrainState& s);
+/// The launch at last contact of every event, as columns in event order (the events CSV's rows).
+nlohmann::json last_contact_columns(const std::vector<TakeoffEvent>& events);
 nlohmann::json to_json(const TakeoffEvent& e);
 nlohmann::json to_json(const bed::BedStats& s);
 nlohmann::json to_json(const ThresholdResult& t);
-/// The rate result without its events (write those with write_events_csv).
+/// The rate result without its events (write those with write_events_csv), but with their
+/// launch at last contact as columns ("last_contact") and the criterion's height in d.
 nlohmann::json to_json(const RateResult& r);
 
 /// One row per take-off: grain_id,time_s,x_m,...,alpha_deg,beta_deg,bonds_broken,path_length_m.

@@ -20,13 +20,16 @@ TakeoffEvent TakeoffDetector::event_of(const ParticleStore& p, std::size_t i, do
   ev.bonds_broken = src_.bonds.count(ev.grain_id);
   ev.path_length_m = src_.path.at_slot(i);
   ev.h_bed_m = bed_height_.value_m();
+  ev.last_contact =
+      src_.launch.launch_of_slot(i, {t, ev.position_m, ev.velocity_m_s, ev.h_bed_m,
+                                     (ev.position_m.z - ev.h_bed_m) / d_});
   return ev;
 }
 
 bool TakeoffDetector::after_step(Engine& engine, const WindStep& step) {
   leaving_.clear();
   const ParticleStore& p = engine.particles();
-  const double z_takeoff = bed_height_.value_m() + d_;
+  const double z_takeoff = bed_height_.value_m() + kTakeoffCriterionHeight_d * d_;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.z[i] <= z_takeoff) continue;
     const TakeoffEvent ev = event_of(p, i, step.time_s);

@@ -1,5 +1,5 @@
 // Take-off (Sec. 2.4 step 4): a grain whose centre is more than one mean diameter above H_bed
-// after a step is entrained. Its event is recorded (with its path length, broken bonds and
+// after a step is entrained (kTakeoffCriterionHeight_d). Its event is recorded (with its path length, broken bonds and
 // trajectory), it is removed from the engine, and H_bed comes down by its volume (Eq. 11).
 #pragma once
 
@@ -10,6 +10,7 @@
 #include "dem/experiment/bed_height.hpp"
 #include "dem/experiment/bond_tally.hpp"
 #include "dem/experiment/path_lengths.hpp"
+#include "dem/experiment/takeoff_launch.hpp"
 #include "dem/experiment/trajectory_recorder.hpp"
 #include "dem/experiment/wind_observer.hpp"
 #include "dem/experiment/wind_run.hpp"
@@ -22,6 +23,7 @@ class TakeoffDetector final : public WindObserver {
     const PathLengths& path;
     BondTally& bonds;
     TrajectoryRecorder* trajectories;  ///< nullptr: none recorded
+    const LaunchTracker& launch;       ///< the launch at last contact
   };
   /// grain_volume_m3: V_p of Eq. 11; the drag's cut height follows H_bed.
   TakeoffDetector(double diameter_m, double grain_volume_m3, BedHeight& bed_height,

@@ -88,9 +88,9 @@ void close_run(WindRun& run, const Engine& e, double t0, const BedHeight& hb,
 }
 
 // The run's observers, in the order they are called after each step: the motion survey, the
-// bond tally and the take-off detector first (the take-off reads both), then the deep grains,
-// the progress, the ends of the run, and last the adaptive step (skipped by a step that ends
-// the run). Built after the deep grains have settled (the adaptive step starts from the
+// bond tally, the launch tracker and the take-off detector first (the take-off reads them),
+// then the deep grains, the progress, the ends of the run, and last the adaptive step (skipped
+// by a step that ends the run). Built after the deep grains have settled (the adaptive step starts from the
 // engine's step then).
 class RunObservers {
  public:
@@ -106,15 +106,16 @@ class RunObservers {
   RunObservers(const CaseSpec& s, const WindRunOptions& opt, double u_star, const TimeStepRule& rule,
                const ProgressFn& progress, const Parts& x)
       : motion_(x.run),
+        launch_(s.diameter_m, x.bed_height),
         takeoff_(s.diameter_m, grain_volume_m3(s), x.bed_height, x.drag,
-                 {x.path, bonds_, x.trajectories}, x.run),
+                 {x.path, bonds_, x.trajectories, launch_}, x.run),
         first_takeoff_(x.run),
         eroded_(opt.max_erosion_m, x.bed_height, x.run),
         rest_(opt.rest_speed_v_ref * reference_speed(s, x.engine),
               opt.rest_hold_t_ref * std::sqrt(s.diameter_m / gravity_of(x.engine)), motion_, x.run),
         step_rule_(rule, skin_of(s, x.engine), x.engine, motion_, x.run) {
     if (progress) report_.emplace(progress, u_star, opt.duration_s);
-    in_order_ = {&motion_, &bonds_, &takeoff_};
+    in_order_ = {&motion_, &bonds_, &launch_, &takeoff_};
     if (x.deep) in_order_.push_back(x.deep);
     if (report_) in_order_.push_back(&*report_);
     if (opt.stop_at_first_takeoff) in_order_.push_back(&first_takeoff_);
@@ -132,6 +133,7 @@ class RunObservers {
 
   StepMotion motion_;
   BondTally bonds_;
+  LaunchTracker launch_;
   TakeoffDetector takeoff_;
   std::optional<WindProgress> report_;
   FirstTakeoffStop first_takeoff_;

@@ -13,6 +13,7 @@
 #include "dem/core/error.hpp"
 #include "dem/experiment/bed_height.hpp"
 #include "dem/experiment/entrainment_case.hpp"
+#include "dem/experiment/takeoff_launch.hpp"
 
 using namespace entrain::dem;
 using namespace entrain::dem::experiment;
@@ -166,7 +167,18 @@ TEST(Entrainment, FarAboveThresholdGrainsLeaveAndEveryOneIsRecordedOnce) {
     EXPECT_GT(e.path_length_m, 0.0);
     EXPECT_GE(e.time_s, last_t);
     last_t = e.time_s;
+    // The launch at last contact: before the criterion, lower, at or above the band's floor.
+    const GrainState& lc = e.last_contact;
+    EXPECT_LE(lc.time_s, e.time_s);
+    EXPECT_LE(lc.position_m.z, e.position_m.z);
+    EXPECT_GT(lc.position_m.z, lc.h_bed_m - kLaunchBandBelow_d * d);
+    EXPECT_NEAR(lc.height_above_bed_d, (lc.position_m.z - lc.h_bed_m) / d, 1e-12);
+    EXPECT_GE(lc.h_bed_m, e.h_bed_m);  // the bed only comes down
   }
+  // Most grains leave their last contact well below the criterion height.
+  int below = 0;
+  for (const TakeoffEvent& e : w.events) below += e.last_contact.height_above_bed_d < 0.9;
+  EXPECT_GT(below, static_cast<int>(w.events.size()) / 2);
   // Eq. 11: each take-off lowers H_bed by V / ((1 - p) A).
   const double lower = static_cast<double>(w.events.size()) * M_PI / 6.0 * d * d * d /
                        ((1.0 - small_bed().stats.porosity) * 64.0 * d * d);

@@ -16,6 +16,8 @@
 #include "dem/experiment/rest_detector.hpp"
 #include "dem/experiment/steadiness.hpp"
 #include "dem/experiment/step_motion.hpp"
+#include "dem/experiment/takeoff_detector.hpp"
+#include "dem/experiment/takeoff_launch.hpp"
 
 using namespace entrain::dem;
 using namespace entrain::dem::experiment;
@@ -226,6 +228,94 @@ TEST(AdaptiveStep, HalvesForAFastGrainAndComesBackWhenItSlows) {
   step.after_step(e, {1, e.time_s(), dt0 / 2.0});
   EXPECT_EQ(run.dt_changes, 2);
   EXPECT_DOUBLE_EQ(step.next_dt_s(e), dt0);
+}
+
+// A grain thrown by hand off a frozen grain resting on the floor, under gravity, without drag:
+// the launch record is its state in the first step free of contact, and from there the flight
+// is ballistic, so the criterion's record follows from it: v = v0 + g t, x = x0 + v0 t + g t^2 / 2
+// (velocity Verlet is exact for a constant force).
+TEST(LaunchTracker, AGrainThrownFromContactRecordsTheStateItLeftContactIn) {
+  EngineConfig c;
+  c.box.lo = {0.0, 0.0, 0.0};
+  c.box.hi = {20 * kD, 20 * kD, 200 * kD};
+  Engine e(c);
+  GrainInit g;
+  g.radius_m = 0.5 * kD;
+  g.position_m = {10 * kD, 10 * kD, 0.5 * kD};
+  g.frozen = true;
+  e.add_grain(g);
+  g.frozen = false;
+  g.position_m.z += 0.99 * kD;  // pressed onto the one below: it touches for a few steps
+  const Vec3 v0{0.3, 0.05, 0.5};
+  g.velocity_m_s = v0;
+  const std::uint64_t id = e.add_grain(g);
+  const double area = 400 * kD * kD;
+  BedHeight hb(1.5 * kD, 0.4, area);  // the thrown grain's centre starts at H_bed
+  AeroDrag drag(fluid::WindProfile::log_law(0.0, kD / 30.0), fluid::Air{}, fluid::AeroOptions{},
+                2650.0, 20 * kD, 20 * kD);  // not added to the engine: no drag
+  auto path = std::make_shared<PathLengths>();
+  e.add_observer(path);
+  BondTally bonds;
+  LaunchTracker launch(kD, hb);
+  WindRun run;
+  TakeoffDetector takeoff(kD, M_PI / 6 * kD * kD * kD, hb, drag, {*path, bonds, nullptr, launch},
+                          run);
+  std::vector<std::uint32_t> counts;
+  int touching_steps = 0;
+  for (std::int64_t k = 0; k < 20000 && run.events.empty(); ++k) {
+    e.step();
+    e.contact_counts(counts);
+    if (e.contains(id)) touching_steps += counts[e.index_of(id)] > 0;
+    const WindStep st{k, e.time_s(), e.dt_s()};
+    launch.after_step(e, st);
+    takeoff.after_step(e, st);
+  }
+  ASSERT_EQ(run.events.size(), 1u);
+  EXPECT_GE(touching_steps, 1);  // it started in contact
+  const TakeoffEvent& ev = run.events[0];
+  const GrainState& lc = ev.last_contact;
+  EXPECT_NEAR(lc.time_s, (touching_steps + 1) * e.dt_s(), 1e-9 * e.dt_s());
+  EXPECT_LT(lc.time_s, ev.time_s);
+  EXPECT_LT(lc.position_m.z, ev.position_m.z);
+  EXPECT_LT(lc.height_above_bed_d, 0.01);
+  const double gz = c.gravity_m_s2.z;
+  EXPECT_NEAR(ev.position_m.z - ev.h_bed_m, kD, 0.1 * kD);
+  // The contact (spring and dashpot) acted on it for those steps: near, not at, v0.
+  EXPECT_NEAR(lc.velocity_m_s.z, v0.z, 0.2 * v0.z);
+  EXPECT_NE(lc.velocity_m_s.z, v0.z + gz * lc.time_s);
+  const double t = ev.time_s - lc.time_s;
+  const Vec3 u = lc.velocity_m_s;
+  EXPECT_NEAR(ev.velocity_m_s.x, u.x, 1e-12);
+  EXPECT_NEAR(ev.velocity_m_s.y, u.y, 1e-12);
+  EXPECT_NEAR(ev.velocity_m_s.z, u.z + gz * t, 1e-9 * v0.z);
+  EXPECT_NEAR(ev.position_m.x, lc.position_m.x + u.x * t, 1e-9 * kD);
+  EXPECT_NEAR(ev.position_m.z, lc.position_m.z + u.z * t + 0.5 * gz * t * t, 1e-9 * kD);
+  // The two launch angles differ as the ballistic arc says: alpha falls as w falls.
+  EXPECT_LT(ev.alpha_deg, takeoff_alpha_deg(u));
+}
+
+// The engine's per-grain contact count: grains and walls, and nothing once apart.
+TEST(LaunchTracker, ContactCountsSeeGrainAndWallPartners) {
+  EngineConfig c;
+  c.box.lo = {0.0, 0.0, 0.0};
+  c.box.hi = {20 * kD, 20 * kD, 20 * kD};
+  c.effects.gravity = false;
+  Engine e(c);
+  GrainInit g;
+  g.radius_m = 0.5 * kD;
+  g.position_m = {10 * kD, 10 * kD, 0.499 * kD};  // on the floor
+  const std::uint64_t a = e.add_grain(g);
+  g.position_m.z += 0.999 * kD;
+  const std::uint64_t b = e.add_grain(g);
+  g.position_m = {3 * kD, 3 * kD, 10 * kD};
+  const std::uint64_t f = e.add_grain(g);
+  e.step();
+  std::vector<std::uint32_t> n;
+  e.contact_counts(n);
+  ASSERT_EQ(n.size(), 3u);
+  EXPECT_EQ(n[e.index_of(a)], 2u);  // floor and b
+  EXPECT_EQ(n[e.index_of(b)], 1u);
+  EXPECT_EQ(n[e.index_of(f)], 0u);
 }
 
 TEST(Steadiness, GammaQMatchesClosedForms) {
