@@ -1,12 +1,40 @@
 #include "dem/experiment/aero_drag.hpp"
 
+#include <algorithm>
+#include <optional>
+
 namespace entrain::dem::experiment {
 
 AeroDrag::AeroDrag(fluid::WindProfile wind, fluid::Air air, fluid::AeroOptions opt,
                    double density_kg_m3, double lx_m, double ly_m)
     : wind_(std::move(wind)), air_(air), opt_(opt), density_(density_kg_m3), lx_(lx_m), ly_(ly_m) {}
 
+namespace {
+
+// The profile with its speeds times f: the log law's u* (Eq. 10 is linear in u*), a table's
+// speeds (a table scales linearly with u*, wind_run.cpp).
+fluid::WindProfile scaled(const fluid::WindProfile& w, double f) {
+  if (w.is_log_law()) return fluid::WindProfile::log_law(f * w.u_star_m_s(), w.z0_m(), w.kappa());
+  return w.at_u_star(f, 1.0);
+}
+
+}  // namespace
+
+void AeroDrag::set_ramp(double wind_start_s, double ramp_s) {
+  ramp_start_s_ = wind_start_s;
+  ramp_s_ = ramp_s;
+}
+
+double AeroDrag::speed_factor(double time_s) const {
+  if (!(ramp_s_ > 0.0)) return 1.0;
+  return std::clamp((time_s - ramp_start_s_) / ramp_s_, 0.0, 1.0);
+}
+
 void AeroDrag::add_forces(const ForceView& v) {
+  const double f = speed_factor(v.time_s);
+  std::optional<fluid::WindProfile> ramped;
+  if (f < 1.0) ramped = scaled(wind_, f);
+  const fluid::WindProfile& wind = ramped ? *ramped : wind_;
   // Candidates: unfrozen grains whose top is above H_bed (Sec. 2.4 step 4).
   idx_.clear();
   for (std::size_t i = 0; i < v.n; ++i)
@@ -36,7 +64,7 @@ void AeroDrag::add_forces(const ForceView& v) {
     g.mass_kg = v.mass[i];
     g.density_kg_m3 = density_;
     const double c = opt_.shading ? cut[k] : h_bed_;
-    const fluid::AeroForce f = fluid::aero_force(g, c, h_bed_, wind_, air_, opt_);
+    const fluid::AeroForce f = fluid::aero_force(g, c, h_bed_, wind, air_, opt_);
     if (f.exposure <= 0.0) continue;
     ++exposed;
     v.fx[i] += f.force_N[0];

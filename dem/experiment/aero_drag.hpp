@@ -19,6 +19,11 @@ class AeroDrag : public ExternalForce {
   void set_h_bed(double h_bed_m) { h_bed_ = h_bed_m; }
   double h_bed_m() const { return h_bed_; }
   void set_wind(fluid::WindProfile w) { wind_ = std::move(w); }
+  /// The wind's start as a ramp: u*(t) = u* min(1, (t - wind_start_s) / ramp_s), t the engine
+  /// time at which the forces act; ramp_s = 0 (the default) is a step.
+  void set_ramp(double wind_start_s, double ramp_s);
+  /// The factor min(1, (t - wind_start) / ramp) on u* (the profile's speeds) at engine time t.
+  double speed_factor(double time_s) const;
   void add_forces(const ForceView& v) override;
   /// Grains that felt a force in the last call.
   std::size_t exposed_last() const { return exposed_last_; }
@@ -30,6 +35,7 @@ class AeroDrag : public ExternalForce {
   double density_;
   double lx_, ly_;
   double h_bed_ = 0.0;
+  double ramp_start_s_ = 0.0, ramp_s_ = 0.0;
   std::size_t exposed_last_ = 0;
   std::vector<std::size_t> idx_;
   std::vector<double> sx_, sy_, sz_, sr_;

@@ -18,4 +18,10 @@ void BedHeight::remove_volume(double v_m3) { h_ -= v_m3 / ((1.0 - porosity_) * a
 
 double BedHeight::eq11_absolute_m(double v_m3) const { return v_m3 / ((1.0 - porosity_) * area_); }
 
+double start_bed_height_m(double h_bed_measured_m, double porosity_measured,
+                          double porosity_reading, double diameter_m) {
+  if (porosity_reading < 0.0) return h_bed_measured_m;
+  return h_bed_measured_m + (porosity_measured - porosity_reading) * diameter_m;
+}
+
 }  // namespace entrain::dem::experiment

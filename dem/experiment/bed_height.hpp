@@ -21,4 +21,10 @@ class BedHeight {
   double area_;
 };
 
+/// H_bed at the wind's start, H0 - p d (Sec. 2.4 step 3), from the bed's own value
+/// h_bed_measured_m = H0 - p_measured d: unchanged when porosity_reading < 0 (the measured
+/// reading), else moved by (p_measured - porosity_reading) d (e.g. the seed's p = 0.5).
+double start_bed_height_m(double h_bed_measured_m, double porosity_measured,
+                          double porosity_reading, double diameter_m);
+
 }  // namespace entrain::dem::experiment

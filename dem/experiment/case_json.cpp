@@ -66,9 +66,22 @@ void parse_material(const json& m, const std::string& p, CaseSpec& s) {
       get_number_or(m, p, "bond_strength_G", s.bond_strength_G, cr::kBondStrength_G, "G");
 }
 
+// "measured" (the bed's own porosity) or a number in [0, 1).
+void parse_h_bed_porosity(const json& v, const std::string& p, CaseSpec& s) {
+  const std::string ptr = child_pointer(p, "h_bed_porosity");
+  if (v.is_string()) {
+    common::choice_value(v, ptr, {"measured"});
+    s.h_bed_porosity = -1.0;
+    return;
+  }
+  s.h_bed_porosity =
+      common::number_value(v, ptr, er::kHBedPorosity, "(or \"measured\": the bed's porosity)");
+}
+
 void parse_bed(const json& b, const std::string& p, CaseSpec& s) {
   check_keys(b, p, {"box_d", "grain_count", "seed", "h0_rule", "h0_d", "insert_height_d",
-                    "dt_fraction"});
+                    "dt_fraction", "h_bed_porosity"});
+  if (b.contains("h_bed_porosity")) parse_h_bed_porosity(b["h_bed_porosity"], p, s);
   if (b.contains("box_d")) {
     const std::vector<double> box = number_list(b["box_d"], p + "/box_d", br::kBoxSide_d, "d");
     if (box.size() != 3)
@@ -93,7 +106,8 @@ void parse_bed(const json& b, const std::string& p, CaseSpec& s) {
 }
 
 void parse_wind(const json& w, const std::string& p, CaseSpec& s) {
-  check_keys(w, p, {"kappa", "z0_d", "table"});
+  check_keys(w, p, {"kappa", "z0_d", "table", "ramp_s"});
+  s.wind_ramp_s = get_number_or(w, p, "ramp_s", s.wind_ramp_s, er::kWindRamp_s, "s (0: a step)");
   s.kappa = get_number_or(w, p, "kappa", s.kappa, cr::kKarman);
   s.z0_d = get_number_or(w, p, "z0_d", s.z0_d, cr::kRoughness_d, "d");
   if (!w.contains("table")) return;
@@ -141,7 +155,9 @@ void parse_air_and_effects(const json& c, const std::string& P, CaseSpec& s) {
 
 void parse_windows(const json& w, const std::string& p, CaseSpec& s) {
   check_keys(w, p, {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks",
-                    "rate_max_erosion_d"});
+                    "rate_max_erosion_d", "threshold_t_ref"});
+  s.threshold_window_t_ref = get_number_or(w, p, "threshold_t_ref", s.threshold_window_t_ref,
+                                           er::kWindow_t_ref, "sqrt(d/g) (0: threshold_s)");
   s.threshold_window_s = get_number_or(w, p, "threshold_s", s.threshold_window_s, er::kWindow_s, "s");
   s.rate_duration_s = get_number_or(w, p, "rate_duration_s", s.rate_duration_s, er::kWindow_s, "s");
   s.rate_transient_s =
@@ -284,12 +300,25 @@ json to_json(const TakeoffEvent& e) {
 
 json to_json(const bed::BedStats& s) { return bed::stats_to_json(s); }
 
+json to_json(const FirstBrokenBond& b) {
+  return {{"mode", bond_break_name(b.mode)},
+          {"upper_grain_id", b.upper_grain_id},
+          {"lower_grain_id", b.lower_grain_id},
+          {"direction", {b.direction.x, b.direction.y, b.direction.z}},
+          {"from_vertical_deg", b.from_vertical_deg},
+          {"from_downstream_deg", b.from_downstream_deg},
+          {"exposure_d", b.exposure_d},
+          {"time_s", b.time_s}};
+}
+
 json to_json(const ThresholdResult& t) {
   json probes = json::array();
-  for (const auto& p : t.probes)
+  for (const auto& p : t.probes) {
     probes.push_back({{"u_star_m_s", p.u_star_m_s},
                       {"entrained", p.entrained},
                       {"first_takeoff_s", p.first_takeoff_s}});
+    if (p.first_broken_bond.found) probes.back()["first_broken_bond"] = to_json(p.first_broken_bond);
+  }
   return {{"u_star_t_m_s", t.u_star_t_m_s}, {"lower_m_s", t.lower_m_s},
           {"upper_m_s", t.upper_m_s},       {"bracket_width_m_s", t.bracket_width_m_s},
           {"t_crit_s", t.t_crit_s},         {"window_s", t.window_s},

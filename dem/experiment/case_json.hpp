@@ -6,12 +6,13 @@
 //     "material": {"density_kg_m3", "diameter_m", "youngs_modulus_Pa", "stiffness_ratio",
 //                  "friction", "damping_normal", "damping_tangential", "bond_strength_G"},
 //     "bed":      {"box_d": [x, y, z], "grain_count", "seed", "h0_rule": "from_bed"|"fixed",
-//                  "h0_d", "insert_height_d", "dt_fraction"},
+//                  "h0_d", "insert_height_d", "dt_fraction", "h_bed_porosity": "measured"|p},
 //     "air":      {"density_kg_m3", "kinematic_viscosity_m2_s"},
-//     "wind":     {"kappa", "z0_d", "table": {"z_m": [...], "u_m_s": [...], "u_star_m_s"}},
+//     "wind":     {"kappa", "z0_d", "table": {"z_m": [...], "u_m_s": [...], "u_star_m_s"},
+//                  "ramp_s"},
 //     "effects":  {"lift", "lift_coefficient", "shading", "shading_slope"},
 //     "windows":  {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks",
-//                  "rate_max_erosion_d"},
+//                  "rate_max_erosion_d", "threshold_t_ref"},
 //     "frozen_depth_d", "refreeze_every_steps", "threads"
 //   },
 //   "cache_dir": "bed-cache",
@@ -51,6 +52,8 @@ nlohmann::json to_json(const GrainState& s);
 nlohmann::json last_contact_columns(const std::vector<TakeoffEvent>& events);
 nlohmann::json to_json(const TakeoffEvent& e);
 nlohmann::json to_json(const bed::BedStats& s);
+/// A probe's first broken bond (written only where a probe broke one).
+nlohmann::json to_json(const FirstBrokenBond& b);
 nlohmann::json to_json(const ThresholdResult& t);
 /// The rate result without its events (write those with write_events_csv), but with their
 /// launch at last contact as columns ("last_contact") and the criterion's height in d.

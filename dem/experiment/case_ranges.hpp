@@ -39,6 +39,13 @@ inline constexpr Range kGrowth = Range::open_closed(1.0, 10.0);
 inline constexpr Range kRelativeTolerance = Range{0.0, 1.0, false, false};  // (0, 1)
 inline constexpr Range kMaxProbes = Range::closed(2.0, 1000.0);
 
+/// The wind's ramp from 0 to u* (CaseSpec::wind_ramp_s); 0 = a step.
+inline constexpr Range kWindRamp_s = Range::closed(0.0, 10.0);
+/// The porosity read into H_bed = H0 - p d, when given as a number.
+inline constexpr Range kHBedPorosity = Range::closed_open(0.0, 1.0);
+/// Threshold window in sqrt(d / g); 0 = threshold_window_s.
+inline constexpr Range kWindow_t_ref = Range::closed(0.0, 1e5);
+
 /// Wind run options.
 inline constexpr Range kRestSpeed_v_ref = Range::open_closed(0.0, 1e-2);
 inline constexpr Range kRestHold_t_ref = Range::closed(0.1, 100.0);

@@ -1,5 +1,6 @@
 #include "dem/experiment/case_spec.hpp"
 
+#include <cmath>
 #include <string>
 
 #include "common/constants.hpp"
@@ -57,6 +58,15 @@ void validate_windows(const CaseSpec& s) {
                       "grain layer at least), got " + common::format_number(s.rate_max_erosion_d));
 }
 
+void validate_readings(const CaseSpec& s) {
+  check_range("case.wind.ramp_s", s.wind_ramp_s, ranges::kWindRamp_s, "s (0: a step)");
+  if (!(s.h_bed_porosity < 0.0))  // a number (NaN included), not "measured"
+    check_range("case.bed.h_bed_porosity", s.h_bed_porosity, ranges::kHBedPorosity,
+                "(or \"measured\")");
+  check_range("case.windows.threshold_t_ref", s.threshold_window_t_ref, ranges::kWindow_t_ref,
+              "sqrt(d/g) (0: threshold_window_s)");
+}
+
 void validate_cost_and_outputs(const CaseSpec& s) {
   check_range("case.frozen_depth_d", s.frozen_depth_d, ranges::kFrozenDepth_d, "d");
   if (s.frozen_depth_d > 0.0 && s.frozen_depth_d < ranges::kMinFrozenDepth_d)
@@ -78,6 +88,7 @@ void validate_case_spec(const CaseSpec& s) {
     validate_material(s);
     validate_air_and_wind(s);
     validate_windows(s);
+    validate_readings(s);
     validate_cost_and_outputs(s);
   } catch (const common::FieldError& e) {
     throw ConfigError(e.what());
@@ -100,6 +111,12 @@ bed::BedSpec bed_spec_of(const CaseSpec& s) {
   b.dt_fraction = s.dt_fraction;
   b.threads = s.threads;
   return b;
+}
+
+double threshold_window_length_s(const CaseSpec& s) {
+  if (s.threshold_window_t_ref > 0.0)
+    return s.threshold_window_t_ref * std::sqrt(s.diameter_m / common::kGravity_m_s2);
+  return s.threshold_window_s;
 }
 
 double grain_volume_m3(const CaseSpec& s) {

@@ -66,6 +66,21 @@ struct CaseSpec {
   /// else [0.25, 1000].
   double rate_max_erosion_d = 2.0;
 
+  // ---- readings of the seed's procedure (docs/physics.md (part 2), "Launch, ramp, porosity
+  // and window options"); each default keeps the measured reading ----
+  /// The wind's start: u* rises linearly from 0 to its value over this time after the wind
+  /// starts, u*(t) = u* min(1, t / wind_ramp_s); [0, 10] s, 0 = a step (the seed). The threshold
+  /// window and the rate run's duration count from the ramp's end; the rate's steady window
+  /// starts rate_transient_s after the later of the first take-off and the ramp's end.
+  double wind_ramp_s = 0.0;
+  /// The porosity p of the start height H_bed = H0 - p d (Sec. 2.4 step 3): < 0 = the bed's
+  /// measured porosity (~0.38); else a number in [0, 1), e.g. the seed's reading 0.5. Eq. 11's
+  /// lowering keeps the measured porosity (the rate at which grains leave the bed's volume).
+  double h_bed_porosity = -1.0;
+  /// Threshold window in units of sqrt(d / g): window = threshold_window_t_ref sqrt(d / g),
+  /// [0, 1e5]; 0 = threshold_window_s as given.
+  double threshold_window_t_ref = 0.0;
+
   // ---- cost ----
   /// Grains whose centre lies deeper than frozen_depth_d * d below H_bed are frozen (not
   /// integrated, still contact partners), re-evaluated every refreeze_every_steps as H_bed
@@ -86,6 +101,10 @@ struct CaseSpec {
 
 /// Throws ConfigError naming the field and its allowed range.
 void validate_case_spec(const CaseSpec& s);
+
+/// The threshold window of the case in seconds: threshold_window_t_ref sqrt(d / g) when that is
+/// set (g = common::kGravity_m_s2), else threshold_window_s. It counts from the ramp's end.
+double threshold_window_length_s(const CaseSpec& s);
 
 /// The bed spec of a case (the fields that shape the bed).
 bed::BedSpec bed_spec_of(const CaseSpec& s);

@@ -23,7 +23,8 @@ void rate_without_takeoff(RateResult& r, double area) {
 }
 
 void rate_in_window(RateResult& r, const CaseSpec& s, double area) {
-  r.window_start_s = r.run.first_takeoff_s + s.rate_transient_s;
+  // Under a ramp the steady window starts no earlier than the transient after the ramp's end.
+  r.window_start_s = std::max(r.run.first_takeoff_s, s.wind_ramp_s) + s.rate_transient_s;
   r.window_end_s = r.run.duration_s;
   if (r.run.ended_eroded) {
     // A bed lifted faster than the transient lasts: the window keeps at least the second
@@ -62,7 +63,7 @@ RateResult measure_rate(const CaseSpec& s, const PreparedBed& bed, double u_star
                         const ProgressFn& progress) {
   validate_case_spec(s);
   WindRunOptions o;
-  o.duration_s = s.rate_duration_s;
+  o.duration_s = s.wind_ramp_s + s.rate_duration_s;  // the duration counts from the ramp's end
   o.max_erosion_m = s.rate_max_erosion_d * s.diameter_m;
   RateResult r;
   r.u_star_m_s = u_star;

@@ -19,9 +19,12 @@ class Prober {
          const ProgressFn& progress, ThresholdResult& r)
       : spec_(s), bed_(bed), progress_(progress), r_(r) {
     spec_.trajectory_sample = 0;
-    opt_.duration_s = s.threshold_window_s;
+    // The window counts from the ramp's end; a take-off during the ramp entrains too (the wind
+    // it came at is below u*). A bed at rest under a rising wind may move again, so a probe
+    // with a ramp runs its whole window.
+    opt_.duration_s = s.wind_ramp_s + threshold_window_length_s(s);
     opt_.stop_at_first_takeoff = true;
-    opt_.stop_at_rest = q.stop_at_rest;
+    opt_.stop_at_rest = q.stop_at_rest && s.wind_ramp_s == 0.0;
   }
 
   ThresholdProbe operator()(double u) {
@@ -37,7 +40,7 @@ class Prober {
     r_.cost.particle_steps += w.cost.particle_steps;
     r_.cost.wall_s += w.cost.wall_s;
     ThresholdProbe pr{u, w.first_takeoff_s >= 0.0, w.first_takeoff_s, w.ended_at_rest,
-                      w.duration_s};
+                      w.duration_s, w.first_broken_bond};
     r_.probes.push_back(pr);
     return pr;
   }
@@ -91,7 +94,7 @@ Bracket bracket(const CaseSpec& s, const ThresholdSearch& q, double u, Prober& p
   }
   while (b.hi < 0.0) {
     if (probe.count() >= q.max_probes)
-      throw RuntimeError("threshold: no take-off within " + std::to_string(s.threshold_window_s) +
+      throw RuntimeError("threshold: no take-off within " + std::to_string(threshold_window_length_s(s)) +
                          " s up to u* = " + std::to_string(b.lo) + " m/s");
     b.take(probe(b.lo * growth.next()));
   }
@@ -120,7 +123,7 @@ ThresholdResult find_threshold(const CaseSpec& s, const PreparedBed& bed,
   validate_case_spec(s);
   validate_threshold_search(q);
   ThresholdResult r;
-  r.window_s = s.threshold_window_s;
+  r.window_s = threshold_window_length_s(s);
   Prober probe(s, bed, q, progress, r);
   const double guess = q.u_star_guess_m_s > 0.0 ? q.u_star_guess_m_s : shao_lu_threshold_m_s(s);
   Bracket b = bracket(s, q, guess, probe);

@@ -35,6 +35,7 @@ struct ThresholdProbe {
   double first_takeoff_s = -1.0;
   bool ended_at_rest = false;    ///< no take-off: the bed came to rest before the window's end
   double simulated_s = 0.0;      ///< time the probe ran
+  FirstBrokenBond first_broken_bond;  ///< of a bonded bed: the first bond the wind broke
 };
 
 struct ThresholdResult {
@@ -43,13 +44,14 @@ struct ThresholdResult {
   double upper_m_s = 0.0;        ///< smallest u* with a take-off within the window
   double bracket_width_m_s = 0.0;
   double t_crit_s = 0.0;         ///< first take-off time at upper_m_s (Fig. 4's response time)
-  double window_s = 0.0;
+  double window_s = 0.0;         ///< threshold_window_length_s(spec), after the ramp
   bool converged = false;        ///< bracket reached the tolerance within max_probes
   std::vector<ThresholdProbe> probes;
   RunCost cost;                  ///< all probes together
 };
 
-/// Smallest u* that entrains a first grain within spec.threshold_window_s: bracket by
+/// Smallest u* that entrains a first grain within threshold_window_length_s(spec) after the
+/// wind's ramp (spec.wind_ramp_s; first take-off times count from the wind's start): bracket by
 /// growth factors, then bisect. Assumes entrainment within the window is monotone in u* on one
 /// bed. Throws RuntimeError if no bracket is found within max_probes.
 ThresholdResult find_threshold(const CaseSpec& s, const PreparedBed& bed,

@@ -106,6 +106,7 @@ class RunObservers {
   RunObservers(const CaseSpec& s, const WindRunOptions& opt, double u_star, const TimeStepRule& rule,
                const ProgressFn& progress, const Parts& x)
       : motion_(x.run),
+        bonds_(x.bed_height, s.diameter_m),
         launch_(s.diameter_m, x.bed_height),
         takeoff_(s.diameter_m, grain_volume_m3(s), x.bed_height, x.drag,
                  {x.path, bonds_, x.trajectories, launch_}, x.run),
@@ -125,6 +126,7 @@ class RunObservers {
   }
   const std::vector<WindObserver*>& in_order() const { return in_order_; }
   AdaptiveStep& step_rule() { return step_rule_; }
+  const BondTally& bonds() const { return bonds_; }
 
  private:
   static double skin_of(const CaseSpec& s, const Engine& e) {
@@ -170,7 +172,9 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
 
   const Box& box = e.config().box;
   const double lx = box.hi.x - box.lo.x, ly = box.hi.y - box.lo.y;
-  BedHeight hb(bed.stats.h_bed_m + box.lo.z, bed.stats.porosity, lx * ly);
+  BedHeight hb(start_bed_height_m(bed.stats.h_bed_m, bed.stats.porosity, s.h_bed_porosity,
+                                  s.diameter_m) + box.lo.z,
+               bed.stats.porosity, lx * ly);
   auto drag = std::make_shared<AeroDrag>(wind_at(s, u_star), s.air, s.aero,
                                          s.material.density_kg_m3, lx, ly);
   drag->set_h_bed(hb.value_m());
@@ -189,6 +193,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
     deep->settle(e);
   }
   const double t0 = e.time_s();
+  drag->set_ramp(t0, s.wind_ramp_s);
   auto path = std::make_shared<PathLengths>();
   e.add_observer(path);
   const std::shared_ptr<TrajectoryRecorder> trajectories = attach_trajectories(s, e, hb);
@@ -206,6 +211,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
     if (notify(observers.in_order(), e, {k, elapsed, dt})) break;
   }
   close_run(run, e, t0, hb, deep ? &*deep : nullptr);
+  run.first_broken_bond = observers.bonds().first_broken();
   if (trajectories) run.trajectories = trajectories->take();
   run.cost.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return run;

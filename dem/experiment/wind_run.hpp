@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/experiment/bond_tally.hpp"
 #include "dem/experiment/case_spec.hpp"
 #include "dem/experiment/takeoff.hpp"
 #include "dem/experiment/trajectories.hpp"
@@ -45,6 +46,8 @@ struct WindRun {
   /// The run ended before duration_s because the bed surface had come down by
   /// WindRunOptions::max_erosion_m (take-offs of the run's last step included).
   bool ended_eroded = false;
+  /// The first bond the wind broke (found = false: none, or an unbonded bed).
+  FirstBrokenBond first_broken_bond;
 };
 
 struct WindRunOptions {
