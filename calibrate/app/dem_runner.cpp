@@ -38,6 +38,9 @@ ex::CaseSpec experiment_spec(const CaseSpec& c, const AccuracyPreset& p) {
   s.rate_transient_s = p.rate_transient_s;
   s.rate_max_erosion_d = p.rate_max_erosion_d;
   s.frozen_depth_d = p.frozen_depth_d;
+  s.wind_ramp_s = p.wind_ramp_s;
+  s.h_bed_porosity = p.h_bed_porosity;
+  s.threshold_window_t_ref = p.threshold_window_t_ref;
   s.threads = 1;  // parallelism is over cases (one worker thread each)
   return s;
 }
@@ -82,6 +85,22 @@ ex::ThresholdSearch threshold_search(const CaseSpec& c, const ex::CaseSpec& s,
   return ts;
 }
 
+// Each probe of the search, with the first bond the wind broke in it (bonded beds).
+void record_probes(const ex::ThresholdResult& t, CaseResult& r) {
+  for (const ex::ThresholdProbe& pr : t.probes) {
+    ProbeRecord q;
+    q.u_star_m_s = pr.u_star_m_s;
+    q.entrained = pr.entrained;
+    q.first_takeoff_s = pr.first_takeoff_s;
+    const ex::FirstBrokenBond& b = pr.first_broken_bond;
+    q.has_broken_bond = b.found;
+    if (b.found)
+      q.first_broken_bond = {ex::bond_break_name(b.mode), {b.direction.x, b.direction.y, b.direction.z},
+                             b.from_vertical_deg, b.from_downstream_deg, b.exposure_d, b.time_s};
+    r.probes.push_back(q);
+  }
+}
+
 void search_threshold(const CaseSpec& c, const ex::CaseSpec& s, const AccuracyPreset& p,
                       const ex::PreparedBed& bed, const ex::ProgressFn& progress, CaseResult& r) {
   const ex::ThresholdSearch ts = threshold_search(c, s, p);
@@ -96,6 +115,7 @@ void search_threshold(const CaseSpec& c, const ex::CaseSpec& s, const AccuracyPr
     r.threshold_particle_steps = t.cost.particle_steps;
     r.threshold_probes = static_cast<int>(t.probes.size());
     for (const ex::ThresholdProbe& pr : t.probes) r.threshold_probes_at_rest += pr.ended_at_rest;
+    record_probes(t, r);
     if (!t.converged) r.threshold_note = "bracket did not reach the tolerance within the probe limit";
   } catch (const dem::RuntimeError& e) {
     r.threshold_found = false;
@@ -114,7 +134,15 @@ RateRecord rate_record(const ex::RateResult& q) {
   rr.steady = q.steady;
   rr.ended_eroded = q.run.ended_eroded;
   rr.t_first_s = q.t_crit_s;
-  for (const auto& e : q.run.events) rr.takeoffs.push_back({e.speed_m_s, e.alpha_deg, e.beta_deg, e.time_s});
+  for (const auto& e : q.run.events) {
+    rr.takeoffs.push_back({e.speed_m_s, e.alpha_deg, e.beta_deg, e.time_s});
+    const ex::GrainState& l = e.last_contact;
+    const dem::Vec3 v = l.velocity_m_s;
+    rr.takeoffs.back().has_last_contact = true;
+    rr.takeoffs.back().last_contact = {dem::norm(v), ex::takeoff_alpha_deg(v), ex::takeoff_beta_deg(v), l.time_s,
+                                       l.height_above_bed_d, l.h_bed_m,
+                                       {l.position_m.x, l.position_m.y, l.position_m.z}, {v.x, v.y, v.z}};
+  }
   return rr;
 }
 
@@ -141,6 +169,7 @@ class DemRunner final : public CaseRunner {
     ex::validate_case_spec(s);
     CaseResult r = result_skeleton(c);
     r.runner = name();
+    r.takeoff_criterion_height_d = ex::kTakeoffCriterionHeight_d;
     const std::size_t nu = campaign.u_star.values.size();
     // Shares of the case's work for the progress fraction: bed, threshold, each rate.
     const double f_bed = 0.3, f_thr = 0.3, f_rate = 0.4 / static_cast<double>(nu);

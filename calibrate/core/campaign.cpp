@@ -114,11 +114,30 @@ const std::vector<AccuracyPreset>& presets() {
   return p;
 }
 
+// The knobs of the seed's readings: the wind's ramp, the porosity of H_bed ("measured" or a
+// number), the threshold window in sqrt(d/g).
+void apply_reading_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
+  namespace r = preset_ranges;
+  p.wind_ramp_s = common::get_number_or(o, ptr, "wind_ramp_s", p.wind_ramp_s, r::kWindRamp_s, "s (0: a step)");
+  p.threshold_window_t_ref = common::get_number_or(o, ptr, "threshold_window_t_ref", p.threshold_window_t_ref,
+                                                   r::kWindow_t_ref, "sqrt(d/g) (0: threshold_window_s)");
+  if (!o.contains("h_bed_porosity")) return;
+  const json& v = o["h_bed_porosity"];
+  const std::string pp = ptr + "/h_bed_porosity";
+  if (v.is_string()) {
+    common::choice_value(v, pp, {"measured"});
+    p.h_bed_porosity = -1.0;
+  } else {
+    p.h_bed_porosity = common::number_value(v, pp, r::kHBedPorosity, "(or \"measured\": the bed's porosity)");
+  }
+}
+
 void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   namespace r = preset_ranges;
   common::check_keys(o, ptr, {"dt_fraction", "box_x_d", "box_y_d", "box_z_d", "grains_per_d2",
                               "threshold_window_s", "rate_duration_s", "rate_transient_s", "rate_max_erosion_d",
-                              "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol"});
+                              "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol",
+                              "wind_ramp_s", "h_bed_porosity", "threshold_window_t_ref"});
   auto number = [&](const char* key, double& to, const common::Range& range, const char* unit) {
     to = common::get_number_or(o, ptr, key, to, range, unit);
   };
@@ -141,6 +160,7 @@ void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   number("frozen_depth_d", p.frozen_depth_d, r::kFrozenDepth_d, "d");
   number("insert_height_d", p.insert_height_d, r::kInsertHeight_d, "d");
   number("threshold_rel_tol", p.threshold_rel_tol, r::kThresholdRelTol, "");
+  apply_reading_overrides(p, o, ptr);
   if (p.rate_transient_s >= p.rate_duration_s)
     fail(ptr + "/rate_transient_s", "must be below rate_duration_s = " + short_num(p.rate_duration_s) + " s, got " + short_num(p.rate_transient_s));
   if (p.h0_d >= p.box_z_d)
@@ -283,8 +303,16 @@ std::vector<std::string> preset_names() {
   return n;
 }
 
+// The readings' knobs, only where they differ from the defaults (a campaign that leaves them
+// keeps its hash and its store).
+static void readings_to_json(const AccuracyPreset& p, json& j) {
+  if (p.wind_ramp_s != 0.0) j["wind_ramp_s"] = p.wind_ramp_s;
+  if (p.h_bed_porosity >= 0.0) j["h_bed_porosity"] = p.h_bed_porosity;
+  if (p.threshold_window_t_ref != 0.0) j["threshold_window_t_ref"] = p.threshold_window_t_ref;
+}
+
 nlohmann::json preset_to_json(const AccuracyPreset& p) {
-  return json{{"preset", p.name},
+  json j{{"preset", p.name},
               {"dt_fraction", p.dt_fraction},
               {"box_x_d", p.box_x_d},
               {"box_y_d", p.box_y_d},
@@ -299,6 +327,8 @@ nlohmann::json preset_to_json(const AccuracyPreset& p) {
               {"insert_height_d", p.insert_height_d},
               {"h0_d", p.h0_d},
               {"threshold_rel_tol", p.threshold_rel_tol}};
+  readings_to_json(p, j);
+  return j;
 }
 
 Campaign parse_campaign(const json& j) {

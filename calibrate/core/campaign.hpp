@@ -35,6 +35,11 @@ struct AccuracyPreset {
   double insert_height_d = 0.0;     // bed procedure: grains inserted below this height; 0 = whole box
   double h0_d = 12.0;               // bed procedure: seed's trim height H0 (capped by the deposit)
   double threshold_rel_tol = 0.05;  // threshold search stops at this relative bracket width
+  // Readings of the seed's procedure (docs/physics.md (part 2)); the defaults keep the measured
+  // ones, and a preset at its defaults writes none of them (its campaign hash is unchanged).
+  double wind_ramp_s = 0.0;             // u* rises linearly over this time; 0 = a step
+  double h_bed_porosity = -1.0;         // p of H_bed = H0 - p d; < 0 = the bed's measured porosity
+  double threshold_window_t_ref = 0.0;  // window in sqrt(d/g); 0 = threshold_window_s
 };
 
 // The presets by name; throws CampaignError for an unknown name (lists the allowed ones).

@@ -44,6 +44,10 @@ inline constexpr common::Range kFrozenDepth_d = common::Range::closed(0.0, 100.0
 inline constexpr common::Range kInsertHeight_d = common::Range::closed(0.0, 1000.0);  // at most box_z_d
 inline constexpr common::Range kThresholdRelTol = common::Range::open_closed(0.0, 1.0);
 inline constexpr int kRepeatsMin = 1, kRepeatsMax = 1000;
+// The readings' knobs, the ranges of the experiment's case fields (dem/experiment/case_ranges.hpp)
+inline constexpr common::Range kWindRamp_s = common::Range::closed(0.0, 10.0);
+inline constexpr common::Range kHBedPorosity = common::Range::closed_open(0.0, 1.0);  // or "measured"
+inline constexpr common::Range kWindow_t_ref = common::Range::closed(0.0, 1e5);
 }  // namespace preset_ranges
 
 // A material's density: the physical range of a grain density, then the campaign's own rule

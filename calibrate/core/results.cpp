@@ -21,6 +21,86 @@ T field(const json& j, const char* key, const std::string& where) {
   }
 }
 
+// The launch at last contact of a rate run's take-offs, as columns in take-off order.
+json launch_to_json(const std::vector<TakeoffRecord>& takeoffs) {
+  json sp = json::array(), al = json::array(), be = json::array(), ti = json::array(), hd = json::array(),
+       hb = json::array(), pos = json::array(), vel = json::array();
+  for (const TakeoffRecord& t : takeoffs) {
+    const LaunchRecord& l = t.last_contact;
+    sp.push_back(l.speed_m_s);
+    al.push_back(l.alpha_deg);
+    be.push_back(l.beta_deg);
+    ti.push_back(l.time_s);
+    hd.push_back(l.height_above_bed_d);
+    hb.push_back(l.h_bed_m);
+    pos.push_back({l.position_m[0], l.position_m[1], l.position_m[2]});
+    vel.push_back({l.velocity_m_s[0], l.velocity_m_s[1], l.velocity_m_s[2]});
+  }
+  return {{"speed_m_s", sp}, {"alpha_deg", al}, {"beta_deg", be}, {"time_s", ti},
+          {"height_above_bed_d", hd}, {"h_bed_m", hb}, {"position_m", pos}, {"velocity_m_s", vel}};
+}
+
+void launch_from_json(const json& l, const std::string& wr, std::vector<TakeoffRecord>& takeoffs) {
+  const auto sp = field<std::vector<double>>(l, "speed_m_s", wr);
+  const auto al = field<std::vector<double>>(l, "alpha_deg", wr);
+  const auto be = field<std::vector<double>>(l, "beta_deg", wr);
+  const auto ti = field<std::vector<double>>(l, "time_s", wr);
+  const auto hd = field<std::vector<double>>(l, "height_above_bed_d", wr);
+  const auto hb = field<std::vector<double>>(l, "h_bed_m", wr);
+  const auto pos = field<std::vector<std::vector<double>>>(l, "position_m", wr);
+  const auto vel = field<std::vector<std::vector<double>>>(l, "velocity_m_s", wr);
+  const std::size_t n = takeoffs.size();
+  for (std::size_t k : {sp.size(), al.size(), be.size(), ti.size(), hd.size(), hb.size(), pos.size(), vel.size()})
+    if (k != n) throw std::invalid_argument(wr + ": columns differ in length from the take-offs");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pos[i].size() != 3 || vel[i].size() != 3)
+      throw std::invalid_argument(wr + ": position_m and velocity_m_s rows must be [x, y, z]");
+    LaunchRecord& r = takeoffs[i].last_contact;
+    r = {sp[i], al[i], be[i], ti[i], hd[i], hb[i], {pos[i][0], pos[i][1], pos[i][2]},
+         {vel[i][0], vel[i][1], vel[i][2]}};
+    takeoffs[i].has_last_contact = true;
+  }
+}
+
+json probes_to_json(const std::vector<ProbeRecord>& probes) {
+  json out = json::array();
+  for (const ProbeRecord& p : probes) {
+    json j = {{"u_star_m_s", p.u_star_m_s}, {"entrained", p.entrained}, {"first_takeoff_s", p.first_takeoff_s}};
+    if (p.has_broken_bond) {
+      const BrokenBondRecord& b = p.first_broken_bond;
+      j["first_broken_bond"] = {{"mode", b.mode},
+                                {"direction", {b.direction[0], b.direction[1], b.direction[2]}},
+                                {"from_vertical_deg", b.from_vertical_deg},
+                                {"from_downstream_deg", b.from_downstream_deg},
+                                {"exposure_d", b.exposure_d},
+                                {"time_s", b.time_s}};
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
+ProbeRecord probe_from_json(const json& q, const std::string& wr) {
+  ProbeRecord p;
+  p.u_star_m_s = field<double>(q, "u_star_m_s", wr);
+  p.entrained = field<bool>(q, "entrained", wr);
+  p.first_takeoff_s = field<double>(q, "first_takeoff_s", wr);
+  if (!q.contains("first_broken_bond")) return p;
+  const json b = q["first_broken_bond"];
+  const std::string wb = wr + " first_broken_bond";
+  p.has_broken_bond = true;
+  BrokenBondRecord& r = p.first_broken_bond;
+  r.mode = field<std::string>(b, "mode", wb);
+  const auto dir = field<std::vector<double>>(b, "direction", wb);
+  if (dir.size() != 3) throw std::invalid_argument(wb + ": direction must be [x, y, z]");
+  for (int k = 0; k < 3; ++k) r.direction[k] = dir[k];
+  r.from_vertical_deg = field<double>(b, "from_vertical_deg", wb);
+  r.from_downstream_deg = field<double>(b, "from_downstream_deg", wb);
+  r.exposure_d = field<double>(b, "exposure_d", wb);
+  r.time_s = field<double>(b, "time_s", wb);
+  return p;
+}
+
 // One rate run of a case result; `wr` names it in errors.
 RateRecord rate_from_json(const json& q, const std::string& wr) {
   RateRecord x;
@@ -42,8 +122,12 @@ RateRecord rate_from_json(const json& q, const std::string& wr) {
   if (al.size() != sp.size() || be.size() != sp.size() || ti.size() != sp.size())
     throw std::invalid_argument(wr + " takeoffs: columns differ in length");
   for (std::size_t i = 0; i < sp.size(); ++i) x.takeoffs.push_back({sp[i], al[i], be[i], ti[i]});
+  if (t.contains("last_contact")) launch_from_json(t["last_contact"], wr + " takeoffs last_contact", x.takeoffs);
   return x;
 }
+
+// The case's fields as they stood before the launch and probe records (to_json adds those).
+json case_json_fields(const CaseResult& r, const json& rates);
 
 }  // namespace
 
@@ -58,6 +142,9 @@ json to_json(const CaseResult& r) {
       be.push_back(t.beta_deg);
       ti.push_back(t.time_s);
     }
+    json takeoffs = {{"speed_m_s", sp}, {"alpha_deg", al}, {"beta_deg", be}, {"time_s", ti}};
+    const bool launch = !q.takeoffs.empty() && q.takeoffs.front().has_last_contact;
+    if (launch) takeoffs["last_contact"] = launch_to_json(q.takeoffs);
     rates.push_back({{"u_star_m_s", q.u_star_m_s},
                      {"rate_per_m2_s", q.rate_per_m2_s},
                      {"rate_sigma_per_m2_s", q.rate_sigma_per_m2_s},
@@ -67,8 +154,17 @@ json to_json(const CaseResult& r) {
                      {"steady", q.steady},
                      {"ended_eroded", q.ended_eroded},
                      {"t_first_s", q.t_first_s},
-                     {"takeoffs", {{"speed_m_s", sp}, {"alpha_deg", al}, {"beta_deg", be}, {"time_s", ti}}}});
+                     {"takeoffs", takeoffs}});
   }
+  json out = case_json_fields(r, rates);
+  out["takeoff_criterion_height_d"] = r.takeoff_criterion_height_d;
+  if (!r.probes.empty()) out["threshold"]["probes"] = probes_to_json(r.probes);
+  return out;
+}
+
+namespace {
+
+json case_json_fields(const CaseResult& r, const json& rates) {
   return json{{"id", r.id},
               {"bed_key", r.bed_key},
               {"material", r.material},
@@ -105,6 +201,8 @@ json to_json(const CaseResult& r) {
                         {"runner", r.runner}}}};
 }
 
+}  // namespace
+
 CaseResult case_result_from_json(const json& j) {
   CaseResult r;
   const std::string w = "case result";
@@ -126,6 +224,11 @@ CaseResult case_result_from_json(const json& j) {
   r.t_crit_s = field<double>(th, "t_crit_s", wi + " threshold");
   r.threshold_note = field<std::string>(th, "note", wi + " threshold");
   r.threshold_guess_m_s = th.value("guess_m_s", 0.0);
+  if (th.contains("probes")) {
+    if (!th["probes"].is_array()) throw std::invalid_argument(wi + " threshold: \"probes\" must be an array");
+    for (const json& q : th["probes"]) r.probes.push_back(probe_from_json(q, wi + " threshold probes[]"));
+  }
+  r.takeoff_criterion_height_d = j.value("takeoff_criterion_height_d", 1.0);
   const json bed = field<json>(j, "bed", wi);
   r.porosity = field<double>(bed, "porosity", wi + " bed");
   r.h_bed_m = field<double>(bed, "h_bed_m", wi + " bed");

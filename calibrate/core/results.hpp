@@ -13,11 +13,50 @@
 
 namespace entrain::cal {
 
-struct TakeoffRecord {
+// The launch at last contact of a take-off (docs/physics.md (part 2), "Two launch records"):
+// the grain's state in the first step after it last touched a grain or wall.
+struct LaunchRecord {
   double speed_m_s = 0.0;
   double alpha_deg = 0.0;  // atan2(w, u)
   double beta_deg = 0.0;   // atan(v/u)
   double time_s = 0.0;     // since wind start
+  double height_above_bed_d = 0.0;  // centre above H_bed, in d
+  double h_bed_m = 0.0;
+  double position_m[3] = {0.0, 0.0, 0.0};
+  double velocity_m_s[3] = {0.0, 0.0, 0.0};
+};
+
+struct TakeoffRecord {
+  TakeoffRecord() = default;
+  TakeoffRecord(double speed, double alpha, double beta, double time)
+      : speed_m_s(speed), alpha_deg(alpha), beta_deg(beta), time_s(time) {}
+  double speed_m_s = 0.0;
+  double alpha_deg = 0.0;  // atan2(w, u)
+  double beta_deg = 0.0;   // atan(v/u)
+  double time_s = 0.0;     // since wind start
+  // At the seed's criterion the record above; the launch at last contact beside it (absent in
+  // stores written before it was recorded).
+  bool has_last_contact = false;
+  LaunchRecord last_contact;
+};
+
+// The first bond the wind broke in a threshold probe of a bonded bed.
+struct BrokenBondRecord {
+  std::string mode;               // tension | shear | separation
+  double direction[3] = {0.0, 0.0, 1.0};  // lower to upper grain centre, unit
+  double from_vertical_deg = 0.0;
+  double from_downstream_deg = 0.0;
+  double exposure_d = 0.0;        // top of the upper grain above H_bed, in d
+  double time_s = 0.0;            // since wind start
+};
+
+// One probe of the threshold search.
+struct ProbeRecord {
+  double u_star_m_s = 0.0;
+  bool entrained = false;
+  double first_takeoff_s = -1.0;
+  bool has_broken_bond = false;
+  BrokenBondRecord first_broken_bond;
 };
 
 struct RateRecord {
@@ -49,6 +88,10 @@ struct CaseResult {
   double t_crit_s = -1.0;
   double threshold_guess_m_s = 0.0;  // where the search started (0: not recorded)
   std::string threshold_note;  // why no threshold, when not found
+  std::vector<ProbeRecord> probes;  // the search's probes, in order (empty in older stores)
+  // The take-off criterion's height above H_bed in d (the height the criterion's launch record
+  // refers to; the scheme's reference height). Stores written before it was recorded used 1 d.
+  double takeoff_criterion_height_d = 1.0;
   // bed
   double porosity = 0.0;
   double h_bed_m = 0.0;
