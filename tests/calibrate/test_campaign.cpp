@@ -254,3 +254,36 @@ TEST(Campaign, UnreadableFileIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/campaign.json"), std::string::npos);
   }
 }
+
+// The readings' knobs: parsed, range-checked with the field named, and written into the
+// normalised campaign only when set, so a campaign that leaves them keeps its hash.
+TEST(Campaign, ReadingKnobsParseNameTheirRangeAndKeepTheHashAtDefaults) {
+  const Campaign a = parse_campaign(minimal());
+  EXPECT_EQ(a.accuracy.wind_ramp_s, 0.0);
+  EXPECT_LT(a.accuracy.h_bed_porosity, 0.0);
+  EXPECT_EQ(a.accuracy.threshold_window_t_ref, 0.0);
+  EXPECT_FALSE(preset_to_json(a.accuracy).contains("wind_ramp_s"));
+  json j = minimal();
+  j["accuracy"] = {{"preset", "quick"},
+                   {"overrides", {{"wind_ramp_s", 0.0}, {"h_bed_porosity", "measured"}, {"threshold_window_t_ref", 0}}}};
+  EXPECT_EQ(campaign_hash(parse_campaign(j)), campaign_hash(a));  // the defaults spelled out
+  j["accuracy"]["overrides"] = {{"wind_ramp_s", 0.05}, {"h_bed_porosity", 0.5}, {"threshold_window_t_ref", 22}};
+  const Campaign b = parse_campaign(j);
+  EXPECT_EQ(b.accuracy.wind_ramp_s, 0.05);
+  EXPECT_EQ(b.accuracy.h_bed_porosity, 0.5);
+  EXPECT_EQ(b.accuracy.threshold_window_t_ref, 22.0);
+  EXPECT_NE(campaign_hash(b), campaign_hash(a));
+  EXPECT_EQ(campaign_hash(parse_campaign(campaign_to_json(b))), campaign_hash(b));
+  const std::pair<json, std::string> bad[] = {
+      {{{"wind_ramp_s", 11}}, "/accuracy/overrides/wind_ramp_s"},
+      {{{"h_bed_porosity", 1.0}}, "/accuracy/overrides/h_bed_porosity"},
+      {{{"h_bed_porosity", "seed"}}, "/accuracy/overrides/h_bed_porosity"},
+      {{{"threshold_window_t_ref", -1}}, "/accuracy/overrides/threshold_window_t_ref"}};
+  const std::string ranges[] = {"[0, 10]", "[0, 1)", "measured", "[0, 100000]"};
+  for (int k = 0; k < 4; ++k) {
+    j["accuracy"]["overrides"] = bad[k].first;
+    const std::string m = error_of(j);
+    EXPECT_NE(m.find(bad[k].second), std::string::npos) << m;
+    EXPECT_NE(m.find(ranges[k]), std::string::npos) << m;
+  }
+}

@@ -1,4 +1,5 @@
 // The fitting code against known distributions (docs/calibration.md, "Fits").
+#include "calibrate/fit/launch_fit.hpp"
 #include "calibrate/fit/scheme_fit.hpp"
 #include "calibrate/fit/stats.hpp"
 #include "tests/calibrate/synthetic_model.hpp"
@@ -241,4 +242,27 @@ TEST(SchemeFit, NinetyFivePercentIntervalsCoverTheTruth) {
     EXPECT_LE(cov, 0.99) << name << " coverage " << cov;
     std::printf("coverage %-16s %.3f\n", name.c_str(), cov);
   }
+}
+
+// The launch record's fits are Table 3's: lognormal speed and alpha (alpha > 0), normal beta.
+TEST(LaunchFit, FitsTheSameDistributionsAsTheSchemeOnOneRecord) {
+  std::vector<entrain::cal::fit::LaunchSample> s;
+  std::vector<double> sp, al, be;
+  for (int i = 0; i < 40; ++i) {
+    const double u = (i + 0.5) / 40.0;
+    s.push_back({0.3 + 0.2 * u, i % 10 == 0 ? -5.0 : 5.0 + 30.0 * u * u, 10.0 * (u - 0.5)});
+    sp.push_back(s.back().speed_m_s);
+    if (s.back().alpha_deg > 0) al.push_back(s.back().alpha_deg);
+    be.push_back(s.back().beta_deg);
+  }
+  const auto f = entrain::cal::fit::fit_launch_record(s);
+  EXPECT_EQ(f.n, 40u);
+  EXPECT_EQ(f.alpha_left_out, 4u);
+  ASSERT_TRUE(f.speed_ok && f.alpha_ok && f.beta_ok);
+  EXPECT_EQ(f.speed.median, entrain::cal::fit::fit_lognormal(sp).median);
+  EXPECT_EQ(f.alpha.sigma_ln, entrain::cal::fit::fit_lognormal(al).sigma_ln);
+  EXPECT_EQ(f.beta.std, entrain::cal::fit::fit_normal(be).std);
+  EXPECT_EQ(f.alpha.n, 36u);
+  const auto one = entrain::cal::fit::fit_launch_record({{0.5, 10.0, 1.0}});
+  EXPECT_FALSE(one.speed_ok || one.alpha_ok || one.beta_ok);
 }

@@ -3,6 +3,7 @@
 #include "calibrate/core/report.hpp"
 #include "calibrate/core/scheme_writer.hpp"
 #include "calibrate/core/store.hpp"
+#include "calibrate/fit/launch_fit.hpp"
 #include "calibrate/fit/stats.hpp"
 #include "entrain/entrain.h"
 #include "tests/calibrate/synthetic_runner.hpp"
@@ -27,6 +28,13 @@ Campaign tiny_campaign(int repeats = 3) {
                              {"materials", {"sand"}}, {"diameters_um", {200, 300}}, {"cohesions_G", {0, 5}},
                              {"u_star", {{"relative_to_threshold", {1.3, 1.8, 2.4}}}}, {"repeats", repeats},
                              {"seed", 7}, {"accuracy", "quick"}, {"fit", {{"bootstrap_replicates", 200}}}});
+}
+
+// As the report prints a number.
+std::string g4(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
 }
 
 std::string fresh_dir(const std::string& name) {
@@ -305,5 +313,126 @@ TEST(Report, MissingGnuplotIsAWarningNotAFailure) {
   EXPECT_NE(r.warnings[0].find("gnuplot"), std::string::npos);
   EXPECT_GE(r.csv_written, 9u);
   EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / "summary.md"));
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// A case result's rates given both launch records (the last contact lower and flatter than the
+// criterion's) and its probes a first broken bond each (bonded cases).
+void add_launch_and_bond_records(CaseResult& r) {
+  for (RateRecord& q : r.rates)
+    for (TakeoffRecord& t : q.takeoffs) {
+      t.has_last_contact = true;
+      t.last_contact = {0.8 * t.speed_m_s, 0.5 * t.alpha_deg, t.beta_deg, t.time_s - 1e-4, 0.3, r.h_bed_m,
+                        {1e-3, 2e-3, r.h_bed_m + 0.3 * r.diameter_m}, {0.1, 0.0, 0.05}};
+    }
+  r.probes.clear();
+  for (int k = 0; k < 3; ++k) {
+    ProbeRecord p;
+    p.u_star_m_s = 0.2 + 0.1 * k;
+    p.entrained = k == 2;
+    p.first_takeoff_s = k == 2 ? 0.01 : -1.0;
+    p.has_broken_bond = r.cohesion_G > 0.0;
+    p.first_broken_bond = {k == 0 ? "shear" : "tension", {0.0, 0.0, 1.0}, 10.0 * k, 0.0, 0.8, 0.002 * (k + 1)};
+    r.probes.push_back(p);
+  }
+}
+
+}  // namespace
+
+// The launch at last contact, the criterion height and the probes with their first broken bond
+// go to disk and come back; results written before they were recorded still load.
+TEST(Results, LaunchAndProbeRecordsRoundTripAndOlderResultsLoad) {
+  CaseSpec c;
+  c.id = "sand-d200um-c5G-r0";
+  c.material = {"sand", 2650.0};
+  c.diameter_m = 200e-6;
+  c.cohesion_G = 5.0;
+  CaseResult r = result_skeleton(c);
+  r.runner = "dem";
+  r.h_bed_m = 2e-3;
+  RateRecord q;
+  q.u_star_m_s = 0.5;
+  q.takeoffs.push_back({0.4, 30.0, 2.0, 0.01});
+  q.takeoffs.push_back({0.6, 20.0, -3.0, 0.02});
+  r.rates.push_back(q);
+  add_launch_and_bond_records(r);
+  r.takeoff_criterion_height_d = 1.0;
+  const json j = to_json(r);
+  EXPECT_EQ(j["takeoff_criterion_height_d"].get<double>(), 1.0);
+  EXPECT_EQ(j["rates"][0]["takeoffs"]["last_contact"]["speed_m_s"].size(), 2u);
+  EXPECT_EQ(j["threshold"]["probes"][1]["first_broken_bond"]["mode"], "tension");
+  const CaseResult back = case_result_from_json(j);
+  ASSERT_EQ(back.rates[0].takeoffs.size(), 2u);
+  const TakeoffRecord& t = back.rates[0].takeoffs[1];
+  ASSERT_TRUE(t.has_last_contact);
+  EXPECT_EQ(t.last_contact.speed_m_s, 0.8 * 0.6);
+  EXPECT_EQ(t.last_contact.alpha_deg, 10.0);
+  EXPECT_EQ(t.last_contact.position_m[2], r.rates[0].takeoffs[1].last_contact.position_m[2]);
+  EXPECT_EQ(t.last_contact.velocity_m_s[2], 0.05);
+  ASSERT_EQ(back.probes.size(), 3u);
+  EXPECT_TRUE(back.probes[0].has_broken_bond);
+  EXPECT_EQ(back.probes[0].first_broken_bond.mode, "shear");
+  EXPECT_EQ(back.probes[2].first_broken_bond.from_vertical_deg, 20.0);
+  EXPECT_TRUE(back.probes[2].entrained);
+  EXPECT_EQ(to_json(back), j);
+  // An older result: no last_contact, no probes, no criterion height.
+  json old = j;
+  old["rates"][0]["takeoffs"].erase("last_contact");
+  old["threshold"].erase("probes");
+  old.erase("takeoff_criterion_height_d");
+  const CaseResult o = case_result_from_json(old);
+  EXPECT_FALSE(o.rates[0].takeoffs[0].has_last_contact);
+  EXPECT_TRUE(o.probes.empty());
+  EXPECT_EQ(o.takeoff_criterion_height_d, 1.0);
+  EXPECT_FALSE(to_json(o)["rates"][0]["takeoffs"].contains("last_contact"));
+  // A column of the wrong length is an error naming it.
+  json bad = j;
+  bad["rates"][0]["takeoffs"]["last_contact"]["alpha_deg"] = {1.0};
+  try {
+    case_result_from_json(bad);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("last_contact"), std::string::npos) << e.what();
+  }
+}
+
+// The report's "Launch at last contact" (both records' fits side by side, Fig. 7-8 analogues)
+// and "How bonded beds fail" (the first broken bonds of the bonded cases' probes).
+TEST(Report, LaunchAtLastContactAndHowBondedBedsFail) {
+  const std::string dir = fresh_dir("report-launch");
+  fit::SchemeFit sf;
+  const json scheme = json::parse(calibrated_scheme(dir, &sf));
+  const ResultStore s = ResultStore::open_existing(dir);
+  for (CaseResult r : s.load_all()) {
+    add_launch_and_bond_records(r);
+    s.save(r);
+  }
+  const ReportSummary w = write_report(s, sf, scheme, (fs::path(dir) / "report").string());
+  for (const char* f : {"fig7c_launch_speed_pdf.csv", "fig8c_launch_alpha_pdf.csv", "fig8d_launch_beta_pdf.csv"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / f)) << f;
+  std::ifstream md(w.summary_path);
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  const auto launch = text.find("## Launch at last contact");
+  ASSERT_NE(launch, std::string::npos);
+  EXPECT_NE(text.find("| sand | 200 | 0 | criterion (1 d) |", launch), std::string::npos);
+  EXPECT_NE(text.find("| sand | 200 | 0 | last contact |", launch), std::string::npos);
+  // The last contact's alpha median is half the criterion's (as the records were made).
+  std::vector<fit::LaunchSample> crit, last;
+  for (const auto& r : s.load_all())
+    if (r.diameter_m == 200e-6 && r.cohesion_G == 0.0)
+      for (const auto& q : r.rates)
+        for (const auto& t : q.takeoffs) {
+          crit.push_back({t.speed_m_s, t.alpha_deg, t.beta_deg});
+          last.push_back({t.last_contact.speed_m_s, t.last_contact.alpha_deg, t.last_contact.beta_deg});
+        }
+  const fit::LaunchFits fc = fit::fit_launch_record(crit), fl = fit::fit_launch_record(last);
+  EXPECT_NEAR(fl.alpha.median, 0.5 * fc.alpha.median, 1e-9 * fc.alpha.median);
+  EXPECT_NE(text.find(g4(fl.alpha.median)), std::string::npos) << g4(fl.alpha.median);
+  const auto bonds = text.find("## How bonded beds fail");
+  ASSERT_NE(bonds, std::string::npos);
+  // 4 repeats x 2 diameters of the 5 G cases, 3 probes each: 24 probes, 8 shear, 16 tension.
+  EXPECT_NE(text.find("| all bonded | 24 | 24 | 16 | 8 | 0 |", bonds), std::string::npos);
   fs::remove_all(dir);
 }
