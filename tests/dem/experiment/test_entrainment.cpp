@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "common/constants.hpp"
 #include "dem/core/error.hpp"
 #include "dem/experiment/bed_height.hpp"
 #include "dem/experiment/entrainment_case.hpp"
@@ -398,6 +399,58 @@ TEST(Entrainment, SpecValidationNamesTheField) {
   s.trajectory_sample = 2;
   EXPECT_THROW(validate_case_spec(s), ConfigError);  // no trajectory_dir
   EXPECT_THROW(run_wind(small_case(), small_bed(), -0.1, WindRunOptions{}), ConfigError);
+}
+
+// The threshold window counts from the ramp's end: a probe runs ramp + window.
+TEST(WindRamp, AProbeRunsTheRampAndThenTheWholeWindow) {
+  CaseSpec s = small_case();
+  s.wind_ramp_s = 0.01;
+  s.threshold_window_s = 0.01;
+  ThresholdSearch q;
+  q.u_star_guess_m_s = 0.2;  // far below this bed's threshold (~0.6 m/s)
+  q.max_probes = 2;
+  try {
+    find_threshold(s, small_bed(), q);
+    FAIL() << "no bracket within 2 probes expected";
+  } catch (const RuntimeError&) {
+  }
+  WindRunOptions o;
+  o.duration_s = s.wind_ramp_s + threshold_window_length_s(s);
+  o.stop_at_first_takeoff = true;
+  const WindRun w = run_wind(s, small_bed(), 0.2, o);
+  EXPECT_NEAR(w.duration_s, 0.02, 2e-6);
+  EXPECT_TRUE(w.events.empty());
+}
+
+// H_bed = H0 - p d with the seed's p = 0.5 instead of the measured porosity: the start height
+// moves by (p_measured - 0.5) d, exactly; the run starts from it.
+TEST(BedPorosityReading, MovesTheStartHeightByTheDifferenceInPorosityTimesD) {
+  const PreparedBed& b = small_bed();
+  const double d = small_case().diameter_m, p = b.stats.porosity;
+  EXPECT_EQ(start_bed_height_m(b.stats.h_bed_m, p, -1.0, d), b.stats.h_bed_m);
+  EXPECT_NEAR(start_bed_height_m(b.stats.h_bed_m, p, 0.5, d) - b.stats.h_bed_m, (p - 0.5) * d,
+              1e-15);
+  EXPECT_NEAR(start_bed_height_m(b.stats.h_bed_m, p, 0.5, d), b.stats.h0_m - 0.5 * d, 1e-12 * d);
+  CaseSpec s = small_case();
+  WindRunOptions o;
+  o.duration_s = 1e-4;
+  const WindRun measured = run_wind(s, b, 0.2, o);
+  s.h_bed_porosity = 0.5;
+  const WindRun seed = run_wind(s, b, 0.2, o);
+  EXPECT_NEAR(seed.h_bed_start_m - measured.h_bed_start_m, (p - 0.5) * d, 1e-15);
+  EXPECT_LT(seed.h_bed_start_m, measured.h_bed_start_m);  // p ~ 0.38 < 0.5
+}
+
+TEST(ThresholdWindow, InUnitsOfSqrtDOverG) {
+  CaseSpec s = small_case();
+  EXPECT_EQ(threshold_window_length_s(s), s.threshold_window_s);
+  s.threshold_window_t_ref = 20.0;
+  EXPECT_DOUBLE_EQ(threshold_window_length_s(s),
+                   20.0 * std::sqrt(s.diameter_m / entrain::common::kGravity_m_s2));
+  const double d0 = s.diameter_m;
+  s.diameter_m = 4 * d0;  // twice sqrt(d): twice the window
+  EXPECT_DOUBLE_EQ(threshold_window_length_s(s),
+                   40.0 * std::sqrt(d0 / entrain::common::kGravity_m_s2));
 }
 
 TEST(Entrainment, ShaoLuEstimateEq12) {

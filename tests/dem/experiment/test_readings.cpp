@@ -1,6 +1,7 @@
 // The options that change a reading of the seed's procedure (docs/physics.md (part 2),
-// "Launch, ramp, porosity and window options"): the wind's ramp, the porosity of H_bed, the
-// threshold window in sqrt(d / g), the first broken bond of a bonded probe, and their parsing.
+// "Launch, ramp, porosity and window options"), on a few grains: the wind's ramp on the drag,
+// the first broken bond of a bonded pair, and the parsing of the new fields (the runs on the
+// small bed are in test_entrainment.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -60,22 +61,6 @@ AeroDrag drag_at(const fluid::WindProfile& w) {
   return d;
 }
 
-CaseSpec small_case() {  // the bed of test_entrainment.cpp
-  CaseSpec s;
-  s.box_x_d = 8.0;
-  s.box_y_d = 8.0;
-  s.box_z_d = 20.0;
-  s.grain_count = 600;
-  s.insert_height_d = 18.0;
-  s.bed_seed = 7;
-  return s;
-}
-
-const PreparedBed& small_bed() {
-  static const PreparedBed b = prepare_bed(small_case(), ENTRAIN_EXP_TEST_CACHE);
-  return b;
-}
-
 std::string parse_error(const nlohmann::json& scene) {
   try {
     parse_experiment_scene(scene);
@@ -121,57 +106,6 @@ TEST(WindRamp, TheDragSeesUStarRisingLinearlyToItsValue) {
   step.set_ramp(t0, 0.0);
   EXPECT_EQ(step.speed_factor(t0), 1.0);
   EXPECT_EQ(drag_x(step, t0), drag_x(full, t0));
-}
-
-// The threshold window counts from the ramp's end: a probe runs ramp + window.
-TEST(WindRamp, AProbeRunsTheRampAndThenTheWholeWindow) {
-  CaseSpec s = small_case();
-  s.wind_ramp_s = 0.01;
-  s.threshold_window_s = 0.01;
-  ThresholdSearch q;
-  q.u_star_guess_m_s = 0.2;  // far below this bed's threshold (~0.6 m/s)
-  q.max_probes = 2;
-  try {
-    find_threshold(s, small_bed(), q);
-    FAIL() << "no bracket within 2 probes expected";
-  } catch (const RuntimeError&) {
-  }
-  WindRunOptions o;
-  o.duration_s = s.wind_ramp_s + threshold_window_length_s(s);
-  o.stop_at_first_takeoff = true;
-  const WindRun w = run_wind(s, small_bed(), 0.2, o);
-  EXPECT_NEAR(w.duration_s, 0.02, 2e-6);
-  EXPECT_TRUE(w.events.empty());
-}
-
-// H_bed = H0 - p d with the seed's p = 0.5 instead of the measured porosity: the start height
-// moves by (p_measured - 0.5) d, exactly; the run starts from it.
-TEST(BedPorosityReading, MovesTheStartHeightByTheDifferenceInPorosityTimesD) {
-  const PreparedBed& b = small_bed();
-  const double d = kD, p = b.stats.porosity;
-  EXPECT_EQ(start_bed_height_m(b.stats.h_bed_m, p, -1.0, d), b.stats.h_bed_m);
-  EXPECT_NEAR(start_bed_height_m(b.stats.h_bed_m, p, 0.5, d) - b.stats.h_bed_m, (p - 0.5) * d,
-              1e-15);
-  EXPECT_NEAR(start_bed_height_m(b.stats.h_bed_m, p, 0.5, d), b.stats.h0_m - 0.5 * d, 1e-12 * d);
-  CaseSpec s = small_case();
-  WindRunOptions o;
-  o.duration_s = 1e-4;
-  const WindRun measured = run_wind(s, b, 0.2, o);
-  s.h_bed_porosity = 0.5;
-  const WindRun seed = run_wind(s, b, 0.2, o);
-  EXPECT_NEAR(seed.h_bed_start_m - measured.h_bed_start_m, (p - 0.5) * d, 1e-15);
-  EXPECT_LT(seed.h_bed_start_m, measured.h_bed_start_m);  // p ~ 0.38 < 0.5
-}
-
-TEST(ThresholdWindow, InUnitsOfSqrtDOverG) {
-  CaseSpec s = small_case();
-  EXPECT_EQ(threshold_window_length_s(s), s.threshold_window_s);
-  s.threshold_window_t_ref = 20.0;
-  EXPECT_DOUBLE_EQ(threshold_window_length_s(s),
-                   20.0 * std::sqrt(s.diameter_m / entrain::common::kGravity_m_s2));
-  s.diameter_m = 4 * kD;  // twice sqrt(d): twice the window
-  EXPECT_DOUBLE_EQ(threshold_window_length_s(s),
-                   40.0 * std::sqrt(kD / entrain::common::kGravity_m_s2));
 }
 
 // Two bonded grains, one above the other: pulled apart vertically the bond breaks in tension,
