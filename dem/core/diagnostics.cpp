@@ -64,19 +64,42 @@ std::size_t Engine::contact_count() const {
 
 void Engine::contact_counts(std::vector<std::uint32_t>& out) const {
   const Impl& m = *impl_;
-  out.assign(m.p.size(), 0u);
+  const std::size_t n = m.p.size();
+  out.assign(n, 0u);
   const PairList& P = m.pairs;
-  for (std::size_t k = 0; k < P.size(); ++k) {
-    if (P.fn[k] == 0.0) continue;
-    const std::int64_t a = m.list_index(P.i[k]), b = m.list_index(P.j[k]);
-    if (a < 0 || b < 0) continue;
-    ++out[static_cast<std::size_t>(a)];
-    ++out[static_cast<std::size_t>(b)];
+  // The list numbers the grains as they are unless grains were removed since it was built.
+  const bool same_order = m.remap.empty() && m.list_n == n;
+  const std::int32_t* I = P.i.data();
+  const std::int32_t* J = P.j.data();
+  const double* FN = P.fn.data();
+  std::uint32_t* c = out.data();
+  if (same_order) {
+    // Branch-free: about a third of the listed pairs are apart (the skin).
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      const std::uint32_t touching = FN[k] != 0.0;
+      c[I[k]] += touching;
+      c[J[k]] += touching;
+    }
+  } else {
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      const std::int64_t a = m.list_index(I[k]), b = m.list_index(J[k]);
+      if (FN[k] == 0.0 || a < 0 || b < 0) continue;
+      ++c[a];
+      ++c[b];
+    }
   }
+  // Wall contacts: only the grains near each face can touch it (their lists match the grains
+  // while the pair list does).
   for (int w = 0; w < 6; ++w) {
     if (!m.walls.active[w]) continue;
-    const std::vector<WallHist>& h = m.walls.hist[w];
-    for (std::size_t i = 0; i < h.size() && i < out.size(); ++i) out[i] += h[i].fn != 0.0;
+    const WallHist* h = m.walls.hist[w].data();
+    const std::size_t nh = std::min(n, m.walls.hist[w].size());
+    if (same_order && m.walls.near_valid) {
+      for (const std::int32_t i : m.walls.near[w])
+        if (static_cast<std::size_t>(i) < nh) c[i] += h[i].fn != 0.0;
+    } else {
+      for (std::size_t i = 0; i < nh; ++i) c[i] += h[i].fn != 0.0;
+    }
   }
 }
 
