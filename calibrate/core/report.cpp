@@ -547,7 +547,8 @@ void launch_pdf_rows(const std::string& material, const std::vector<double>& a, 
 }
 
 // Fig. 7-8 analogues: speed (over sqrt(g d)), alpha and beta of the two records, per material.
-void write_launch_csv(Writer& w, const ReportData& r) {
+// False when no take-off carries the launch at last contact (results written before it was).
+bool write_launch_csv(Writer& w, const ReportData& r) {
   std::vector<std::string> rs, ra, rb;
   for (const auto& m : r.c.materials) {
     LaunchSamples s;
@@ -573,11 +574,12 @@ void write_launch_csv(Writer& w, const ReportData& r) {
   w.csv("fig7c_launch_speed_pdf.csv", "material,speed_over_sqrt_gd,pdf_criterion,pdf_last_contact", rs);
   w.csv("fig8c_launch_alpha_pdf.csv", "material,alpha_deg,pdf_criterion,pdf_last_contact", ra);
   w.csv("fig8d_launch_beta_pdf.csv", "material,beta_deg,pdf_criterion,pdf_last_contact", rb);
+  return !rs.empty();
 }
 
 // The two records side by side: boxes at the criterion, a line at last contact.
 void figure_launch(Writer& w, const ReportData& r) {
-  write_launch_csv(w, r);
+  if (!write_launch_csv(w, r)) return;  // nothing to plot
   const struct {
     const char *base, *title, *xlabel;
   } figs[] = {{"fig7c_launch_speed_pdf", "Take-off speed PDF at the criterion (boxes) and at last contact (lines)",

@@ -412,6 +412,10 @@ TEST(Report, LaunchAtLastContactAndHowBondedBedsFail) {
   const ReportSummary w = write_report(s, sf, scheme, (fs::path(dir) / "report").string());
   for (const char* f : {"fig7c_launch_speed_pdf.csv", "fig8c_launch_alpha_pdf.csv", "fig8d_launch_beta_pdf.csv"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / f)) << f;
+  if (std::system((gnuplot_program() + " --version > /dev/null 2>&1").c_str()) == 0) {
+    EXPECT_EQ(w.png_written, w.figures.size());
+    EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / "fig8c_launch_alpha_pdf.png"));
+  }
   std::ifstream md(w.summary_path);
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   const auto launch = text.find("## Launch at last contact");
