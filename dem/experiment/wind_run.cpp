@@ -88,9 +88,9 @@ void close_run(WindRun& run, const Engine& e, double t0, const BedHeight& hb,
 }
 
 // The run's observers, in the order they are called after each step: the motion survey, the
-// bond tally and the take-off detector first (the take-off reads both), then the deep grains,
-// the progress, the ends of the run, and last the adaptive step (skipped by a step that ends
-// the run). Built after the deep grains have settled (the adaptive step starts from the
+// bond tally, the launch tracker and the take-off detector first (the take-off reads them),
+// then the deep grains, the progress, the ends of the run, and last the adaptive step (skipped
+// by a step that ends the run). Built after the deep grains have settled (the adaptive step starts from the
 // engine's step then).
 class RunObservers {
  public:
@@ -106,15 +106,17 @@ class RunObservers {
   RunObservers(const CaseSpec& s, const WindRunOptions& opt, double u_star, const TimeStepRule& rule,
                const ProgressFn& progress, const Parts& x)
       : motion_(x.run),
+        bonds_(x.bed_height, s.diameter_m),
+        launch_(s.diameter_m, x.bed_height),
         takeoff_(s.diameter_m, grain_volume_m3(s), x.bed_height, x.drag,
-                 {x.path, bonds_, x.trajectories}, x.run),
+                 {x.path, bonds_, x.trajectories, launch_}, x.run),
         first_takeoff_(x.run),
         eroded_(opt.max_erosion_m, x.bed_height, x.run),
         rest_(opt.rest_speed_v_ref * reference_speed(s, x.engine),
               opt.rest_hold_t_ref * std::sqrt(s.diameter_m / gravity_of(x.engine)), motion_, x.run),
         step_rule_(rule, skin_of(s, x.engine), x.engine, motion_, x.run) {
     if (progress) report_.emplace(progress, u_star, opt.duration_s);
-    in_order_ = {&motion_, &bonds_, &takeoff_};
+    in_order_ = {&motion_, &bonds_, &launch_, &takeoff_};
     if (x.deep) in_order_.push_back(x.deep);
     if (report_) in_order_.push_back(&*report_);
     if (opt.stop_at_first_takeoff) in_order_.push_back(&first_takeoff_);
@@ -124,6 +126,7 @@ class RunObservers {
   }
   const std::vector<WindObserver*>& in_order() const { return in_order_; }
   AdaptiveStep& step_rule() { return step_rule_; }
+  const BondTally& bonds() const { return bonds_; }
 
  private:
   static double skin_of(const CaseSpec& s, const Engine& e) {
@@ -132,6 +135,7 @@ class RunObservers {
 
   StepMotion motion_;
   BondTally bonds_;
+  LaunchTracker launch_;
   TakeoffDetector takeoff_;
   std::optional<WindProgress> report_;
   FirstTakeoffStop first_takeoff_;
@@ -168,7 +172,9 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
 
   const Box& box = e.config().box;
   const double lx = box.hi.x - box.lo.x, ly = box.hi.y - box.lo.y;
-  BedHeight hb(bed.stats.h_bed_m + box.lo.z, bed.stats.porosity, lx * ly);
+  BedHeight hb(start_bed_height_m(bed.stats.h_bed_m, bed.stats.porosity, s.h_bed_porosity,
+                                  s.diameter_m) + box.lo.z,
+               bed.stats.porosity, lx * ly);
   auto drag = std::make_shared<AeroDrag>(wind_at(s, u_star), s.air, s.aero,
                                          s.material.density_kg_m3, lx, ly);
   drag->set_h_bed(hb.value_m());
@@ -187,6 +193,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
     deep->settle(e);
   }
   const double t0 = e.time_s();
+  drag->set_ramp(t0, s.wind_ramp_s);
   auto path = std::make_shared<PathLengths>();
   e.add_observer(path);
   const std::shared_ptr<TrajectoryRecorder> trajectories = attach_trajectories(s, e, hb);
@@ -204,6 +211,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
     if (notify(observers.in_order(), e, {k, elapsed, dt})) break;
   }
   close_run(run, e, t0, hb, deep ? &*deep : nullptr);
+  run.first_broken_bond = observers.bonds().first_broken();
   if (trajectories) run.trajectories = trajectories->take();
   run.cost.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return run;

@@ -10,9 +10,11 @@
 #include <set>
 #include <string>
 
+#include "common/constants.hpp"
 #include "dem/core/error.hpp"
 #include "dem/experiment/bed_height.hpp"
 #include "dem/experiment/entrainment_case.hpp"
+#include "dem/experiment/takeoff_launch.hpp"
 
 using namespace entrain::dem;
 using namespace entrain::dem::experiment;
@@ -166,7 +168,18 @@ TEST(Entrainment, FarAboveThresholdGrainsLeaveAndEveryOneIsRecordedOnce) {
     EXPECT_GT(e.path_length_m, 0.0);
     EXPECT_GE(e.time_s, last_t);
     last_t = e.time_s;
+    // The launch at last contact: before the criterion, lower, at or above the band's floor.
+    const GrainState& lc = e.last_contact;
+    EXPECT_LE(lc.time_s, e.time_s);
+    EXPECT_LE(lc.position_m.z, e.position_m.z);
+    EXPECT_GT(lc.position_m.z, lc.h_bed_m - kLaunchBandBelow_d * d);
+    EXPECT_NEAR(lc.height_above_bed_d, (lc.position_m.z - lc.h_bed_m) / d, 1e-12);
+    EXPECT_GE(lc.h_bed_m, e.h_bed_m);  // the bed only comes down
   }
+  // Most grains leave their last contact well below the criterion height.
+  int below = 0;
+  for (const TakeoffEvent& e : w.events) below += e.last_contact.height_above_bed_d < 0.9;
+  EXPECT_GT(below, static_cast<int>(w.events.size()) / 2);
   // Eq. 11: each take-off lowers H_bed by V / ((1 - p) A).
   const double lower = static_cast<double>(w.events.size()) * M_PI / 6.0 * d * d * d /
                        ((1.0 - small_bed().stats.porosity) * 64.0 * d * d);
@@ -386,6 +399,58 @@ TEST(Entrainment, SpecValidationNamesTheField) {
   s.trajectory_sample = 2;
   EXPECT_THROW(validate_case_spec(s), ConfigError);  // no trajectory_dir
   EXPECT_THROW(run_wind(small_case(), small_bed(), -0.1, WindRunOptions{}), ConfigError);
+}
+
+// The threshold window counts from the ramp's end: a probe runs ramp + window.
+TEST(WindRamp, AProbeRunsTheRampAndThenTheWholeWindow) {
+  CaseSpec s = small_case();
+  s.wind_ramp_s = 0.01;
+  s.threshold_window_s = 0.01;
+  ThresholdSearch q;
+  q.u_star_guess_m_s = 0.2;  // far below this bed's threshold (~0.6 m/s)
+  q.max_probes = 2;
+  try {
+    find_threshold(s, small_bed(), q);
+    FAIL() << "no bracket within 2 probes expected";
+  } catch (const RuntimeError&) {
+  }
+  WindRunOptions o;
+  o.duration_s = s.wind_ramp_s + threshold_window_length_s(s);
+  o.stop_at_first_takeoff = true;
+  const WindRun w = run_wind(s, small_bed(), 0.2, o);
+  EXPECT_NEAR(w.duration_s, 0.02, 2e-6);
+  EXPECT_TRUE(w.events.empty());
+}
+
+// H_bed = H0 - p d with the seed's p = 0.5 instead of the measured porosity: the start height
+// moves by (p_measured - 0.5) d, exactly; the run starts from it.
+TEST(BedPorosityReading, MovesTheStartHeightByTheDifferenceInPorosityTimesD) {
+  const PreparedBed& b = small_bed();
+  const double d = small_case().diameter_m, p = b.stats.porosity;
+  EXPECT_EQ(start_bed_height_m(b.stats.h_bed_m, p, -1.0, d), b.stats.h_bed_m);
+  EXPECT_NEAR(start_bed_height_m(b.stats.h_bed_m, p, 0.5, d) - b.stats.h_bed_m, (p - 0.5) * d,
+              1e-15);
+  EXPECT_NEAR(start_bed_height_m(b.stats.h_bed_m, p, 0.5, d), b.stats.h0_m - 0.5 * d, 1e-12 * d);
+  CaseSpec s = small_case();
+  WindRunOptions o;
+  o.duration_s = 1e-4;
+  const WindRun measured = run_wind(s, b, 0.2, o);
+  s.h_bed_porosity = 0.5;
+  const WindRun seed = run_wind(s, b, 0.2, o);
+  EXPECT_NEAR(seed.h_bed_start_m - measured.h_bed_start_m, (p - 0.5) * d, 1e-15);
+  EXPECT_LT(seed.h_bed_start_m, measured.h_bed_start_m);  // p ~ 0.38 < 0.5
+}
+
+TEST(ThresholdWindow, InUnitsOfSqrtDOverG) {
+  CaseSpec s = small_case();
+  EXPECT_EQ(threshold_window_length_s(s), s.threshold_window_s);
+  s.threshold_window_t_ref = 20.0;
+  EXPECT_DOUBLE_EQ(threshold_window_length_s(s),
+                   20.0 * std::sqrt(s.diameter_m / entrain::common::kGravity_m_s2));
+  const double d0 = s.diameter_m;
+  s.diameter_m = 4 * d0;  // twice sqrt(d): twice the window
+  EXPECT_DOUBLE_EQ(threshold_window_length_s(s),
+                   40.0 * std::sqrt(d0 / entrain::common::kGravity_m_s2));
 }
 
 TEST(Entrainment, ShaoLuEstimateEq12) {
