@@ -1,7 +1,7 @@
 # entrain_dem_core: value types, grains, neighbour list, walls, force pass, integrator,
 # diagnostics, state file, engine configuration.
 set(ENTRAIN_ENGINE_SOURCES engine.cpp force_pass.cpp walls.cpp neighbour_list.cpp integrator.cpp
-  diagnostics.cpp state_file.cpp)
+  diagnostics.cpp state_file.cpp resting_pairs.cpp)
 set(ENTRAIN_PAIR_PASS_SOURCES pair_pass_baseline.cpp pair_pass_avx2.cpp pair_pass_avx512.cpp)
 entrain_part_library(entrain_dem_core dem/core
   SOURCES config.cpp pair_pass.cpp ${ENTRAIN_ENGINE_SOURCES} ${ENTRAIN_PAIR_PASS_SOURCES}

@@ -39,6 +39,7 @@ std::vector<ContactInfo> Engine::contacts() const {
     c.overlap_m = ov;
     c.normal_force_N = q.fn;
     c.bonded = bonded;
+    c.tangential_spring_m = {q.hx, q.hy, q.hz};
     out.push_back(c);
   });
   return out;

@@ -171,6 +171,7 @@ std::size_t Engine::index_of(std::uint64_t id) const { return impl_->find(id); }
 void Engine::set_frozen(std::uint64_t id, bool frozen) {
   const std::size_t i = impl_->find(id);
   auto& p = impl_->p;
+  if (p.frozen[i] != (frozen ? 1 : 0)) impl_->rest_dirty = true;
   p.frozen[i] = frozen ? 1 : 0;
   if (frozen) p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
 }

@@ -137,6 +137,15 @@ class Engine {
   /// For tests and benchmarks: choose the pair kernel. Returns false (and changes nothing) when
   /// this CPU lacks the requested ISA. Not saved in state files.
   bool set_pair_kernel(PairKernel k);
+  /// Skip the pairs of two frozen grains ("resting pairs"): their force is constant while both
+  /// stay frozen (fixed overlap, no relative velocity, a bond's load fixed), so it is evaluated
+  /// once when the split changes (a rebuild, a frozen flag set or cleared) and added to the
+  /// grains each step; the pair kernel runs over the other pairs only. Frozen grains then also
+  /// feel the walls, so that the force on a frozen grain is its true imbalance (contacts,
+  /// walls, gravity, external forces). Totals equal the full evaluation up to summation order;
+  /// histories are kept. Off by default (today's bits). Not saved in state files.
+  void set_skip_resting_pairs(bool on);
+  bool skip_resting_pairs() const;
   /// "scalar", "baseline", "avx2" or "avx512": what the next force evaluation uses.
   std::string pair_kernel_name() const;
 

@@ -4,6 +4,8 @@
 //   engine.cpp           adding and removing grains, the public setters
 //   neighbour_list.cpp   the half list: cells, stencil, pairs, history carried over a rebuild
 //   walls.hpp/.cpp       the wall faces: history, near-wall lists, the wall pass
+//   resting_pairs.cpp    the resting pairs (both grains frozen): split from the active ones,
+//                        their constant forces kept in a column
 //   force_pass.cpp       partition, packing, the scalar and vectorised pair passes, reduction,
 //                        the effect switch (gravity, external forces)
 //   integrator.cpp       the time-step rule, velocity Verlet, reflecting faces
@@ -58,6 +60,17 @@ struct Engine::Impl {
   PairKernel kernel = PairKernel::automatic;
   Engine* owner = nullptr;
 
+  // Resting pairs (Engine::set_skip_resting_pairs): with skip_resting on, the list holds the
+  // active pairs (a grain unfrozen) in [0, n_active) and the resting pairs (both frozen) after
+  // them, each part in (i, j) order; the resting pairs' forces, constant while both grains stay
+  // frozen, are in rest_f (8 doubles per grain, as a thread buffer) and added every step.
+  // rest_dirty: the split or rest_f no longer matches the grains (a rebuild, a frozen flag).
+  bool skip_resting = false;
+  bool rest_dirty = true;
+  std::size_t n_active = 0;
+  LineVector rest_f;
+  std::vector<BrokenBond> rest_broken;
+
   // Grain state packed for the pair kernel: the kernel touches a partner j through 1.5 cache
   // lines (x y z r | vx vy vz wx wy wz - -) instead of ten separate arrays.
   LineVector pk_a, pk_b;
@@ -87,8 +100,22 @@ struct Engine::Impl {
                            const double* X, const double* Y, const double* Z);
   void find_wall_near(bool clear_others);
 
+  // ---- resting pairs (resting_pairs.cpp) -------------------------------------------------
+  /// End of the pairs the kernel evaluates each step: n_active with skip_resting, else all.
+  std::size_t active_end() const { return skip_resting ? n_active : pairs.size(); }
+  /// The list in (i, j) order again, all pairs active (from a split list).
+  void merge_pairs();
+  /// Splits the list into active and resting pairs (each in (i, j) order) and re-partitions.
+  void split_pairs();
+  /// The list's records in (i, j) order (what a state file stores, split or not).
+  std::vector<Pair> ordered_records() const;
+  /// Adds rest_f to the grains' force and torque.
+  void add_resting_forces();
+
   // ---- force pass (force_pass.cpp) ---------------------------------------------------------
   void partition();
+  template <bool ROT, bool FRIC, bool BOND>
+  void evaluate_resting_pairs();
   void pack();
   void compute_forces();
   template <bool ROT, bool FRIC, bool BOND>

@@ -44,6 +44,7 @@ struct ContactInfo {
   double overlap_m = 0.0;       ///< r_a + r_b - distance; negative for a stretched bond
   double normal_force_N = 0.0;  ///< signed, > 0 repulsive, as of the last force evaluation
   bool bonded = false;
+  Vec3 tangential_spring_m{0.0, 0.0, 0.0};  ///< the tangential spring's displacement (history)
 };
 
 /// A grain-wall contact.

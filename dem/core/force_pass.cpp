@@ -52,7 +52,7 @@ PeriodicImage periodic_image(const Box& b) {
 void Engine::Impl::partition() {
   const int T = thread_count();
   tbuf.resize(T);
-  const std::size_t np = pairs.size();
+  const std::size_t np = active_end();
   for (int t = 0; t < T; ++t) {
     ThreadBuf& tb = tbuf[t];
     tb.pair_begin = np * t / T;
@@ -274,6 +274,18 @@ void Engine::Impl::reduce_thread_forces(std::size_t n) {
   }
 }
 
+/// Splits the list into active and resting pairs and evaluates the resting ones, once, into
+/// rest_f with the scalar pass (the reference, bit-identical to the vectorised one).
+template <bool ROT, bool FRIC, bool BOND>
+void Engine::Impl::evaluate_resting_pairs() {
+  split_pairs();
+  rest_f.assign(8 * p.size(), 0.0);
+  rest_broken.clear();
+  pair_kernel<ROT, FRIC, BOND>(n_active, pairs.size(), KernelOut{rest_f.data(), 0, &rest_broken});
+  broken.insert(broken.end(), rest_broken.begin(), rest_broken.end());
+  rest_dirty = false;
+}
+
 template <bool ROT, bool FRIC, bool BOND>
 void Engine::Impl::contact_forces() {
   const std::size_t n = p.size();
@@ -282,6 +294,7 @@ void Engine::Impl::contact_forces() {
   const detail::PairPassFn pass =
       BOND || kernel == PairKernel::scalar ? nullptr : detail::pair_pass(isa(), ROT, FRIC);
   pack();
+  if (skip_resting && rest_dirty) evaluate_resting_pairs<ROT, FRIC, BOND>();
 #pragma omp parallel num_threads(T) if (T > 1)
   {
 #ifdef _OPENMP
@@ -305,6 +318,7 @@ void Engine::Impl::contact_forces() {
     reduce_thread_forces(n);
   }
   for (const ThreadBuf& tb : tbuf) broken.insert(broken.end(), tb.broken.begin(), tb.broken.end());
+  if (skip_resting) add_resting_forces();
 }
 
 void Engine::Impl::add_gravity() {
@@ -365,6 +379,7 @@ void Engine::Impl::compute_forces() {
   ws.rotation = e.rotation;
   ws.friction = e.friction;
   ws.every_grain = kernel == PairKernel::scalar;
+  ws.frozen_too = skip_resting;
   ws.threads = static_cast<int>(tbuf.size());
   wall_forces(walls, p, cfg.box, ws);
   if (e.gravity) add_gravity();

@@ -305,6 +305,8 @@ void Engine::Impl::rebuild(bool sort) {
   list_valid = true;
   ++stats.neighbour_rebuilds;
   stats.pairs_listed = pairs.size();
+  n_active = pairs.size();
+  rest_dirty = true;
   partition();
   find_wall_near(true);
 }

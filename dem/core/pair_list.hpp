@@ -72,6 +72,17 @@ struct PairList {
     for (std::size_t k = 0; k < v.size(); ++k) v[k] = get(k);
     return v;
   }
+  /// Re-orders the list: entry k becomes the old entry order[k] (order is a permutation).
+  void permute(const std::vector<std::size_t>& order) {
+    auto apply = [&order](auto& column) {
+      auto old = column;
+      for (std::size_t k = 0; k < order.size(); ++k) column[k] = old[order[k]];
+    };
+    apply(i);
+    apply(j);
+    apply(flags);
+    for (auto* a : {&hx, &hy, &hz, &fn, &kn, &sq}) apply(*a);
+  }
   void clear_history() {
     for (auto* a : {&hx, &hy, &hz, &fn}) std::fill(a->begin(), a->end(), 0.0);
   }

@@ -54,7 +54,7 @@ void Engine::save_state(const std::string& path) const {
   config_fields(w, m.cfg);
   w.pod(m.next_id);
   for_each_column(m.p, [&](const auto& column) { w.vec(column); });
-  w.vec(m.pairs.records());
+  w.vec(m.ordered_records());
   for (int k = 0; k < 6; ++k) w.vec(m.walls.hist[k]);
   list_and_clock_fields(w, m);
   w.finish();

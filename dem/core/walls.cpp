@@ -86,7 +86,7 @@ void wall_pass(Walls& walls, Grains& p, const Box& b, const WallPassSettings& st
     const double gap = s * (plane - pos[i]);  // centre to wall along n
     const double delta = p.radius[i] - gap;
     WallHist& hw = H[i];
-    if (delta <= 0.0 || p.frozen[i]) {
+    if (delta <= 0.0 || (p.frozen[i] && !st.frozen_too)) {
       hw = WallHist{};
       continue;
     }

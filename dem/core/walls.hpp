@@ -64,6 +64,9 @@ struct WallPassSettings {
   double dt_s = 0.0;
   bool rotation = false, friction = false;
   bool every_grain = false;  ///< visit every grain, not only the near lists (the reference)
+  /// Frozen grains feel the wall too (with resting pairs skipped: a frozen grain's force is
+  /// then its true imbalance, which decides whether it sleeps on); off, they are skipped.
+  bool frozen_too = false;
   int threads = 1;
 };
 
