@@ -7,6 +7,7 @@ entrain_part_library(entrain_dem_experiment dem/experiment
     step_motion.cpp bond_tally.cpp path_lengths.cpp trajectory_recorder.cpp trajectories.cpp
     takeoff.cpp takeoff_detector.cpp deep_grains.cpp run_stops.cpp wind_progress.cpp
     rest_detector.cpp adaptive_step.cpp
+    sleeping_grains.cpp
     threshold_guess.cpp threshold_search.cpp rate_measurement.cpp steadiness.cpp
   DEPENDS entrain_dem_bed entrain_dem_fluid entrain_dem_core entrain_common
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)

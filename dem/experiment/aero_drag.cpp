@@ -7,10 +7,10 @@ AeroDrag::AeroDrag(fluid::WindProfile wind, fluid::Air air, fluid::AeroOptions o
     : wind_(std::move(wind)), air_(air), opt_(opt), density_(density_kg_m3), lx_(lx_m), ly_(ly_m) {}
 
 void AeroDrag::add_forces(const ForceView& v) {
-  // Candidates: unfrozen grains whose top is above H_bed (Sec. 2.4 step 4).
+  // Candidates: unfrozen grains (and sleepers) whose top is above H_bed (Sec. 2.4 step 4).
   idx_.clear();
   for (std::size_t i = 0; i < v.n; ++i)
-    if (!v.frozen[i] && v.z[i] + v.radius[i] > h_bed_) idx_.push_back(i);
+    if ((drag_frozen_ || !v.frozen[i]) && v.z[i] + v.radius[i] > h_bed_) idx_.push_back(i);
   std::vector<double> cut;
   if (opt_.shading) {
     sx_.resize(idx_.size());

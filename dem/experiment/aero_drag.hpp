@@ -19,6 +19,9 @@ class AeroDrag : public ExternalForce {
   void set_h_bed(double h_bed_m) { h_bed_ = h_bed_m; }
   double h_bed_m() const { return h_bed_; }
   void set_wind(fluid::WindProfile w) { wind_ = std::move(w); }
+  /// Frozen grains above H_bed are candidates too (sleeping grains feel the drag; the deep
+  /// layer lies below H_bed - 1.5 d and never is one). Off: only unfrozen grains, as before.
+  void set_drag_frozen(bool on) { drag_frozen_ = on; }
   void add_forces(const ForceView& v) override;
   /// Grains that felt a force in the last call.
   std::size_t exposed_last() const { return exposed_last_; }
@@ -30,6 +33,7 @@ class AeroDrag : public ExternalForce {
   double density_;
   double lx_, ly_;
   double h_bed_ = 0.0;
+  bool drag_frozen_ = false;
   std::size_t exposed_last_ = 0;
   std::vector<std::size_t> idx_;
   std::vector<double> sx_, sy_, sz_, sr_;

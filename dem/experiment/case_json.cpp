@@ -151,10 +151,22 @@ void parse_windows(const json& w, const std::string& p, CaseSpec& s) {
       get_number_or(w, p, "rate_max_erosion_d", s.rate_max_erosion_d, er::kMaxErosion_d, "d");
 }
 
+void parse_sleep(const json& z, const std::string& p, CaseSpec::Sleep& s) {
+  check_keys(z, p, {"enabled", "speed_v_ref", "force_G", "wake_force_G", "hold_t_ref"});
+  s.enabled = get_bool_or(z, p, "enabled", true);
+  s.speed_v_ref = get_number_or(z, p, "speed_v_ref", s.speed_v_ref, er::kSleepSpeed_v_ref, "sqrt(g d)");
+  s.force_G = get_number_or(z, p, "force_G", s.force_G, er::kSleepForce_G, "m g");
+  s.wake_force_G = get_number_or(z, p, "wake_force_G", s.wake_force_G, er::kWakeForce_G, "m g");
+  common::check_range(common::child_pointer(p, "wake_force_G"), s.wake_force_G,
+                      common::Range{s.force_G, er::kWakeForce_G.hi, false, true},
+                      "m g (above force_G)");
+  s.hold_t_ref = get_number_or(z, p, "hold_t_ref", s.hold_t_ref, er::kSleepHold_t_ref, "sqrt(d / g)");
+}
+
 void parse_case(const json& c, CaseSpec& s) {
   const std::string P = "/case";
   check_keys(c, P, {"material", "bed", "air", "wind", "effects", "windows", "frozen_depth_d",
-                    "refreeze_every_steps", "threads"});
+                    "refreeze_every_steps", "threads", "sleep"});
   if (c.contains("material")) parse_material(c["material"], P + "/material", s);
   if (c.contains("bed")) parse_bed(c["bed"], P + "/bed", s);
   parse_air_and_effects(c, P, s);
@@ -164,6 +176,7 @@ void parse_case(const json& c, CaseSpec& s) {
   s.refreeze_every_steps =
       get_integer_or(c, P, "refreeze_every_steps", s.refreeze_every_steps, er::kEverySteps);
   s.threads = static_cast<int>(get_integer_or(c, P, "threads", s.threads, br::kThreads));
+  if (c.contains("sleep")) parse_sleep(c["sleep"], P + "/sleep", s.sleep);
 }
 
 void parse_threshold(const json& t, ExperimentScene& x) {

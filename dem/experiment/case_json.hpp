@@ -12,7 +12,8 @@
 //     "effects":  {"lift", "lift_coefficient", "shading", "shading_slope"},
 //     "windows":  {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks",
 //                  "rate_max_erosion_d"},
-//     "frozen_depth_d", "refreeze_every_steps", "threads"
+//     "frozen_depth_d", "refreeze_every_steps", "threads",
+//     "sleep":    {"enabled", "speed_v_ref", "force_G", "wake_force_G", "hold_t_ref"}
 //   },
 //   "cache_dir": "bed-cache",
 //   "threshold": {"enabled", "u_star_guess_m_s", "growth", "relative_tolerance", "max_probes"},

@@ -19,7 +19,7 @@ void DeepGrains::bring_back(Engine& engine, double park_below) {
       GrainInit g = parked_[k];
       g.frozen = true;
       g.id = 0;
-      engine.add_grain(g);
+      mine_.insert(engine.add_grain(g));
       parked_[k] = parked_.back();
       parked_.pop_back();
     } else {
@@ -35,21 +35,30 @@ void DeepGrains::update(Engine& engine, double h_bed) {
   const ParticleStore& p = engine.particles();
   std::vector<std::uint64_t> park, freeze, thaw;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (park_ && p.z[i] < park_below && p.frozen[i]) {
+    const bool mine = owns(p.id[i]);
+    if (park_ && p.z[i] < park_below && mine) {
       park.push_back(p.id[i]);
       GrainInit g;
       g.radius_m = p.radius[i];
       g.position_m = {p.x[i], p.y[i], p.z[i]};
       parked_.push_back(g);
-    } else if (p.z[i] < freeze_below && !p.frozen[i]) {
+    } else if (p.z[i] < freeze_below && !mine) {
       freeze.push_back(p.id[i]);
-    } else if (p.z[i] >= freeze_below && p.frozen[i]) {
+    } else if (p.z[i] >= freeze_below && mine) {
       thaw.push_back(p.id[i]);
     }
   }
-  for (auto id : freeze) engine.set_frozen(id, true);
-  for (auto id : thaw) engine.set_frozen(id, false);
-  // Only frozen grains are parked, so a grain frozen in this call is parked at the next one:
+  for (auto id : freeze) {
+    if (sleep_) sleep_->forget(id);  // a sleeper the layer reached is the layer's now
+    engine.set_frozen(id, true);
+    mine_.insert(id);
+  }
+  for (auto id : thaw) {
+    engine.set_frozen(id, false);
+    mine_.erase(id);
+  }
+  for (auto id : park) mine_.erase(id);
+  // Only grains the layer froze are parked, so a grain frozen in this call is parked at the next one:
   // nothing moving ever loses a partner.
   if (!park.empty()) engine.remove_grains(park);
 }

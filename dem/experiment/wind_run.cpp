@@ -18,6 +18,7 @@
 #include "dem/experiment/path_lengths.hpp"
 #include "dem/experiment/rest_detector.hpp"
 #include "dem/experiment/run_stops.hpp"
+#include "dem/experiment/sleeping_grains.hpp"
 #include "dem/experiment/step_motion.hpp"
 #include "dem/experiment/takeoff_detector.hpp"
 #include "dem/experiment/trajectory_recorder.hpp"
@@ -77,7 +78,7 @@ Engine wind_engine(const CaseSpec& s, const PreparedBed& bed, const TimeStepRule
 
 /// The counts and heights of the run's end.
 void close_run(WindRun& run, const Engine& e, double t0, const BedHeight& hb,
-               const DeepGrains* deep) {
+               const DeepGrains* deep, const SleepingGrains* sleep) {
   run.duration_s = e.time_s() - t0;
   run.h_bed_end_m = hb.value_m();
   run.parked_end = deep ? deep->parked() : 0;
@@ -85,13 +86,19 @@ void close_run(WindRun& run, const Engine& e, double t0, const BedHeight& hb,
   run.grains_end = static_cast<std::int64_t>(e.size()) + run.parked_end;
   run.frozen_end = 0;
   for (std::size_t i = 0; i < e.particles().size(); ++i) run.frozen_end += e.particles().frozen[i];
+  if (sleep) {
+    run.sleeping_end = sleep->sleep().sleeping();
+    run.sleep_falls = sleep->sleep().falls();
+    run.sleep_wakes = sleep->sleep().wakes();
+  }
 }
 
 // The run's observers, in the order they are called after each step: the motion survey, the
 // bond tally and the take-off detector first (the take-off reads both), then the deep grains,
 // the progress, the ends of the run, and last the adaptive step (skipped by a step that ends
-// the run). Built after the deep grains have settled (the adaptive step starts from the
-// engine's step then).
+// the run). The sleeping grains, when on, come right after the motion survey (they read the
+// step's broken bonds before the tally clears them). Built after the deep grains have settled
+// (the adaptive step starts from the engine's step then).
 class RunObservers {
  public:
   struct Parts {
@@ -99,6 +106,7 @@ class RunObservers {
     BedHeight& bed_height;
     AeroDrag& drag;
     DeepGrains* deep;
+    SleepingGrains* sleep;
     const PathLengths& path;
     TrajectoryRecorder* trajectories;
     WindRun& run;
@@ -114,7 +122,9 @@ class RunObservers {
               opt.rest_hold_t_ref * std::sqrt(s.diameter_m / gravity_of(x.engine)), motion_, x.run),
         step_rule_(rule, skin_of(s, x.engine), x.engine, motion_, x.run) {
     if (progress) report_.emplace(progress, u_star, opt.duration_s);
-    in_order_ = {&motion_, &bonds_, &takeoff_};
+    in_order_ = {&motion_};
+    if (x.sleep) in_order_.push_back(x.sleep);
+    in_order_.insert(in_order_.end(), {&bonds_, &takeoff_});
     if (x.deep) in_order_.push_back(x.deep);
     if (report_) in_order_.push_back(&*report_);
     if (opt.stop_at_first_takeoff) in_order_.push_back(&first_takeoff_);
@@ -186,12 +196,19 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
                  /*park=*/!e.config().effects.bonds);
     deep->settle(e);
   }
+  std::optional<SleepingGrains> sleep;
+  if (s.sleep.enabled) {
+    sleep.emplace(sleep_rule_of(s, gravity_of(e)), e);
+    drag->set_drag_frozen(true);
+    if (deep) deep->set_sleep(&sleep->sleep());
+  }
   const double t0 = e.time_s();
   auto path = std::make_shared<PathLengths>();
   e.add_observer(path);
   const std::shared_ptr<TrajectoryRecorder> trajectories = attach_trajectories(s, e, hb);
   RunObservers observers(s, opt, u_star, rule, progress,
-                         {e, hb, *drag, deep ? &*deep : nullptr, *path, trajectories.get(), run});
+                         {e, hb, *drag, deep ? &*deep : nullptr, sleep ? &*sleep : nullptr, *path,
+                          trajectories.get(), run});
 
   // Same step count as ceil(duration / dt - 1e-9) while dt stays at the contact rule's step.
   AdaptiveStep& step_rule = observers.step_rule();
@@ -203,7 +220,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
     elapsed = e.time_s() - t0;
     if (notify(observers.in_order(), e, {k, elapsed, dt})) break;
   }
-  close_run(run, e, t0, hb, deep ? &*deep : nullptr);
+  close_run(run, e, t0, hb, deep ? &*deep : nullptr, sleep ? &*sleep : nullptr);
   if (trajectories) run.trajectories = trajectories->take();
   run.cost.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return run;

@@ -34,7 +34,9 @@ struct WindRun {
   double first_takeoff_s = -1.0;      ///< -1: none
   double h_bed_start_m = 0.0, h_bed_end_m = 0.0;
   std::int64_t grains_start = 0, grains_end = 0;  ///< grains_end + events.size() == grains_start
-  std::int64_t frozen_end = 0;         ///< frozen support grains at the end
+  std::int64_t frozen_end = 0;         ///< frozen grains at the end (support and sleepers)
+  /// Sleeping grains (CaseSpec::sleep): asleep at the end, put to sleep and woken in the run.
+  std::int64_t sleeping_end = 0, sleep_falls = 0, sleep_wakes = 0;
   std::int64_t parked_end = 0;         ///< grains below the support, out of the engine (exact)
   RunCost cost;
   std::vector<Trajectory> trajectories;  ///< up to spec.trajectory_sample, rest to take-off

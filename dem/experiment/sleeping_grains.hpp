@@ -1,0 +1,29 @@
+// Sleeping grains in a wind run (CaseSpec::sleep): the engine's GrainSleep (dem/core/
+// grain_sleep.hpp) driven after every step, and woken where a bond of a sleeper broke in the
+// step (read before the bond tally clears the engine's list). The drag acts on sleepers
+// (AeroDrag::set_drag_frozen), so a rising drag wakes them; the deep layer takes over a sleeper
+// it reaches (DeepGrains::set_sleep) and never thaws one it did not freeze.
+#pragma once
+
+#include "dem/core/grain_sleep.hpp"
+#include "dem/experiment/case_spec.hpp"
+#include "dem/experiment/wind_observer.hpp"
+
+namespace entrain::dem::experiment {
+
+/// The engine's sleep rule of a case: speeds in sqrt(g d), forces in grain weights m g, the
+/// hold in sqrt(d / g), under gravity g_m_s2.
+SleepRule sleep_rule_of(const CaseSpec& s, double g_m_s2);
+
+class SleepingGrains final : public WindObserver {
+ public:
+  SleepingGrains(const SleepRule& rule, Engine& engine) : sleep_(rule, engine) {}
+  bool after_step(Engine& engine, const WindStep& step) override;
+  GrainSleep& sleep() { return sleep_; }
+  const GrainSleep& sleep() const { return sleep_; }
+
+ private:
+  GrainSleep sleep_;
+};
+
+}  // namespace entrain::dem::experiment
