@@ -4,7 +4,8 @@
 # fluid/ have an executable each.
 add_executable(entrain_dem_tests
   contact/test_bonds.cpp contact/test_collision.cpp contact/test_friction.cpp contact/test_law.cpp
-  core/test_engine.cpp core/test_kernels.cpp core/test_periodic.cpp core/test_resting_pairs.cpp)
+  core/test_engine.cpp core/test_kernels.cpp core/test_periodic.cpp core/test_resting_pairs.cpp
+  core/test_grain_sleep.cpp)
 target_link_libraries(entrain_dem_tests PRIVATE entrain_dem_scene entrain_dem_core GTest::gtest_main entrain_warnings)
 target_include_directories(entrain_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(entrain_dem_tests PRIVATE
