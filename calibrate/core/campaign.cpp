@@ -118,7 +118,8 @@ void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   namespace r = preset_ranges;
   common::check_keys(o, ptr, {"dt_fraction", "box_x_d", "box_y_d", "box_z_d", "grains_per_d2",
                               "threshold_window_s", "rate_duration_s", "rate_transient_s", "rate_max_erosion_d",
-                              "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol"});
+                              "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol",
+                              "sleep"});
   auto number = [&](const char* key, double& to, const common::Range& range, const char* unit) {
     to = common::get_number_or(o, ptr, key, to, range, unit);
   };
@@ -141,6 +142,7 @@ void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   number("frozen_depth_d", p.frozen_depth_d, r::kFrozenDepth_d, "d");
   number("insert_height_d", p.insert_height_d, r::kInsertHeight_d, "d");
   number("threshold_rel_tol", p.threshold_rel_tol, r::kThresholdRelTol, "");
+  p.sleep = common::get_bool_or(o, ptr, "sleep", p.sleep);
   if (p.rate_transient_s >= p.rate_duration_s)
     fail(ptr + "/rate_transient_s", "must be below rate_duration_s = " + short_num(p.rate_duration_s) + " s, got " + short_num(p.rate_transient_s));
   if (p.h0_d >= p.box_z_d)
@@ -284,7 +286,7 @@ std::vector<std::string> preset_names() {
 }
 
 nlohmann::json preset_to_json(const AccuracyPreset& p) {
-  return json{{"preset", p.name},
+  json j{{"preset", p.name},
               {"dt_fraction", p.dt_fraction},
               {"box_x_d", p.box_x_d},
               {"box_y_d", p.box_y_d},
@@ -299,6 +301,9 @@ nlohmann::json preset_to_json(const AccuracyPreset& p) {
               {"insert_height_d", p.insert_height_d},
               {"h0_d", p.h0_d},
               {"threshold_rel_tol", p.threshold_rel_tol}};
+  // Written only when on: every preset has it off, and their JSON stays as it was.
+  if (p.sleep) j["sleep"] = true;
+  return j;
 }
 
 Campaign parse_campaign(const json& j) {

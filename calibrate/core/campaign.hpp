@@ -32,6 +32,7 @@ struct AccuracyPreset {
   double rate_max_erosion_d = 2.0;  // a rate run ends once the bed has come down this far; 0 = never
   int repeats = 5;                  // new beds per (material, d, cohesion)
   double frozen_depth_d = 0.0;      // grains deeper than this below the surface are frozen; 0 = none
+  bool sleep = false;               // sleeping grains: grains at rest are not integrated (CaseSpec::sleep)
   double insert_height_d = 0.0;     // bed procedure: grains inserted below this height; 0 = whole box
   double h0_d = 12.0;               // bed procedure: seed's trim height H0 (capped by the deposit)
   double threshold_rel_tol = 0.05;  // threshold search stops at this relative bracket width
