@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -90,17 +91,33 @@ double max_speed_above_floor_layer(const Engine& e, double d) {
   return std::sqrt(v2);
 }
 
+// `steps` steps; with sleeping grains, step by step with the sleep rule after each step.
+// Returns the particle-steps (grains integrated, summed over the steps).
+double run_steps(Engine& e, std::int64_t steps, GrainSleep* sleep) {
+  if (!sleep) {
+    e.run(steps);
+    return static_cast<double>(e.size()) * static_cast<double>(steps);
+  }
+  double particle_steps = 0.0;
+  const std::vector<std::uint8_t>& frozen = e.particles().frozen;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    particle_steps += static_cast<double>(std::count(frozen.begin(), frozen.end(), 0));
+    e.step();
+    sleep->update(e, e.time_s());
+  }
+  return particle_steps;
+}
+
 // Runs until v_max / sqrt(g d) < threshold, not before min_time_s. Returns the time taken.
+// Sleeping grains count at speed 0 (they are at rest by the sleep rule, far below threshold).
 double calm(Engine& e, const BedSpec& s, double min_time_s, const std::string& stage,
-            const ProgressFn& progress, BedStats& st) {
+            const ProgressFn& progress, BedStats& st, GrainSleep* sleep) {
   const double v_ref = std::sqrt(s.gravity_m_s2 * s.diameter_m);
   const double t0 = e.time_s();
   const std::int64_t chunk = 100;
   for (;;) {
-    const std::int64_t n = static_cast<std::int64_t>(e.size());
-    e.run(chunk);
+    st.particle_steps += run_steps(e, chunk, sleep);
     st.steps += chunk;
-    st.particle_steps += static_cast<double>(n) * chunk;
     const double t = e.time_s() - t0;
     const double ratio = max_speed_above_floor_layer(e, s.diameter_m) / v_ref;
     if (progress) progress({stage, t, s.max_calm_time_s});
@@ -112,11 +129,13 @@ double calm(Engine& e, const BedSpec& s, double min_time_s, const std::string& s
   }
 }
 
-void trim(Engine& e, double h0, BedStats& st) {
+void trim(Engine& e, double h0, BedStats& st, GrainSleep* sleep) {
   const ParticleStore& p = e.particles();
   std::vector<std::uint64_t> ids;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.z[i] + p.radius[i] > h0) ids.push_back(p.id[i]);
+  if (sleep)
+    for (std::uint64_t id : ids) sleep->forget(id);  // a trimmed sleeper leaves the engine
   st.trimmed_total += static_cast<std::int64_t>(ids.size());
   if (!ids.empty()) e.remove_grains(ids);
 }
@@ -142,6 +161,7 @@ void validate_bed_spec(const BedSpec& s) {
     check_range("bed.max_calm_time_s", s.max_calm_time_s, ranges::kMaxCalmTime_s, "s");
     check_range("bed.gravity_m_s2", s.gravity_m_s2, ranges::kGravity_m_s2, "m/s^2");
     check_range("bed.threads", s.threads, ranges::kThreads);
+    validate_sleep_settings(s.sleep, "bed.sleep");
   } catch (const common::FieldError& e) {
     throw ConfigError(e.what());
   }
@@ -197,10 +217,13 @@ Engine build_bed(const BedSpec& s, BedStats& st, const ProgressFn& progress) {
   const double z_top = s.insert_height_d > 0.0 ? s.insert_height_d * d : lz - 0.5 * d;
   Engine e(cfg);
   for (const GrainInit& g : random_grains(s, lx, ly, 0.5 * d, z_top)) e.add_grain(g);
+  std::optional<GrainSleep> sleep;
+  if (s.sleep.enabled) sleep.emplace(sleep_rule(s.sleep, d, s.gravity_m_s2), e);
+  GrainSleep* z = sleep ? &*sleep : nullptr;
 
   // Step 1: free fall; calm not before the free-fall time from the top of the insertion.
   const double t_fall = std::sqrt(2.0 * z_top / s.gravity_m_s2);
-  calm(e, s, t_fall, "bed: deposit", progress, st);
+  calm(e, s, t_fall, "bed: deposit", progress, st, z);
   Packing first = packing_of(e);
   st.surface_first_calm_m = surface_height(first, d);
   // Bulk of the untrimmed deposit: [2 d, 6 d], or up to 2 d below a thinner deposit's surface.
@@ -216,9 +239,10 @@ Engine build_bed(const BedSpec& s, BedStats& st, const ProgressFn& progress) {
                        " d); raise bed.grain_count");
   const double t_settle = 2.0 * std::sqrt(d / s.gravity_m_s2);
   for (int k = 0; k < s.trims; ++k) {
-    trim(e, st.h0_m, st);
-    calm(e, s, t_settle, "bed: re-calm " + std::to_string(k + 1), progress, st);
+    trim(e, st.h0_m, st, z);
+    calm(e, s, t_settle, "bed: re-calm " + std::to_string(k + 1), progress, st, z);
   }
+  if (sleep) sleep->release(e);  // the built bed: every grain awake, as without sleep
   e.zero_velocities();
 
   // Step 3: measured porosity and H_bed = H0 - p d.

@@ -10,6 +10,7 @@
 #include "dem/bed/bed_metrics.hpp"
 #include "dem/core/config.hpp"
 #include "dem/core/engine.hpp"
+#include "dem/core/grain_sleep.hpp"
 
 namespace entrain::dem::bed {
 
@@ -43,6 +44,9 @@ struct BedSpec {
   double max_calm_time_s = 2.0;     ///< per calm phase; beyond it the build fails, (0, 100]
   double gravity_m_s2 = common::kGravity_m_s2;
   int threads = 1;                  ///< OpenMP threads (in the key: the sum order shapes the bed)
+  /// Sleeping grains in the calm phases (grains at rest are frozen until their load changes);
+  /// every grain is awake again in the built bed. Off by default; in the key only when on.
+  SleepSettings sleep;
 };
 
 /// Throws ConfigError naming the field ("bed.grain_count must be in [1, 1e7], got 0").

@@ -114,6 +114,9 @@ std::string bed_key(const BedSpec& s) {
     << ";dt_fraction=" << num(s.dt_fraction) << ";insert_height_d=" << num(s.insert_height_d)
     << ";max_calm_time_s=" << num(s.max_calm_time_s) << ";g=" << num(s.gravity_m_s2)
     << ";threads=" << s.threads;  // thread count changes the summation order, hence the bed
+  if (s.sleep.enabled)
+    k << ";sleep=" << num(s.sleep.speed_v_ref) << "," << num(s.sleep.force_G) << ","
+      << num(s.sleep.wake_force_G) << "," << num(s.sleep.hold_t_ref);
   return k.str();
 }
 

@@ -3,7 +3,33 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/core/error.hpp"
+
 namespace entrain::dem {
+
+void validate_sleep_settings(const SleepSettings& s, const std::string& prefix) {
+  if (!s.enabled) return;
+  namespace r = sleep_ranges;
+  using common::check_range;
+  try {
+    check_range(prefix + ".speed_v_ref", s.speed_v_ref, r::kSpeed_v_ref, "sqrt(g d)");
+    check_range(prefix + ".force_G", s.force_G, r::kForce_G, "m g");
+    check_range(prefix + ".wake_force_G", s.wake_force_G,
+                common::Range{s.force_G, r::kWakeForce_G.hi, false, true}, "m g (above force_G)");
+    check_range(prefix + ".hold_t_ref", s.hold_t_ref, r::kHold_t_ref, "sqrt(d / g)");
+  } catch (const common::FieldError& e) {
+    throw ConfigError(e.what());
+  }
+}
+
+SleepRule sleep_rule(const SleepSettings& s, double d, double g) {
+  SleepRule r;
+  r.speed_m_s = s.speed_v_ref * std::sqrt(g * d);
+  r.sleep_accel_m_s2 = s.force_G * g;
+  r.wake_accel_m_s2 = s.wake_force_G * g;
+  r.hold_s = s.hold_t_ref * std::sqrt(d / g);
+  return r;
+}
 
 GrainSleep::GrainSleep(const SleepRule& rule, Engine& engine) : rule_(rule) {
   engine.set_skip_resting_pairs(true);

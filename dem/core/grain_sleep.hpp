@@ -15,11 +15,36 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "common/range.hpp"
 #include "dem/core/engine.hpp"
 
 namespace entrain::dem {
+
+/// The sleep knobs in the units of a granular bed: speeds in sqrt(g d), forces in grain
+/// weights m g, the hold in sqrt(d / g). Off by default (docs/physics.md (part 2), "Sleeping
+/// grains (cost)", for the defaults and the measurement that chose them).
+struct SleepSettings {
+  bool enabled = false;
+  double speed_v_ref = 1e-4;   ///< at rest below this speed (and spin times r)
+  double force_G = 0.01;       ///< at rest below this imbalance
+  double wake_force_G = 0.03;  ///< a sleeper wakes above this imbalance (> force_G)
+  double hold_t_ref = 0.2;     ///< at rest this long before falling asleep
+};
+
+/// The allowed values of SleepSettings (checked when enabled); wake_force_G must also exceed
+/// force_G.
+namespace sleep_ranges {
+inline constexpr common::Range kSpeed_v_ref = common::Range::open_closed(0.0, 1e-2);
+inline constexpr common::Range kForce_G = common::Range{0.0, 1.0, false, false};  // (0, 1)
+inline constexpr common::Range kWakeForce_G = common::Range::open_closed(0.0, 10.0);
+inline constexpr common::Range kHold_t_ref = common::Range::closed(0.01, 100.0);
+}  // namespace sleep_ranges
+
+/// Throws ConfigError naming the field (prefix + ".speed_v_ref", ...) and its range.
+void validate_sleep_settings(const SleepSettings& s, const std::string& prefix);
 
 struct SleepRule {
   double speed_m_s = 0.0;         ///< at rest below this speed (and spin times radius)
@@ -28,6 +53,9 @@ struct SleepRule {
   double hold_s = 0.0;            ///< time at rest before a grain falls asleep
   std::int64_t batch_steps = 16;  ///< grains fall asleep together every this many steps
 };
+
+/// The rule of the settings for grains of diameter d_m under gravity g_m_s2.
+SleepRule sleep_rule(const SleepSettings& s, double d_m, double g_m_s2);
 
 class GrainSleep {
  public:

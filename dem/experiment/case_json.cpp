@@ -151,16 +151,17 @@ void parse_windows(const json& w, const std::string& p, CaseSpec& s) {
       get_number_or(w, p, "rate_max_erosion_d", s.rate_max_erosion_d, er::kMaxErosion_d, "d");
 }
 
-void parse_sleep(const json& z, const std::string& p, CaseSpec::Sleep& s) {
+void parse_sleep(const json& z, const std::string& p, SleepSettings& s) {
+  namespace zr = sleep_ranges;
   check_keys(z, p, {"enabled", "speed_v_ref", "force_G", "wake_force_G", "hold_t_ref"});
   s.enabled = get_bool_or(z, p, "enabled", true);
-  s.speed_v_ref = get_number_or(z, p, "speed_v_ref", s.speed_v_ref, er::kSleepSpeed_v_ref, "sqrt(g d)");
-  s.force_G = get_number_or(z, p, "force_G", s.force_G, er::kSleepForce_G, "m g");
-  s.wake_force_G = get_number_or(z, p, "wake_force_G", s.wake_force_G, er::kWakeForce_G, "m g");
+  s.speed_v_ref = get_number_or(z, p, "speed_v_ref", s.speed_v_ref, zr::kSpeed_v_ref, "sqrt(g d)");
+  s.force_G = get_number_or(z, p, "force_G", s.force_G, zr::kForce_G, "m g");
+  s.wake_force_G = get_number_or(z, p, "wake_force_G", s.wake_force_G, zr::kWakeForce_G, "m g");
   common::check_range(common::child_pointer(p, "wake_force_G"), s.wake_force_G,
-                      common::Range{s.force_G, er::kWakeForce_G.hi, false, true},
+                      common::Range{s.force_G, zr::kWakeForce_G.hi, false, true},
                       "m g (above force_G)");
-  s.hold_t_ref = get_number_or(z, p, "hold_t_ref", s.hold_t_ref, er::kSleepHold_t_ref, "sqrt(d / g)");
+  s.hold_t_ref = get_number_or(z, p, "hold_t_ref", s.hold_t_ref, zr::kHold_t_ref, "sqrt(d / g)");
 }
 
 void parse_case(const json& c, CaseSpec& s) {

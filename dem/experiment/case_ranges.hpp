@@ -29,12 +29,6 @@ inline constexpr double kMinErosion_d = 0.25;
 /// Depth of the frozen layer in diameters: 0 (off) or at least kMinFrozenDepth_d.
 inline constexpr Range kFrozenDepth_d = Range::closed(0.0, 1000.0);
 inline constexpr double kMinFrozenDepth_d = 1.5;
-/// Sleeping grains: the rest speed in sqrt(g d), the sleep and wake tolerances in m g (the
-/// validator also requires wake above sleep), the hold in sqrt(d / g).
-inline constexpr Range kSleepSpeed_v_ref = Range::open_closed(0.0, 1e-2);
-inline constexpr Range kSleepForce_G = Range{0.0, 1.0, false, false};  // (0, 1)
-inline constexpr Range kWakeForce_G = Range::open_closed(0.0, 10.0);
-inline constexpr Range kSleepHold_t_ref = Range::closed(0.01, 100.0);
 /// Step counts (refreeze, trajectory sampling).
 inline constexpr Range kEverySteps = Range::closed(1.0, 1e9);
 /// Trajectories written by a rate run.

@@ -57,15 +57,6 @@ void validate_windows(const CaseSpec& s) {
                       "grain layer at least), got " + common::format_number(s.rate_max_erosion_d));
 }
 
-void validate_sleep(const CaseSpec::Sleep& z) {
-  if (!z.enabled) return;
-  check_range("case.sleep.speed_v_ref", z.speed_v_ref, ranges::kSleepSpeed_v_ref, "sqrt(g d)");
-  check_range("case.sleep.force_G", z.force_G, ranges::kSleepForce_G, "m g");
-  check_range("case.sleep.wake_force_G", z.wake_force_G,
-              Range{z.force_G, ranges::kWakeForce_G.hi, false, true}, "m g (above force_G)");
-  check_range("case.sleep.hold_t_ref", z.hold_t_ref, ranges::kSleepHold_t_ref, "sqrt(d / g)");
-}
-
 void validate_cost_and_outputs(const CaseSpec& s) {
   check_range("case.frozen_depth_d", s.frozen_depth_d, ranges::kFrozenDepth_d, "d");
   if (s.frozen_depth_d > 0.0 && s.frozen_depth_d < ranges::kMinFrozenDepth_d)
@@ -73,7 +64,7 @@ void validate_cost_and_outputs(const CaseSpec& s) {
                       "neighbours below must move), got " + common::format_number(s.frozen_depth_d));
   check_range("case.refreeze_every_steps", static_cast<double>(s.refreeze_every_steps),
               ranges::kEverySteps);
-  validate_sleep(s.sleep);
+  validate_sleep_settings(s.sleep, "case.sleep");
   check_range("case.trajectory_sample", s.trajectory_sample, ranges::kTrajectorySample);
   check_range("case.trajectory_every_steps", static_cast<double>(s.trajectory_every_steps),
               ranges::kEverySteps);

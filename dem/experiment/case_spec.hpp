@@ -78,13 +78,7 @@ struct CaseSpec {
   /// Sleeping grains (docs/physics.md (part 2), "Sleeping grains (cost)"): a grain at rest for
   /// the hold is frozen and its pairs with other frozen grains are not evaluated; it wakes when
   /// the force on it changes by more than the wake tolerance. Off by default.
-  struct Sleep {
-    bool enabled = false;
-    double speed_v_ref = 1e-4;   ///< at rest below this speed (and spin times r), sqrt(g d)
-    double force_G = 0.01;       ///< at rest below this imbalance, in grain weights m g
-    double wake_force_G = 0.03;  ///< a sleeper wakes above this imbalance, m g (> force_G)
-    double hold_t_ref = 0.5;     ///< at rest this long before falling asleep, sqrt(d / g)
-  } sleep;
+  SleepSettings sleep;
 
   // ---- outputs ----
   /// Trajectories (CSV + VTK polylines) of up to this many entrained grains, from rest to

@@ -6,14 +6,9 @@
 #pragma once
 
 #include "dem/core/grain_sleep.hpp"
-#include "dem/experiment/case_spec.hpp"
 #include "dem/experiment/wind_observer.hpp"
 
 namespace entrain::dem::experiment {
-
-/// The engine's sleep rule of a case: speeds in sqrt(g d), forces in grain weights m g, the
-/// hold in sqrt(d / g), under gravity g_m_s2.
-SleepRule sleep_rule_of(const CaseSpec& s, double g_m_s2);
 
 class SleepingGrains final : public WindObserver {
  public:

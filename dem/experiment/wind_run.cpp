@@ -198,7 +198,7 @@ WindRun run_wind(const CaseSpec& s, const PreparedBed& bed, double u_star,
   }
   std::optional<SleepingGrains> sleep;
   if (s.sleep.enabled) {
-    sleep.emplace(sleep_rule_of(s, gravity_of(e)), e);
+    sleep.emplace(sleep_rule(s.sleep, s.diameter_m, gravity_of(e)), e);
     drag->set_drag_frozen(true);
     if (deep) deep->set_sleep(&sleep->sleep());
   }

@@ -175,3 +175,37 @@ TEST(BedSpecValidation, NamesTheField) {
   s.h0_d = 30.0;  // above the box
   EXPECT_THROW(validate_bed_spec(s), ConfigError);
 }
+
+// Sleeping grains in the calm phases (BedSpec::sleep): the bed built is a calm bed like the one
+// built without (same procedure, packing within the spread of beds), every grain awake, and it
+// stays calm when run on; the calm phases integrate fewer grains.
+TEST_F(SmallBed, SleepingGrainsInTheCalmPhasesBuildAValidCalmBedForLess) {
+  BedSpec spec = small_spec();
+  spec.sleep.enabled = true;
+  EXPECT_NE(bed_key(spec), bed_key(small_spec()));  // a bed of its own in the cache
+  BedStats st;
+  Engine e = build_bed(spec, st);
+  const BedStats& off = bed_->stats;
+  const double d = spec.diameter_m;
+  EXPECT_EQ(e.skip_resting_pairs(), false);
+  for (std::uint8_t f : e.particles().frozen) ASSERT_EQ(f, 0);
+  EXPECT_LT(e.max_speed_m_s(), 1e-12);
+  EXPECT_NEAR(st.h0_m, off.h0_m, 0.5 * d);
+  EXPECT_NEAR(st.porosity, off.porosity, 0.02);
+  EXPECT_NEAR(st.coordination, off.coordination, 0.3);
+  EXPECT_NEAR(st.h_bed_m, off.h_bed_m, 0.5 * d);
+  EXPECT_LT(st.particle_steps, off.particle_steps);
+  RecordProperty("particle_steps_ratio", std::to_string(st.particle_steps / off.particle_steps));
+  // Run on for two sqrt(d / g) with nothing changed: it stays calm (the grains woke with an
+  // imbalance below the wake tolerance, taken up elastically).
+  const double t_ref = std::sqrt(d / spec.gravity_m_s2);
+  e.run(static_cast<std::int64_t>(2.0 * t_ref / e.dt_s()));
+  const double v_ref = std::sqrt(spec.gravity_m_s2 * d);
+  double v_max = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const ParticleStore& p = e.particles();
+    if (p.z[i] <= d) continue;  // the floor layer's rollers, as the calm test leaves them
+    v_max = std::max(v_max, std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]));
+  }
+  EXPECT_LT(v_max / v_ref, spec.calm_threshold);
+}
