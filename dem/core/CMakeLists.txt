@@ -1,10 +1,10 @@
 # entrain_dem_core: value types, grains, neighbour list, walls, force pass, integrator,
 # diagnostics, state file, engine configuration, resting pairs and sleeping grains.
 set(ENTRAIN_ENGINE_SOURCES engine.cpp force_pass.cpp walls.cpp neighbour_list.cpp integrator.cpp
-  diagnostics.cpp state_file.cpp resting_pairs.cpp)
+  diagnostics.cpp state_file.cpp resting_pairs.cpp grain_sleep.cpp)
 set(ENTRAIN_PAIR_PASS_SOURCES pair_pass_baseline.cpp pair_pass_avx2.cpp pair_pass_avx512.cpp)
 entrain_part_library(entrain_dem_core dem/core
-  SOURCES config.cpp pair_pass.cpp grain_sleep.cpp ${ENTRAIN_ENGINE_SOURCES} ${ENTRAIN_PAIR_PASS_SOURCES}
+  SOURCES config.cpp pair_pass.cpp ${ENTRAIN_ENGINE_SOURCES} ${ENTRAIN_PAIR_PASS_SOURCES}
   DEPENDS entrain_dem_contact entrain_common)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(entrain_dem_core PUBLIC OpenMP::OpenMP_CXX)

@@ -254,3 +254,22 @@ TEST(Campaign, UnreadableFileIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/campaign.json"), std::string::npos);
   }
 }
+
+// Sleeping grains (docs/physics.md (part 2), "Sleeping grains (cost)"): off in every preset, whose
+// JSON does not mention it; an override turns it on, and the campaign is then another one.
+TEST(Campaign, SleepIsOffInEveryPresetAndAnOverrideTurnsItOn) {
+  for (const std::string& n : preset_names()) {
+    EXPECT_FALSE(preset_by_name(n).sleep) << n;
+    EXPECT_FALSE(preset_to_json(preset_by_name(n)).contains("sleep")) << n;
+  }
+  json j = minimal();
+  j["accuracy"] = {{"preset", "standard"}, {"overrides", {{"sleep", true}}}};
+  const Campaign on = parse_campaign(j);
+  EXPECT_TRUE(on.accuracy.sleep);
+  EXPECT_EQ(preset_to_json(on.accuracy).at("sleep"), true);
+  json off = minimal();
+  off["accuracy"] = "standard";
+  EXPECT_NE(campaign_hash(on), campaign_hash(parse_campaign(off)));
+  j["accuracy"]["overrides"] = {{"sleep", 1}};
+  EXPECT_NE(error_of(j).find("/accuracy/overrides/sleep"), std::string::npos) << error_of(j);
+}

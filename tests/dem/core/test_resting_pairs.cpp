@@ -23,7 +23,7 @@ using namespace testing;
 
 /// A polydisperse bed poured into a periodic 6 d x 6 d box on a floor and left to settle part
 /// way (grains still move, contacts carry tangential history).
-Engine settling_bed(bool bonds, int threads) {
+Engine settling_bed(int threads) {
   EngineConfig c;
   c.box.lo = {0, 0, 0};
   c.box.hi = {6 * kD, 6 * kD, 12 * kD};
@@ -41,14 +41,16 @@ Engine settling_bed(bool bonds, int threads) {
   }
   e.relax_overlaps(0.02, 100);
   e.run(2500);
-  if (bonds) {
-    Effects eff = e.config().effects;
-    eff.bonds = true;
-    e.set_effects(eff);
-    e.set_bond_strength(1.0);  // far above every load here: no bond breaks
-    e.form_bonds();
-  }
   return e;
+}
+
+/// Bonds every contact, far stronger than every load here: no bond breaks.
+void bond_all(Engine& e) {
+  Effects eff = e.config().effects;
+  eff.bonds = true;
+  e.set_effects(eff);
+  e.set_bond_strength(1.0);
+  e.form_bonds();
 }
 
 /// Freezes the grains whose centre lies above the median height (the floor's grains move).
@@ -82,11 +84,16 @@ double largest_force(const ParticleStore& p) {
 }
 
 TEST(RestingPairs, ForcesEqualTheFullEvaluation) {
-  for (bool bonds : {false, true}) {
-    for (int threads : {1, 2}) {
+  for (int threads : {1, 2}) {
+    const Engine bed = settling_bed(threads);
+    for (bool bonds : {false, true}) {
       const std::string what = std::string(bonds ? "bonded" : "cohesionless") + ", " +
                                std::to_string(threads) + " thread(s)";
-      auto [full, skip] = twins(settling_bed(bonds, threads), "forces");
+      auto [full, skip] = twins(bed, "forces");
+      if (bonds) {
+        bond_all(full);
+        bond_all(skip);
+      }
       freeze_upper_half(full);
       freeze_upper_half(skip);
       skip.set_skip_resting_pairs(true);
@@ -130,7 +137,7 @@ std::map<PairKey, ContactInfo> contacts_by_ids(const Engine& e) {
 }
 
 TEST(RestingPairs, HistoriesSurviveFreezeRebuildAndThaw) {
-  auto [full, skip] = twins(settling_bed(false, 1), "history");
+  auto [full, skip] = twins(settling_bed(1), "history");
   skip.set_skip_resting_pairs(true);
   for (Engine* e : {&full, &skip}) {
     freeze_upper_half(*e);

@@ -13,27 +13,15 @@
 #include "dem/core/error.hpp"
 #include "dem/experiment/bed_height.hpp"
 #include "dem/experiment/entrainment_case.hpp"
+#include "small_bed.hpp"
 
 using namespace entrain::dem;
 using namespace entrain::dem::experiment;
 
 namespace {
 
-CaseSpec small_case() {
-  CaseSpec s;  // sand 200 um, Table 1
-  s.box_x_d = 8.0;
-  s.box_y_d = 8.0;
-  s.box_z_d = 20.0;
-  s.grain_count = 600;
-  s.insert_height_d = 18.0;
-  s.bed_seed = 7;  // the bed of test_bed.cpp's small_spec()
-  return s;
-}
-
-const PreparedBed& small_bed() {
-  static const PreparedBed b = prepare_bed(small_case(), ENTRAIN_EXP_TEST_CACHE);
-  return b;
-}
+using test_beds::small_bed;
+using test_beds::small_case;
 
 // Far above the threshold of this bed (about 0.6 m/s, see docs/physics.md (part 2)).
 constexpr double kStrongWind = 1.6;

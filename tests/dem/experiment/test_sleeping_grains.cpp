@@ -12,27 +12,15 @@
 #include "dem/experiment/aero_drag.hpp"
 #include "dem/experiment/entrainment_case.hpp"
 #include "dem/experiment/sleeping_grains.hpp"
+#include "small_bed.hpp"
 
 using namespace entrain::dem;
 using namespace entrain::dem::experiment;
 
 namespace {
 
-CaseSpec small_case() {
-  CaseSpec s;  // sand 200 um, Table 1; the bed of test_entrainment.cpp
-  s.box_x_d = 8.0;
-  s.box_y_d = 8.0;
-  s.box_z_d = 20.0;
-  s.grain_count = 600;
-  s.insert_height_d = 18.0;
-  s.bed_seed = 7;
-  return s;
-}
-
-const PreparedBed& small_bed() {
-  static const PreparedBed b = prepare_bed(small_case(), ENTRAIN_EXP_TEST_CACHE);
-  return b;
-}
+using test_beds::small_bed;
+using test_beds::small_case;
 
 double t_ref(const CaseSpec& s) { return std::sqrt(s.diameter_m / 9.81); }
 
