@@ -1,6 +1,7 @@
 // Small builders shared by the DEM tests.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/constants.hpp"
@@ -24,6 +25,16 @@ inline EngineConfig free_space() {
 }
 
 inline double grain_mass(double d, double rho) { return common::sphere_mass_kg(rho, d); }
+
+/// The largest difference in height between the same grains of two engines (same ids, same
+/// order: two runs of one bed).
+inline double max_height_difference(const Engine& a, const Engine& b) {
+  const ParticleStore& p = a.particles();
+  const ParticleStore& q = b.particles();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::fabs(p.z[i] - q.z[i]));
+  return worst;
+}
 
 /// Force hook: a constant force on one grain (by id), optionally ramped linearly in time.
 class PushForce : public ExternalForce {

@@ -231,12 +231,8 @@ TEST(Threads, TwoThreadsAgreeWithOne) {
   Engine a = packed_scene(1), b = packed_scene(2);
   a.run(400);
   b.run(400);
-  const auto& p = a.particles();
-  const auto& q = b.particles();
-  ASSERT_EQ(p.id, q.id);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::fabs(p.z[i] - q.z[i]));
-  EXPECT_LT(worst, 1e-9 * kD);
+  ASSERT_EQ(a.particles().id, b.particles().id);
+  EXPECT_LT(max_height_difference(a, b), 1e-9 * kD);
   EXPECT_NEAR(a.kinetic_energy_J(), b.kinetic_energy_J(), 1e-9 * a.kinetic_energy_J());
 }
 

@@ -184,12 +184,8 @@ TEST(RestingPairs, HistoriesSurviveFreezeRebuildAndThaw) {
   // And the thawed bed runs on as the fully evaluated one does, pair for pair.
   full.run(20);
   skip.run(20);
-  const ParticleStore& p = full.particles();
-  const ParticleStore& q = skip.particles();
-  ASSERT_EQ(p.id, q.id);
-  double dz = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) dz = std::max(dz, std::abs(p.z[i] - q.z[i]));
-  EXPECT_LT(dz, 1e-9 * kD);
+  ASSERT_EQ(full.particles().id, skip.particles().id);
+  EXPECT_LT(max_height_difference(full, skip), 1e-9 * kD);
 }
 
 TEST(RestingPairs, FrozenGrainFeelsTheFloorWhenPairsAreSkipped) {

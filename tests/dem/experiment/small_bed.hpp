@@ -22,4 +22,18 @@ inline const PreparedBed& small_bed() {
   return b;
 }
 
+/// The threshold search the tests run on it: a short window (0.01 s), the deep layer frozen at
+/// 3 d, a 10% bracket.
+inline CaseSpec small_threshold_case() {
+  CaseSpec s = small_case();
+  s.threshold_window_s = 0.01;
+  s.frozen_depth_d = 3.0;
+  return s;
+}
+inline ThresholdSearch coarse_search() {
+  ThresholdSearch q;
+  q.relative_tolerance = 0.1;
+  return q;
+}
+
 }  // namespace entrain::dem::experiment::test_beds

@@ -20,8 +20,10 @@ using namespace entrain::dem::experiment;
 
 namespace {
 
+using test_beds::coarse_search;
 using test_beds::small_bed;
 using test_beds::small_case;
+using test_beds::small_threshold_case;
 
 // Far above the threshold of this bed (about 0.6 m/s, see docs/physics.md (part 2)).
 constexpr double kStrongWind = 1.6;
@@ -263,11 +265,8 @@ TEST(Entrainment, FrozenDeepGrainsKeepCountsAndCutCost) {
 }
 
 TEST(Entrainment, ThresholdIsBracketedAndBisected) {  // also: the widening bracket
-  CaseSpec s = small_case();
-  s.threshold_window_s = 0.01;
-  s.frozen_depth_d = 3.0;
-  ThresholdSearch q;
-  q.relative_tolerance = 0.1;
+  CaseSpec s = small_threshold_case();
+  ThresholdSearch q = coarse_search();
   const ThresholdResult t = find_threshold(s, small_bed(), q);
   EXPECT_TRUE(t.converged);
   EXPECT_LE(t.upper_m_s - t.lower_m_s, 0.1 * t.upper_m_s);

@@ -19,8 +19,10 @@ using namespace entrain::dem::experiment;
 
 namespace {
 
+using test_beds::coarse_search;
 using test_beds::small_bed;
 using test_beds::small_case;
+using test_beds::small_threshold_case;
 
 double t_ref(const CaseSpec& s) { return std::sqrt(s.diameter_m / 9.81); }
 
@@ -91,11 +93,8 @@ TEST(SleepingGrains, ARisingDragWakesTheSleepingSurfaceGrains) {
 }
 
 TEST(SleepingGrains, TheThresholdBracketIsTheSameAsWithoutSleep) {
-  CaseSpec s = small_case();
-  s.threshold_window_s = 0.01;
-  s.frozen_depth_d = 3.0;
-  ThresholdSearch q;
-  q.relative_tolerance = 0.1;
+  CaseSpec s = small_threshold_case();
+  ThresholdSearch q = coarse_search();
   const ThresholdResult off = find_threshold(s, small_bed(), q);
   s.sleep.enabled = true;
   const ThresholdResult on = find_threshold(s, small_bed(), q);
