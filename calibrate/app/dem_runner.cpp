@@ -41,6 +41,7 @@ ex::CaseSpec experiment_spec(const CaseSpec& c, const AccuracyPreset& p) {
   s.wind_ramp_s = p.wind_ramp_s;
   s.h_bed_porosity = p.h_bed_porosity;
   s.threshold_window_t_ref = p.threshold_window_t_ref;
+  s.sleep.enabled = p.sleep;
   s.threads = 1;  // parallelism is over cases (one worker thread each)
   return s;
 }

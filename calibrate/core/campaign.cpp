@@ -137,7 +137,7 @@ void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   common::check_keys(o, ptr, {"dt_fraction", "box_x_d", "box_y_d", "box_z_d", "grains_per_d2",
                               "threshold_window_s", "rate_duration_s", "rate_transient_s", "rate_max_erosion_d",
                               "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol",
-                              "wind_ramp_s", "h_bed_porosity", "threshold_window_t_ref"});
+                              "wind_ramp_s", "h_bed_porosity", "threshold_window_t_ref", "sleep"});
   auto number = [&](const char* key, double& to, const common::Range& range, const char* unit) {
     to = common::get_number_or(o, ptr, key, to, range, unit);
   };
@@ -161,6 +161,7 @@ void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   number("insert_height_d", p.insert_height_d, r::kInsertHeight_d, "d");
   number("threshold_rel_tol", p.threshold_rel_tol, r::kThresholdRelTol, "");
   apply_reading_overrides(p, o, ptr);
+  p.sleep = common::get_bool_or(o, ptr, "sleep", p.sleep);
   if (p.rate_transient_s >= p.rate_duration_s)
     fail(ptr + "/rate_transient_s", "must be below rate_duration_s = " + short_num(p.rate_duration_s) + " s, got " + short_num(p.rate_transient_s));
   if (p.h0_d >= p.box_z_d)
@@ -328,6 +329,8 @@ nlohmann::json preset_to_json(const AccuracyPreset& p) {
               {"h0_d", p.h0_d},
               {"threshold_rel_tol", p.threshold_rel_tol}};
   readings_to_json(p, j);
+  // Written only when on: every preset has it off, and their JSON stays as it was.
+  if (p.sleep) j["sleep"] = true;
   return j;
 }
 

@@ -35,10 +35,10 @@ void AeroDrag::add_forces(const ForceView& v) {
   std::optional<fluid::WindProfile> ramped;
   if (f < 1.0) ramped = scaled(wind_, f);
   const fluid::WindProfile& wind = ramped ? *ramped : wind_;
-  // Candidates: unfrozen grains whose top is above H_bed (Sec. 2.4 step 4).
+  // Candidates: unfrozen grains (and sleepers) whose top is above H_bed (Sec. 2.4 step 4).
   idx_.clear();
   for (std::size_t i = 0; i < v.n; ++i)
-    if (!v.frozen[i] && v.z[i] + v.radius[i] > h_bed_) idx_.push_back(i);
+    if ((drag_frozen_ || !v.frozen[i]) && v.z[i] + v.radius[i] > h_bed_) idx_.push_back(i);
   std::vector<double> cut;
   if (opt_.shading) {
     sx_.resize(idx_.size());

@@ -24,6 +24,9 @@ class AeroDrag : public ExternalForce {
   void set_ramp(double wind_start_s, double ramp_s);
   /// The factor min(1, (t - wind_start) / ramp) on u* (the profile's speeds) at engine time t.
   double speed_factor(double time_s) const;
+  /// Frozen grains above H_bed are candidates too (sleeping grains feel the drag; the deep
+  /// layer lies below H_bed - 1.5 d and never is one). Off: only unfrozen grains, as before.
+  void set_drag_frozen(bool on) { drag_frozen_ = on; }
   void add_forces(const ForceView& v) override;
   /// Grains that felt a force in the last call.
   std::size_t exposed_last() const { return exposed_last_; }
@@ -36,6 +39,7 @@ class AeroDrag : public ExternalForce {
   double lx_, ly_;
   double h_bed_ = 0.0;
   double ramp_start_s_ = 0.0, ramp_s_ = 0.0;
+  bool drag_frozen_ = false;
   std::size_t exposed_last_ = 0;
   std::vector<std::size_t> idx_;
   std::vector<double> sx_, sy_, sz_, sr_;

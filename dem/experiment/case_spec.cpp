@@ -74,6 +74,7 @@ void validate_cost_and_outputs(const CaseSpec& s) {
                       "neighbours below must move), got " + common::format_number(s.frozen_depth_d));
   check_range("case.refreeze_every_steps", static_cast<double>(s.refreeze_every_steps),
               ranges::kEverySteps);
+  validate_sleep_settings(s.sleep, "case.sleep");
   check_range("case.trajectory_sample", s.trajectory_sample, ranges::kTrajectorySample);
   check_range("case.trajectory_every_steps", static_cast<double>(s.trajectory_every_steps),
               ranges::kEverySteps);

@@ -90,6 +90,10 @@ struct CaseSpec {
   double frozen_depth_d = 0.0;
   std::int64_t refreeze_every_steps = 200;
   int threads = 1;
+  /// Sleeping grains (docs/physics.md (part 2), "Sleeping grains (cost)"): a grain at rest for
+  /// the hold is frozen and its pairs with other frozen grains are not evaluated; it wakes when
+  /// the force on it changes by more than the wake tolerance. Off by default.
+  SleepSettings sleep;
 
   // ---- outputs ----
   /// Trajectories (CSV + VTK polylines) of up to this many entrained grains, from rest to

@@ -15,27 +15,17 @@
 #include "dem/experiment/bed_height.hpp"
 #include "dem/experiment/entrainment_case.hpp"
 #include "dem/experiment/takeoff_launch.hpp"
+#include "small_bed.hpp"
 
 using namespace entrain::dem;
 using namespace entrain::dem::experiment;
 
 namespace {
 
-CaseSpec small_case() {
-  CaseSpec s;  // sand 200 um, Table 1
-  s.box_x_d = 8.0;
-  s.box_y_d = 8.0;
-  s.box_z_d = 20.0;
-  s.grain_count = 600;
-  s.insert_height_d = 18.0;
-  s.bed_seed = 7;  // the bed of test_bed.cpp's small_spec()
-  return s;
-}
-
-const PreparedBed& small_bed() {
-  static const PreparedBed b = prepare_bed(small_case(), ENTRAIN_EXP_TEST_CACHE);
-  return b;
-}
+using test_beds::coarse_search;
+using test_beds::small_bed;
+using test_beds::small_case;
+using test_beds::small_threshold_case;
 
 // Far above the threshold of this bed (about 0.6 m/s, see docs/physics.md (part 2)).
 constexpr double kStrongWind = 1.6;
@@ -288,11 +278,8 @@ TEST(Entrainment, FrozenDeepGrainsKeepCountsAndCutCost) {
 }
 
 TEST(Entrainment, ThresholdIsBracketedAndBisected) {  // also: the widening bracket
-  CaseSpec s = small_case();
-  s.threshold_window_s = 0.01;
-  s.frozen_depth_d = 3.0;
-  ThresholdSearch q;
-  q.relative_tolerance = 0.1;
+  CaseSpec s = small_threshold_case();
+  ThresholdSearch q = coarse_search();
   const ThresholdResult t = find_threshold(s, small_bed(), q);
   EXPECT_TRUE(t.converged);
   EXPECT_LE(t.upper_m_s - t.lower_m_s, 0.1 * t.upper_m_s);
