@@ -5,7 +5,7 @@ add_test(NAME example.c COMMAND saltation_step_c --steps 5)
 add_test(NAME example.c_snow_with_file
          COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/schemes/jia-wang-table3.json
                  --material snow --steps 3 --u-star 0.3)
-add_test(NAME example.c_bad_scheme COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/tests/runtime/corpus/11-version-2.json)
+add_test(NAME example.c_bad_scheme COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/tests/runtime/corpus/11-version-3.json)
 set_tests_properties(example.c_bad_scheme PROPERTIES WILL_FAIL TRUE)
 
 find_package(Threads REQUIRED)

@@ -238,6 +238,14 @@ entrain_status entrain_scheme_fit_info(const entrain_scheme* s, int material, co
   return ok(err);
 }
 
+entrain_status entrain_scheme_launch_reference_height(const entrain_scheme* s, int material,
+                                                      double* height_d, entrain_error* err) {
+  if (entrain_status st = check_material(s, material, err)) return st;
+  if (!height_d) return report(err, ENTRAIN_ERR_NULL_ARGUMENT, "height_d is NULL");
+  *height_d = s->s.materials[size_t(material)].p.launch_reference_height_d;
+  return ok(err);
+}
+
 entrain_status entrain_threshold(const entrain_scheme* s, int material, double diameter_m,
                                  int cohesion_kind, double cohesion_value,
                                  const entrain_constants* constants, double* u_star_t_m_s,
@@ -287,8 +295,12 @@ entrain_status entrain_rate(const entrain_scheme* s, int material, double diamet
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "u_star_m_s must be finite and >= 0, found " + fmt(u_star_m_s));
   if (!(std::isfinite(u_star_t_m_s) && u_star_t_m_s >= 0.0))
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "u_star_t_m_s must be finite and >= 0, found " + fmt(u_star_t_m_s));
-  const double r = entrain::detail::rate_per_m2_s(s->s.materials[size_t(material)].p.xi, u_star_m_s,
-                                                  u_star_t_m_s, diameter_m);
+  const entrain_material_params& p = s->s.materials[size_t(material)].p;
+  if (p.rate_form == 1 && !(u_star_t_m_s > 0.0))
+    return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
+                  "u_star_t_m_s must be > 0 for the rate form eq13-ratio-power (a factor (u*/u*t)^m), found " +
+                      fmt(u_star_t_m_s));
+  const double r = entrain::detail::rate_per_m2_s(p, u_star_m_s, u_star_t_m_s, diameter_m);
   if (!std::isfinite(r))
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "the rate overflows for u* = " + fmt(u_star_m_s) +
                                                          " m/s and d = " + fmt(diameter_m) + " m");
@@ -390,6 +402,8 @@ entrain_status entrain_sample_launch(const entrain_scheme* s, int material,
     ls.step = step;
     ls.p = s->s.materials[size_t(material)].p;
     ls.gravity_m_s2 = o.constants ? o.constants->gravity_m_s2 : ls.p.constants.gravity_m_s2;
+    ls.speed_weibull = ls.model == ENTRAIN_LAUNCH_SCHEME && ls.p.speed_shape == 1;
+    ls.alpha_weibull = ls.model != ENTRAIN_LAUNCH_ANDERSON_HAFF && ls.p.alpha_shape == 1;
     const entrain::detail::Walk w{batch->n0, batch->n1, batch->id_base, batch->id_stride0,
                                   batch->id_stride1};
     const size_t bad = entrain::detail::sample_launch(ls, w, u_star_m_s, diameter_m, u_m_s, v_m_s, w_m_s);

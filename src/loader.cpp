@@ -193,11 +193,8 @@ void parse_constants(const json& j, const std::string& ptr, entrain_material_par
              "the air kinematic viscosity (m^2/s)");
 }
 
-// Eq. 12: A_N in the square-root form (the squared form's value and bounds converted).
-void parse_threshold(const json& j, const std::string& ptr, Material& m, Fits& fits) {
-  const Section t = section(j, ptr, "threshold", "an object {\"law\", \"A_N\"}", "the threshold law");
-  check_keys(t.o, t.ptr, {"law", "A_N"});
-  choice(t.o, t.ptr, "law", {"shao_lu_2000"});
+// A_N of Eq. 12 in the square-root form (the squared form's value and bounds converted).
+void parse_A_N(const Section& t, Material& m, Fits& fits) {
   const std::string a = child_pointer(t.ptr, "A_N");
   const json& an = need(t.o, t.ptr, "A_N", "an object {\"form\", \"value\"}");
   expect_object(an, a, "A_N");
@@ -219,6 +216,33 @@ void parse_threshold(const json& j, const std::string& ptr, Material& m, Fits& f
   m.p.A_N_sqrt = v;
 }
 
+// Version 1: Eq. 12 ("law": "shao_lu_2000"). Version 2: a named form, Eq. 12 itself
+// ("jia-wang-eq12") or Eq. 12 with a fitted cohesion efficiency and exponent
+// ("eq12-cohesion-power": u*t^2 = A_N^2 ((rho_p - rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi)).
+void parse_threshold(const json& j, const std::string& ptr, int version, Material& m, Fits& fits) {
+  const char* need_what = version == 1 ? "an object {\"law\", \"A_N\"}" : "an object {\"form\", \"A_N\", ...}";
+  const Section t = section(j, ptr, "threshold", need_what, "the threshold law");
+  m.p.threshold_form = 0;
+  m.p.threshold_c_phi = kNaN;
+  m.p.threshold_n_phi = kNaN;
+  if (version == 1) {
+    check_keys(t.o, t.ptr, {"law", "A_N"});
+    choice(t.o, t.ptr, "law", {"shao_lu_2000"});
+  } else {
+    m.p.threshold_form = choice(t.o, t.ptr, "form", {"jia-wang-eq12", "eq12-cohesion-power"});
+    if (m.p.threshold_form == 0) {
+      check_keys(t.o, t.ptr, {"form", "A_N"});
+    } else {
+      check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi"});
+      m.p.threshold_c_phi =
+          fits.get(t.o, t.ptr, "c_phi", ranges::kCohesionEfficiency, "the cohesion efficiency c_phi");
+      m.p.threshold_n_phi =
+          fits.get(t.o, t.ptr, "n_phi", ranges::kCohesionExponent, "the cohesion exponent n_phi");
+    }
+  }
+  parse_A_N(t, m, fits);
+}
+
 void parse_cohesion(const json& j, const std::string& ptr, entrain_material_params& p) {
   const Section c = section(j, ptr, "cohesion", "an object {\"rule\", ...}", "the cohesion rule");
   const int rule = choice(c.o, c.ptr, "rule", {"F_phi_over_d", "gamma_constant"});
@@ -234,11 +258,26 @@ void parse_cohesion(const json& j, const std::string& ptr, entrain_material_para
   }
 }
 
-// Eq. 13.
-void parse_rate(const json& j, const std::string& ptr, entrain_material_params& p, Fits& fits) {
-  const Section r = section(j, ptr, "rate", "an object {\"law\", \"xi\"}", "the rate law");
-  check_keys(r.o, r.ptr, {"law", "xi"});
-  choice(r.o, r.ptr, "law", {"shao_2008"});
+// Version 1: Eq. 13 ("law": "shao_2008"). Version 2: a named form, Eq. 13 itself
+// ("shao-2008-eq13") or Eq. 13 times (u*/u*t)^m ("eq13-ratio-power").
+void parse_rate(const json& j, const std::string& ptr, int version, entrain_material_params& p,
+                Fits& fits) {
+  const char* need_what = version == 1 ? "an object {\"law\", \"xi\"}" : "an object {\"form\", \"xi\", ...}";
+  const Section r = section(j, ptr, "rate", need_what, "the rate law");
+  p.rate_form = 0;
+  p.rate_m = 0.0;
+  if (version == 1) {
+    check_keys(r.o, r.ptr, {"law", "xi"});
+    choice(r.o, r.ptr, "law", {"shao_2008"});
+  } else {
+    p.rate_form = choice(r.o, r.ptr, "form", {"shao-2008-eq13", "eq13-ratio-power"});
+    if (p.rate_form == 0) {
+      check_keys(r.o, r.ptr, {"form", "xi"});
+    } else {
+      check_keys(r.o, r.ptr, {"form", "xi", "m"});
+      p.rate_m = fits.get(r.o, r.ptr, "m", ranges::kRateRatioExponent, "the exponent m of (u*/u*t)");
+    }
+  }
   p.xi = fits.get(r.o, r.ptr, "xi", ranges::kXi, "xi");
 }
 
@@ -276,12 +315,34 @@ void parse_speed_spread(const json& o, const std::string& s, bool mean, entrain_
   p.speed_median_b = p.speed_b * median_over_location;
 }
 
-// Eq. 14: the lognormal take-off speed, its location a + b u* and its spread.
-void parse_takeoff_speed(const json& j, const std::string& ptr, entrain_material_params& p, Fits& fits) {
+// The Weibull take-off speed's spread (version 2): a constant shape k, so that std/mean is
+// constant as with a constant sigma_ln. The location line is converted to the median,
+// median = mean (ln 2)^(1/k) / Gamma(1 + 1/k).
+void parse_weibull_speed_spread(const json& o, const std::string& s, bool mean,
+                                entrain_material_params& p, Fits& fits) {
+  const Section sp = section(o, s, "spread", "an object {\"rule\": \"constant_shape\", \"shape_k\"}",
+                             "the speed spread rule");
+  choice(sp.o, sp.ptr, "rule", {"constant_shape"});
+  check_keys(sp.o, sp.ptr, {"rule", "shape_k"});
+  const double k = fits.get(sp.o, sp.ptr, "shape_k", ranges::kWeibullShape, "the Weibull shape k");
+  const double median_over_location = mean ? std::pow(std::log(2.0), 1.0 / k) / std::tgamma(1.0 + 1.0 / k) : 1.0;
+  p.speed_rule = 0;
+  p.speed_sigma_ln = kNaN;
+  p.speed_weibull_k = k;
+  p.speed_median_a_m_s = p.speed_a_m_s * median_over_location;
+  p.speed_median_b = p.speed_b * median_over_location;
+}
+
+// Eq. 14: the take-off speed, its location a + b u* and its spread; lognormal, or (version 2)
+// Weibull.
+void parse_takeoff_speed(const json& j, const std::string& ptr, int version, entrain_material_params& p,
+                         Fits& fits) {
   const Section s = section(j, ptr, "takeoff_speed", "an object {\"distribution\", \"location\", \"spread\"}",
                             "the take-off speed law");
   check_keys(s.o, s.ptr, {"distribution", "location", "spread"});
-  choice(s.o, s.ptr, "distribution", {"lognormal"});
+  p.speed_shape = version == 1 ? choice(s.o, s.ptr, "distribution", {"lognormal"})
+                               : choice(s.o, s.ptr, "distribution", {"lognormal", "weibull"});
+  p.speed_weibull_k = kNaN;
   const Section l = section(s.o, s.ptr, "location", "an object {\"statistic\", \"a_m_s\", \"b\"}",
                             "the speed location law");
   check_keys(l.o, l.ptr, {"statistic", "a_m_s", "b"});
@@ -290,18 +351,36 @@ void parse_takeoff_speed(const json& j, const std::string& ptr, entrain_material
   const double b = fits.get(l.o, l.ptr, "b", ranges::kSpeedLine, "the slope b");
   p.speed_a_m_s = a;
   p.speed_b = b;
-  parse_speed_spread(s.o, s.ptr, mean, p, fits);
+  if (p.speed_shape == 0)
+    parse_speed_spread(s.o, s.ptr, mean, p, fits);
+  else
+    parse_weibull_speed_spread(s.o, s.ptr, mean, p, fits);
   if (a <= 0.0 && b <= 0.0)
     fail(ENTRAIN_ERR_OUT_OF_RANGE, l.ptr,
          "the speed location a + b u* must be positive for some u* >= 0; found a = " + format_number(a) +
              ", b = " + format_number(b));
 }
 
-// Eq. 14: the lognormal take-off angle alpha, as median and sigma_ln or as mean and std.
-void parse_takeoff_angle(const json& j, const std::string& ptr, entrain_material_params& p, Fits& fits) {
+// Eq. 14: the take-off angle alpha. Lognormal, as median and sigma_ln or as mean and std; or
+// (version 2) Weibull, as scale and shape: alpha = scale (-ln U)^(1/k).
+void parse_takeoff_angle(const json& j, const std::string& ptr, int version, entrain_material_params& p,
+                         Fits& fits) {
   const Section s = section(j, ptr, "takeoff_angle_alpha",
                             "an object {\"distribution\", \"parameterization\", ...}", "the alpha law");
-  choice(s.o, s.ptr, "distribution", {"lognormal"});
+  p.alpha_shape = version == 1 ? choice(s.o, s.ptr, "distribution", {"lognormal"})
+                               : choice(s.o, s.ptr, "distribution", {"lognormal", "weibull"});
+  p.alpha_weibull_scale_rad = kNaN;
+  p.alpha_weibull_k = kNaN;
+  if (p.alpha_shape == 1) {
+    choice(s.o, s.ptr, "parameterization", {"scale_shape"});
+    check_keys(s.o, s.ptr, {"distribution", "parameterization", "scale_deg", "shape_k"});
+    p.alpha_weibull_scale_rad = common::kRadPerDegree *
+                                fits.get(s.o, s.ptr, "scale_deg", ranges::kAlpha_deg, "the alpha scale (deg)");
+    p.alpha_weibull_k = fits.get(s.o, s.ptr, "shape_k", ranges::kWeibullShape, "the alpha Weibull shape k");
+    p.alpha_median_rad = kNaN;
+    p.alpha_sigma_ln = kNaN;
+    return;
+  }
   const int par = choice(s.o, s.ptr, "parameterization", {"median_sigma_ln", "mean_std"});
   if (par == 0) {
     check_keys(s.o, s.ptr, {"distribution", "parameterization", "median_deg", "sigma_ln"});
@@ -330,20 +409,33 @@ void parse_lateral_angle(const json& j, const std::string& ptr, entrain_material
       common::kRadPerDegree * fits.get(s.o, s.ptr, "std_deg", ranges::kAngleStd_deg, "the beta std (deg)");
 }
 
-Material parse_material(const std::string& name, const json& j, const std::string& ptr) {
+// The launch reference height above the bed surface (grain diameters): version 2's optional
+// field; the seed's take-off criterion (grain centre 1 d above H_bed) where absent.
+double launch_reference_height_d(const json& j, const std::string& ptr, int version) {
+  if (version == 1 || !j.contains("launch_reference_height_d")) return 1.0;
+  return number(j, ptr, "launch_reference_height_d", ranges::kLaunchReferenceHeight_d,
+                "the launch reference height above the bed surface (grain diameters)");
+}
+
+Material parse_material(const std::string& name, const json& j, const std::string& ptr, int version) {
   Material m;
   m.name = name;
   Fits fits(m, ptr);
   expect_object(j, ptr, "a material");
-  check_keys(j, ptr, {"constants", "threshold", "cohesion", "rate", "takeoff_speed",
-                      "takeoff_angle_alpha", "lateral_angle_beta"});
+  if (version == 1)
+    check_keys(j, ptr, {"constants", "threshold", "cohesion", "rate", "takeoff_speed",
+                        "takeoff_angle_alpha", "lateral_angle_beta"});
+  else
+    check_keys(j, ptr, {"constants", "threshold", "cohesion", "rate", "takeoff_speed",
+                        "takeoff_angle_alpha", "lateral_angle_beta", "launch_reference_height_d"});
   parse_constants(j, ptr, m.p);
-  parse_threshold(j, ptr, m, fits);
+  parse_threshold(j, ptr, version, m, fits);
   parse_cohesion(j, ptr, m.p);
-  parse_rate(j, ptr, m.p, fits);
-  parse_takeoff_speed(j, ptr, m.p, fits);
-  parse_takeoff_angle(j, ptr, m.p, fits);
+  parse_rate(j, ptr, version, m.p, fits);
+  parse_takeoff_speed(j, ptr, version, m.p, fits);
+  parse_takeoff_angle(j, ptr, version, m.p, fits);
   parse_lateral_angle(j, ptr, m.p, fits);
+  m.p.launch_reference_height_d = launch_reference_height_d(j, ptr, version);
   return m;
 }
 
@@ -435,7 +527,8 @@ json parse_json(const char* data, size_t size) {
   }
 }
 
-void check_format_and_version(const json& doc) {
+// The format version (ENTRAIN_SCHEME_FORMAT_VERSION_MIN..MAX).
+int check_format_and_version(const json& doc) {
   const std::string format = string_field(doc, "", "format", "\"" ENTRAIN_SCHEME_FORMAT_NAME "\"");
   if (format != ENTRAIN_SCHEME_FORMAT_NAME)
     fail(ENTRAIN_ERR_UNKNOWN_FORMAT, "/format",
@@ -451,6 +544,7 @@ void check_format_and_version(const json& doc) {
          "format version " + v.dump() + " is not supported; this library reads versions " +
              std::to_string(ENTRAIN_SCHEME_FORMAT_VERSION_MIN) + " to " +
              std::to_string(ENTRAIN_SCHEME_FORMAT_VERSION_MAX));
+  return int(v.get<int64_t>());
 }
 
 // `j` at `ptr` must be an array (ENTRAIN_ERR_WRONG_TYPE otherwise); check(element, pointer)
@@ -498,7 +592,7 @@ void parse_provenance(const json& doc, Scheme& s) {
                  });
 }
 
-void parse_materials(const json& doc, Scheme& s) {
+void parse_materials(const json& doc, int version, Scheme& s) {
   const json& mats = need(doc, "", "materials", "an object with one entry per material");
   expect_object(mats, "/materials", "the materials");
   if (mats.empty()) fail(ENTRAIN_ERR_OUT_OF_RANGE, "/materials", "expected at least one material");
@@ -507,7 +601,7 @@ void parse_materials(const json& doc, Scheme& s) {
     if (!valid_material_name(it.key()))
       fail(ENTRAIN_ERR_OUT_OF_RANGE, ptr,
            "material name '" + it.key() + "' must be 1-63 characters of [a-z0-9_-]");
-    s.materials.push_back(parse_material(it.key(), it.value(), ptr));
+    s.materials.push_back(parse_material(it.key(), it.value(), ptr, version));
   }
 }
 
@@ -517,11 +611,12 @@ Scheme parse_scheme(const char* data, size_t size) {
   const json doc = parse_json(data, size);
   expect_object(doc, "", "a scheme document");
   check_keys(doc, "", {"format", "version", "name", "description", "provenance", "notes", "materials"});
-  check_format_and_version(doc);
+  const int version = check_format_and_version(doc);
   Scheme s;
+  s.version = version;
   parse_header(doc, s);
   parse_provenance(doc, s);
-  parse_materials(doc, s);
+  parse_materials(doc, version, s);
   return s;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "common/constants.hpp"
 #include "entrain/entrain.h"
@@ -38,11 +39,19 @@ inline double cohesion_gamma_N_m(const entrain_material_params& p, double d, dou
   }
 }
 
-// Eq. 12, square-root form (the loader converts the squared form).
+// Eq. 12, square-root form (the loader converts the squared form), or the version 2 form
+// eq12-cohesion-power: u*t = A_N sqrt(((rho_p - rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi)),
+// F_phi = gamma d and G the grain weight, so that the bracket is dimensionless and c_phi =
+// (pi/6) rho_p / (rho_p - rho_f), n_phi = 1 is Eq. 12 itself.
 inline double threshold_u_star(const entrain_material_params& p, const entrain_constants& c,
                                double d, double gamma) {
   const double rho_f = c.air_density_kg_m3;
   const double buoyant = (p.particle_density_kg_m3 - rho_f) / rho_f * c.gravity_m_s2 * d;
+  if (p.threshold_form == 1) {
+    const double f_over_G = gamma * d / grain_weight_N(p.particle_density_kg_m3, d, c.gravity_m_s2);
+    return p.A_N_sqrt *
+           std::sqrt(buoyant * (1.0 + p.threshold_c_phi * std::pow(f_over_G, p.threshold_n_phi)));
+  }
   return p.A_N_sqrt * std::sqrt(buoyant + gamma / (rho_f * d));
 }
 
@@ -51,6 +60,16 @@ inline double threshold_u_star(const entrain_material_params& p, const entrain_c
 inline double rate_per_m2_s(double xi, double u_star, double u_star_t, double d) {
   if (!(u_star > u_star_t)) return 0.0;
   return xi * ((u_star - u_star_t) * (u_star + u_star_t) / u_star) / (d * d * d);
+}
+
+// The material's rate form: Eq. 13 (form 0, the function above, bit for bit) or the version 2
+// form eq13-ratio-power, Eq. 13 times (u*/u*t)^m: zero at and below the threshold, continuous
+// there, and not finite (NaN) for u*t = 0, where the ratio has no meaning.
+inline double rate_per_m2_s(const entrain_material_params& p, double u_star, double u_star_t,
+                            double d) {
+  if (p.rate_form == 0) return rate_per_m2_s(p.xi, u_star, u_star_t, d);
+  if (!(u_star_t > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  return rate_per_m2_s(p.xi, u_star, u_star_t, d) * std::pow(u_star / u_star_t, p.rate_m);
 }
 
 }  // namespace entrain::detail

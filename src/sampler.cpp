@@ -75,8 +75,98 @@ inline void speed_params(const LaunchSetup& s, double u_star, double& median, do
   }
 }
 
+#if defined(__GNUC__)
+#define ENTRAIN_INLINE __attribute__((always_inline)) inline
+// Inlined into the kernel of each instruction set, whose target the lambda does not inherit.
+#define ENTRAIN_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define ENTRAIN_INLINE inline
+#define ENTRAIN_LAMBDA_INLINE
+#endif
+
+constexpr double kInvLn2 = 1.4426950408889634;  // 1 / ln 2
+
+// The draws of one element under the version 2 shapes (docs/scheme-format.md, "Sampling
+// draws"). Four uniforms u1..u4 (M::in(0..3)): radii -2 ln u1, -2 ln u3 and angles 2 pi u2,
+// 2 pi u4 of two Box-Muller pairs A and B, and the exponential variates E = -ln u1, -ln u3 a
+// Weibull takes (X = scale E^(1/k)). Each variate uses its own uniforms, so speed, alpha and
+// beta stay independent:
+//   Weibull speed, lognormal alpha: speed E(u1); alpha, beta the normals of pair B.
+//   lognormal speed, Weibull alpha: speed, beta the normals of pair A; alpha E(u3).
+//   both Weibull: speed E(u1), alpha E(u3), beta the normal sqrt(-2 ln u2) cos(2 pi u4).
+// Gives V, alpha and beta (clamped as in version 1); the same operations for both transforms,
+// with M's log, exp and Box-Muller angle.
+template <bool SW, bool AW, class M>
+ENTRAIN_INLINE void forms_draws(const LaunchSetup& s, const M& m, double median, double sigma,
+                                double& V, double& al, double& be) {
+  const entrain_material_params& p = s.p;
+  const double rA2 = -2.0 * m.log(m.uniform(0));
+  const double rB2 = -2.0 * m.log(m.uniform(2));
+  double z_speed = 0.0, z_alpha = 0.0, z_beta;
+  if constexpr (SW && AW) {
+    double sB, cB;
+    m.sincos_2pi(3, sB, cB);
+    z_beta = std::sqrt(-2.0 * m.log(m.uniform(1))) * cB;
+  } else if constexpr (SW) {
+    double sB, cB;
+    m.sincos_2pi(3, sB, cB);
+    const double rB = std::sqrt(rB2);
+    z_alpha = rB * sB;
+    z_beta = rB * cB;
+  } else {
+    double sA, cA;
+    m.sincos_2pi(1, sA, cA);
+    const double rA = std::sqrt(rA2);
+    z_speed = rA * cA;
+    z_beta = rA * sA;
+  }
+  if constexpr (SW)
+    V = median * m.exp(m.log(0.5 * rA2 * kInvLn2) / p.speed_weibull_k);  // median (E / ln 2)^(1/k)
+  else
+    V = median * m.exp(sigma * z_speed);
+  double a;
+  if constexpr (AW)
+    a = p.alpha_weibull_scale_rad * m.exp(m.log(0.5 * rB2) / p.alpha_weibull_k);
+  else
+    a = p.alpha_median_rad * m.exp(p.alpha_sigma_ln * z_alpha);
+  al = a < 0.0 ? 0.0 : (a > kHalfPi ? kHalfPi : a);
+  const double b = p.beta_mean_rad + p.beta_std_rad * z_beta;
+  be = b < -kHalfPi ? -kHalfPi : (b > kHalfPi ? kHalfPi : b);
+}
+
+// forms_draws' uniforms and functions for the exact transform: 53-bit uniforms, libm.
+struct ExactDraws {
+  double u[4];
+  double uniform(int i) const { return u[i]; }
+  static double log(double x) { return std::log(x); }
+  static double exp(double x) { return std::exp(x); }
+  void sincos_2pi(int i, double& s, double& c) const {
+    s = std::sin(2.0 * kPi * u[i]);
+    c = std::cos(2.0 * kPi * u[i]);
+  }
+};
+
+// The exact transform under the version 2 shapes.
+template <bool SW, bool AW>
+void launch_exact_forms(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
+                        const double* sigma, double* u, double* v, double* w) {
+  for (size_t i = 0; i < n; ++i) {
+    const philox4x32_ctr_t a = philox(s.seed, s.purpose, id[i], s.step, 0);
+    const philox4x32_ctr_t b = philox(s.seed, s.purpose, id[i], s.step, 1);
+    const ExactDraws m{{u53(a.v[0], a.v[1]), u53(a.v[2], a.v[3]), u53(b.v[0], b.v[1]), u53(b.v[2], b.v[3])}};
+    double V, al, be;
+    forms_draws<SW, AW>(s, m, median[i], sigma[i], V, al, be);
+    compose(V, std::cos(al), std::sin(al), std::cos(be), std::sin(be), u[i], v[i], w[i]);
+  }
+}
+
 void launch_exact(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
                   const double* sigma, double* u, double* v, double* w) {
+  if (s.speed_weibull || s.alpha_weibull) {
+    if (s.speed_weibull && s.alpha_weibull) return launch_exact_forms<true, true>(s, n, id, median, sigma, u, v, w);
+    if (s.speed_weibull) return launch_exact_forms<true, false>(s, n, id, median, sigma, u, v, w);
+    return launch_exact_forms<false, true>(s, n, id, median, sigma, u, v, w);
+  }
   const entrain_material_params& p = s.p;
   for (size_t i = 0; i < n; ++i) {
     const philox4x32_ctr_t a = philox(s.seed, s.purpose, id[i], s.step, 0);
@@ -125,14 +215,34 @@ struct FastScratch {
   double ca[kBlock], sa[kBlock], cb[kBlock], sb[kBlock];    // cos and sin of alpha, beta
 };
 
-#if defined(__GNUC__)
-#define ENTRAIN_INLINE __attribute__((always_inline)) inline
-// Inlined into the kernel of each instruction set, whose target the lambda does not inherit.
-#define ENTRAIN_LAMBDA_INLINE __attribute__((always_inline))
-#else
-#define ENTRAIN_INLINE inline
-#define ENTRAIN_LAMBDA_INLINE
-#endif
+// forms_draws' uniforms and functions for the fast transform: the element's Philox words,
+// 32-bit uniforms, the own polynomials (bit-identical in every clone).
+struct FastDraws {
+  uint64_t w[4];
+  ENTRAIN_INLINE double uniform(int i) const { return fast::uniform32_t(w[i]); }
+  static ENTRAIN_INLINE double log(double x) { return fast::log_t(x); }
+  static ENTRAIN_INLINE double exp(double x) { return fast::exp_t(x); }
+  ENTRAIN_INLINE void sincos_2pi(int i, double& s, double& c) const { fast::sincos_2pi_word_t(w[i], s, c); }
+};
+
+// The fast transform's draws under the version 2 shapes: V, alpha and beta into t.z0..z2,
+// where the lognormal passes leave them.
+template <bool SW, bool AW>
+ENTRAIN_INLINE void fast_forms_pass(const LaunchSetup& s, size_t n, const double* median,
+                                    const double* sigma, FastScratch& t) {
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) {
+    const FastDraws m{{t.w0[j], t.w1[j], t.w2[j], t.w3[j]}};
+    forms_draws<SW, AW>(s, m, median[j], sigma[j], t.z0[j], t.z1[j], t.z2[j]);
+  }
+}
+
+ENTRAIN_INLINE void fast_forms(const LaunchSetup& s, size_t n, const double* median,
+                               const double* sigma, FastScratch& t) {
+  if (s.speed_weibull && s.alpha_weibull) return fast_forms_pass<true, true>(s, n, median, sigma, t);
+  if (s.speed_weibull) return fast_forms_pass<true, false>(s, n, median, sigma, t);
+  fast_forms_pass<false, true>(s, n, median, sigma, t);
+}
 
 // Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
 inline bool in_u_star(double x) { return x >= 0.0 && x <= std::numeric_limits<double>::max(); }
@@ -174,11 +284,11 @@ ENTRAIN_SIMD
   for (size_t j = j0; j < n; ++j) body(Scalar{}, j);
 }
 
-// The fast transform of one block after its Philox words are in t.w0..w3.
+// The version 1 draws of the fast transform: Box-Muller normals, then the lognormal speed
+// and alpha and the normal beta, into t.z0..z2.
 template <int K>
-ENTRAIN_INLINE size_t fast_passes(const LaunchSetup& s, size_t n, const double* median,
-                                  const double* sigma, const uint64_t* ok, FastScratch& t,
-                                  double* u, double* v, double* w) {
+ENTRAIN_INLINE void lognormal_passes(const LaunchSetup& s, size_t n, const double* median,
+                                     const double* sigma, FastScratch& t) {
   // Box-Muller: both normals of (w0, w1), one of (w2, w3).
   each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
     using D = decltype(L);
@@ -218,6 +328,12 @@ ENTRAIN_SIMD
     const T be = bm + bs * D::ld(t.z2 + j);
     D::st(t.z2 + j, fast::select(be < -kHalfPi, T(-kHalfPi), fast::select(be > kHalfPi, T(kHalfPi), be)));
   });
+}
+
+// The vector from V, alpha and beta in t.z0..z2, with the checks of sample_launch folded in.
+template <int K>
+ENTRAIN_INLINE size_t geometry_passes(const LaunchSetup& s, size_t n, const uint64_t* ok,
+                                      FastScratch& t, double* u, double* v, double* w) {
   each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
     using D = decltype(L);
     typename D::T sa, ca;
@@ -248,6 +364,19 @@ ENTRAIN_SIMD_SUM_NB
     nb += bad ? 1 : 0;
   }
   return nb;
+}
+
+// The fast transform of one block after its Philox words are in t.w0..w3.
+template <int K>
+ENTRAIN_INLINE size_t fast_passes(const LaunchSetup& s, size_t n, const double* median,
+                                  const double* sigma, const uint64_t* ok, FastScratch& t,
+                                  double* u, double* v, double* w) {
+  if (s.speed_weibull || s.alpha_weibull) {
+    fast_forms(s, n, median, sigma, t);
+  } else {
+    lognormal_passes<K>(s, n, median, sigma, t);
+  }
+  return geometry_passes<K>(s, n, ok, t, u, v, w);
 }
 
 // One block of the fast transform: Philox words, then the passes. One form per instruction
@@ -494,7 +623,7 @@ size_t sample_counts(const CountSetup& s, const Walk& wk, entrain_view u_star, e
     } else {
       ut = at(u_star_t, c);
     }
-    const double lambda = rate_per_m2_s(s.p.xi, us, ut, dd) * A * s.dt_s * s.inv_weight;
+    const double lambda = rate_per_m2_s(s.p, us, ut, dd) * A * s.dt_s * s.inv_weight;
     bool ok = true;
     if (s.check)
       ok = good_u_star(us) && good_diameter(dd) && std::isfinite(A) && A >= 0.0 &&

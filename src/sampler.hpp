@@ -16,6 +16,9 @@ struct LaunchSetup {
   uint32_t seed, purpose, step;
   double gravity_m_s2;
   entrain_material_params p;
+  // Version 2 shapes in use (docs/scheme-format.md, "Sampling draws"): a Weibull speed (scheme
+  // launch law only) and a Weibull alpha. Both false: the lognormal draws of version 1.
+  bool speed_weibull = false, alpha_weibull = false;
 };
 
 struct CountSetup {

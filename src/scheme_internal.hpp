@@ -18,6 +18,7 @@ struct Material {
 struct Scheme {
   std::string name;
   std::string producer;
+  int version = 1;  // the file's format version
   std::vector<Material> materials;
 };
 

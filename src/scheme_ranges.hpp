@@ -34,4 +34,13 @@ inline constexpr Range kAlpha_deg = Range{0.0, 90.0, false, false};
 inline constexpr Range kBetaMean_deg = Range{-90.0, 90.0, false, false};
 inline constexpr Range kAngleStd_deg = Range::open_closed(0.0, 1e3);
 
+// Format version 2 forms: the generalised Eq. 12's cohesion efficiency and exponent, the
+// exponent of Eq. 13's (u*/u*t) factor, the Weibull shapes and scale, and the launch reference
+// height above the bed surface in grain diameters.
+inline constexpr Range kCohesionEfficiency = Range::closed(0.0, 1e3);
+inline constexpr Range kCohesionExponent = Range::closed(0.1, 4.0);
+inline constexpr Range kRateRatioExponent = Range::closed(-5.0, 10.0);
+inline constexpr Range kWeibullShape = Range::closed(0.2, 50.0);
+inline constexpr Range kLaunchReferenceHeight_d = Range::closed(0.0, 100.0);
+
 }  // namespace entrain::detail::scheme_ranges

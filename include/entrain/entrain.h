@@ -43,7 +43,7 @@ typedef enum entrain_status {
 /* Versions of the scheme file format this library reads. */
 #define ENTRAIN_SCHEME_FORMAT_NAME "entrain-scheme"
 #define ENTRAIN_SCHEME_FORMAT_VERSION_MIN 1
-#define ENTRAIN_SCHEME_FORMAT_VERSION_MAX 1
+#define ENTRAIN_SCHEME_FORMAT_VERSION_MAX 2
 
 #define ENTRAIN_ERROR_MESSAGE_SIZE 512
 #define ENTRAIN_ERROR_POINTER_SIZE 256
@@ -146,6 +146,16 @@ typedef struct entrain_material_params {
   double speed_a_m_s, speed_b, speed_std_m_s; /* rules 1, 2: the file's line and std */
   double alpha_median_rad, alpha_sigma_ln;
   double beta_mean_rad, beta_std_rad;
+  /* Format version 2 forms (docs/scheme-format.md); a version 1 file gives form 0 / shape 0. */
+  int threshold_form;              /* 0: Eq. 12 (jia-wang-eq12); 1: eq12-cohesion-power */
+  double threshold_c_phi, threshold_n_phi; /* form 1: u*t^2 = A_N^2 ((rho_p-rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi) */
+  int rate_form;                   /* 0: Eq. 13 (shao-2008-eq13); 1: Eq. 13 times (u* / u*t)^m (eq13-ratio-power) */
+  double rate_m;                   /* form 1's exponent m */
+  int speed_shape;                 /* 0: lognormal; 1: Weibull with median a + b u* (speed_median_*) and shape k */
+  double speed_weibull_k;
+  int alpha_shape;                 /* 0: lognormal (alpha_median_rad, alpha_sigma_ln); 1: Weibull */
+  double alpha_weibull_scale_rad, alpha_weibull_k;
+  double launch_reference_height_d; /* height of the launch point above the bed surface, in d */
 } entrain_material_params;
 
 /* ---- version --------------------------------------------------------------------------- */
@@ -182,14 +192,23 @@ ENTRAIN_API entrain_status entrain_scheme_fit_info(const entrain_scheme* scheme,
                                                    const char* field, entrain_fit_info* out,
                                                    entrain_error* err);
 
+/* Height above the bed surface, in grain diameters, at which the material's launch vectors hold
+ * (the fitting DEM's take-off criterion: grain centre that far above H_bed). A host inserts a
+ * launched grain's centre there (docs/runtime.md). 1.0 for files that do not give it. */
+ENTRAIN_API entrain_status entrain_scheme_launch_reference_height(const entrain_scheme* scheme,
+                                                                  int material, double* height_d,
+                                                                  entrain_error* err);
+
 /* ---- deterministic --------------------------------------------------------------------- */
-/* Eq. 12: u*t = A_N sqrt(((rho_p - rho_f)/rho_f) g d + gamma/(rho_f d)). */
+/* Eq. 12: u*t = A_N sqrt(((rho_p - rho_f)/rho_f) g d + gamma/(rho_f d)), or the material's
+ * version 2 threshold form. */
 ENTRAIN_API entrain_status entrain_threshold(const entrain_scheme* scheme, int material,
                                              double diameter_m, int cohesion_kind,
                                              double cohesion_value,
                                              const entrain_constants* constants,
                                              double* u_star_t_m_s, entrain_error* err);
-/* Eq. 13: N_e = xi u* (1 - u*t^2/u*^2) d^-3 grains m^-2 s^-1 for u* > u*t, else 0. */
+/* Eq. 13: N_e = xi u* (1 - u*t^2/u*^2) d^-3 grains m^-2 s^-1 for u* > u*t, else 0, or the
+ * material's version 2 rate form (eq13-ratio-power needs u*t > 0). */
 ENTRAIN_API entrain_status entrain_rate(const entrain_scheme* scheme, int material,
                                         double diameter_m, double u_star_m_s,
                                         double u_star_t_m_s, double* rate_per_m2_s,

@@ -93,6 +93,14 @@ class Scheme {
     return p;
   }
 
+  // Height above the bed surface (grain diameters) where the launch vectors hold.
+  double launch_reference_height_d(int material) const {
+    entrain_error e{};
+    double h = 0.0;
+    detail::check(entrain_scheme_launch_reference_height(get(), material, &h, &e), e);
+    return h;
+  }
+
   // Eq. 12.
   double threshold(int material, double diameter_m,
                    entrain_cohesion_kind kind = ENTRAIN_COHESION_SCHEME_DEFAULT,

@@ -81,6 +81,7 @@ module entrain
   public :: entrain_scheme_free, entrain_material_index, entrain_threshold, entrain_rate
   public :: entrain_expected_count, entrain_counts_2d, entrain_launch_1d
   public :: c_entrain_sample_counts, c_entrain_sample_launch
+  public :: entrain_launch_reference_height
 
   interface
     function c_version() bind(c, name="entrain_version_string") result(p)
@@ -133,6 +134,15 @@ module entrain
       real(c_double), value :: d, value
       type(c_ptr), value :: constants
       real(c_double), intent(out) :: ut
+      type(entrain_error_t), intent(inout) :: err
+      integer(c_int) :: st
+    end function
+    function c_launch_reference_height(s, m, h, err) &
+        bind(c, name="entrain_scheme_launch_reference_height") result(st)
+      import :: c_ptr, c_int, c_double, entrain_error_t
+      type(c_ptr), value :: s
+      integer(c_int), value :: m
+      real(c_double), intent(out) :: h
       type(entrain_error_t), intent(inout) :: err
       integer(c_int) :: st
     end function
@@ -318,6 +328,17 @@ contains
     type(entrain_error_t), intent(inout) :: err
     integer(c_int) :: st
     st = c_material_index(scheme, name // c_null_char, material, err)
+  end function
+
+  ! Height above the bed surface, in grain diameters, where the material's launch vectors hold:
+  ! a host inserts a launched grain's centre there (1 for files that do not give it).
+  function entrain_launch_reference_height(scheme, material, height_d, err) result(st)
+    type(c_ptr), intent(in) :: scheme
+    integer(c_int), intent(in) :: material
+    real(c_double), intent(out) :: height_d
+    type(entrain_error_t), intent(inout) :: err
+    integer(c_int) :: st
+    st = c_launch_reference_height(scheme, material, height_d, err)
   end function
 
   ! Eq. 12. constants: optional host constants (g, air density, viscosity).

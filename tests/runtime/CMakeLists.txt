@@ -7,7 +7,8 @@ add_executable(entrain_runtime_tests
   test_physics.cpp
   test_sampler.cpp
   test_fastmath.cpp
-  test_cpp_api.cpp)
+  test_cpp_api.cpp
+  test_forms.cpp)
 target_link_libraries(entrain_runtime_tests PRIVATE entrain::entrain entrain_common GTest::gtest_main GSL::gsl
                       Threads::Threads entrain_warnings)
 # White-box tests of the fast transforms include the private header.
@@ -26,7 +27,8 @@ if(ENTRAIN_BUILD_FORTRAN AND TARGET entrain_fortran)
   add_executable(entrain_fortran_status_test test_fortran_status.f90)
   target_link_libraries(entrain_fortran_status_test PRIVATE entrain_fortran)
   target_compile_options(entrain_fortran_status_test PRIVATE -std=f2008 -Wall -Wextra)
-  add_test(NAME runtime.fortran_status_codes COMMAND entrain_fortran_status_test)
+  add_test(NAME runtime.fortran_status_codes COMMAND entrain_fortran_status_test
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/forms-v2.json)
   set_tests_properties(runtime.fortran_status_codes PROPERTIES LABELS "runtime")
 endif()
 

@@ -7,7 +7,7 @@ program test_fortran_status
   integer :: failures = 0, n
   type(entrain_error_t) :: err
   type(c_ptr) :: s
-  real(c_double) :: ut
+  real(c_double) :: ut, h
 
   call check(ENTRAIN_OK, "ENTRAIN_OK")
   call check(ENTRAIN_BAD_ELEMENTS, "ENTRAIN_BAD_ELEMENTS")
@@ -48,6 +48,15 @@ program test_fortran_status
     print *, "threshold", ut
     failures = failures + 1
   end if
+  ! The launch reference height: the seed's 1 d for a file without the field, a status for a
+  ! bad material index.
+  if (entrain_launch_reference_height(s, 0, h, err) /= ENTRAIN_OK) failures = failures + 1
+  if (h /= 1.0_c_double) then
+    print *, "launch reference height", h
+    failures = failures + 1
+  end if
+  if (entrain_launch_reference_height(s, 7, h, err) /= ENTRAIN_ERR_INVALID_ARGUMENT) failures = failures + 1
+  call check_version2_height()
   call check_size_errors(s)
   call entrain_scheme_free(s)
   if (failures /= 0) then
@@ -57,6 +66,31 @@ program test_fortran_status
   print *, "Fortran status codes match status.def:", n
 
 contains
+
+  ! A version 2 file's launch reference height comes through the module (tests/runtime/data/
+  ! forms-v2.json, passed as the first argument: material 0 "all-new" gives 1.5 d).
+  subroutine check_version2_height()
+    character(len=4096) :: path
+    type(c_ptr) :: v2
+    real(c_double) :: hv
+    call get_command_argument(1, path)
+    if (len_trim(path) == 0) then
+      print *, "no version 2 test file given"
+      failures = failures + 1
+      return
+    end if
+    if (entrain_scheme_load_file(trim(path), v2, err) /= ENTRAIN_OK) then
+      print *, "load: ", entrain_error_message(err)
+      failures = failures + 1
+      return
+    end if
+    if (entrain_launch_reference_height(v2, 0, hv, err) /= ENTRAIN_OK) failures = failures + 1
+    if (hv /= 1.5_c_double) then
+      print *, "version 2 launch reference height", hv
+      failures = failures + 1
+    end if
+    call entrain_scheme_free(v2)
+  end subroutine
 
   ! The array wrappers refuse mismatched sizes with ENTRAIN_ERR_INVALID_ARGUMENT and a message
   ! naming the argument and the expected size.

@@ -227,7 +227,7 @@ TEST(LoaderErrors, UnknownVersionAndFormat) {
   Loaded v(mutate("\"version\": 1", "\"version\": 7"));
   EXPECT_EQ(v.st, ENTRAIN_ERR_UNKNOWN_VERSION);
   EXPECT_STREQ(v.e.json_pointer, "/version");
-  EXPECT_NE(std::string(v.e.message).find("versions 1 to 1"), std::string::npos) << v.e.message;
+  EXPECT_NE(std::string(v.e.message).find("versions 1 to 2"), std::string::npos) << v.e.message;
   Loaded f(mutate("\"format\": \"entrain-scheme\"", "\"format\": \"entrain-scene\""));
   EXPECT_EQ(f.st, ENTRAIN_ERR_UNKNOWN_FORMAT);
   EXPECT_STREQ(f.e.json_pointer, "/format");

@@ -1,0 +1,383 @@
+// Scheme format version 2 (docs/scheme-format.md, "Version 2 forms"): the named threshold, rate
+// and launch forms against hand-computed values and their analytic moments, the launch
+// reference height, reproducibility of the new draws, and the version 2 parse errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/constants.hpp"
+#include "entrain/entrain.h"
+#include "entrain/entrain.hpp"
+
+namespace {
+
+constexpr double kDeg = entrain::common::kRadPerDegree;
+const std::string kFormsPath = ENTRAIN_TEST_DATA_DIR "/forms-v2.json";
+const std::string kDefaultPath = ENTRAIN_SOURCE_DIR "/schemes/jia-wang-table3.json";
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The forms file with the first `from` replaced by `to`.
+std::string forms_with(const std::string& from, const std::string& to) {
+  std::string t = slurp(kFormsPath);
+  const auto pos = t.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) t.replace(pos, from.size(), to);
+  return t;
+}
+
+struct Loaded {
+  entrain_scheme* s = nullptr;
+  entrain_error e{};
+  entrain_status st = ENTRAIN_OK;
+  explicit Loaded(const std::string& text) { st = entrain_scheme_load_buffer(text.data(), text.size(), &s, &e); }
+  ~Loaded() { entrain_scheme_free(s); }
+  int material(const char* name) {
+    int m = -1;
+    EXPECT_EQ(entrain_scheme_material_index(s, name, &m, nullptr), ENTRAIN_OK) << name;
+    return m;
+  }
+};
+
+TEST(Forms, ReferenceHeightOfAVersion1FileIsOneDiameter) {
+  const entrain::Scheme s = entrain::Scheme::load_default();
+  for (int m = 0; m < s.material_count(); ++m) EXPECT_EQ(s.launch_reference_height_d(m), 1.0);
+  double h = -1.0;
+  entrain_error e{};
+  EXPECT_EQ(entrain_scheme_launch_reference_height(s.get(), 2, &h, &e), ENTRAIN_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(e.message).find("material index 2"), std::string::npos) << e.message;
+  EXPECT_EQ(entrain_scheme_launch_reference_height(s.get(), 0, nullptr, &e), ENTRAIN_ERR_NULL_ARGUMENT);
+  EXPECT_EQ(entrain_scheme_launch_reference_height(nullptr, 0, &h, &e), ENTRAIN_ERR_NULL_ARGUMENT);
+  EXPECT_THROW(s.launch_reference_height_d(5), entrain::Error);
+}
+
+TEST(Forms, Version2FileLoadsEveryForm) {
+  Loaded l(slurp(kFormsPath));
+  ASSERT_EQ(l.st, ENTRAIN_OK) << l.e.message << " at " << l.e.json_pointer;
+  entrain_material_params p{};
+  ASSERT_EQ(entrain_scheme_material_params(l.s, l.material("all-new"), &p, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(p.threshold_form, 1);
+  EXPECT_EQ(p.threshold_c_phi, 0.9);
+  EXPECT_EQ(p.threshold_n_phi, 0.5);
+  EXPECT_EQ(p.rate_form, 1);
+  EXPECT_EQ(p.rate_m, 2.0);
+  EXPECT_EQ(p.speed_shape, 1);
+  EXPECT_EQ(p.speed_weibull_k, 3.5);
+  EXPECT_EQ(p.speed_median_a_m_s, 0.1);
+  EXPECT_EQ(p.speed_median_b, 0.25);
+  EXPECT_EQ(p.alpha_shape, 1);
+  EXPECT_DOUBLE_EQ(p.alpha_weibull_scale_rad, 15.0 * kDeg);
+  EXPECT_EQ(p.alpha_weibull_k, 1.4);
+  EXPECT_EQ(p.launch_reference_height_d, 1.5);
+  entrain_fit_info fi{};
+  ASSERT_EQ(entrain_scheme_fit_info(l.s, l.material("all-new"), "/threshold/c_phi", &fi, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(fi.ci95_lo, 0.5);
+  EXPECT_EQ(fi.n, 8);
+  double h = 0.0;
+  ASSERT_EQ(entrain_scheme_launch_reference_height(l.s, l.material("weibull-speed"), &h, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(h, 0.0);
+  ASSERT_EQ(entrain_scheme_launch_reference_height(l.s, l.material("seed-forms"), &h, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(h, 1.0);  // field absent: the seed's 1 d
+  // A Weibull speed given by its mean: median = mean (ln 2)^(1/k) / Gamma(1 + 1/k); k = 2 by hand
+  // (Python): sqrt(ln 2) / Gamma(1.5) = 0.9394372786996512.
+  ASSERT_EQ(entrain_scheme_material_params(l.s, l.material("weibull-mean"), &p, nullptr), ENTRAIN_OK);
+  EXPECT_NEAR(p.speed_median_a_m_s, 0.1 * 0.9394372786996512, 1e-16);
+  EXPECT_NEAR(p.speed_median_b, 0.25 * 0.9394372786996512, 1e-16);
+}
+
+// eq12-cohesion-power: u*t = A_N sqrt(((rho_p - rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi)).
+TEST(Forms, CohesionPowerThresholdMatchesHandValues) {
+  const entrain::Scheme s = entrain::Scheme::load_file(kFormsPath);
+  const int m = s.material("all-new");
+  // By hand (Python): A_N = 0.2, c_phi = 0.9, n_phi = 0.5, default F_phi = 2 G, d = 200 um.
+  EXPECT_NEAR(s.threshold(m, 2e-4), 0.620715209457339, 1e-14);
+  EXPECT_NEAR(s.threshold(m, 2e-4, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 0.0), 0.4117300086221552, 1e-14);
+  // The same cohesion given as F_phi in newtons and as gamma = F_phi / d.
+  const double G = 2650.0 * (entrain::common::kPi / 6.0) * 2e-4 * 2e-4 * 2e-4 * 9.8;
+  EXPECT_NEAR(s.threshold(m, 2e-4, ENTRAIN_COHESION_F_PHI_N, 2.0 * G), 0.620715209457339, 1e-14);
+  EXPECT_NEAR(s.threshold(m, 2e-4, ENTRAIN_COHESION_GAMMA_N_M, 2.0 * G / 2e-4), 0.620715209457339, 1e-14);
+}
+
+// With c_phi = (pi/6) rho_p / (rho_p - rho_f) and n_phi = 1 the generalised form is Eq. 12.
+TEST(Forms, CohesionPowerReducesToEq12) {
+  const double c_phi = (entrain::common::kPi / 6.0) * 2650.0 / (2650.0 - 1.225);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "\"value\": %.17g,", c_phi);
+  std::string text = forms_with("\"value\": 0.9,", buf);
+  const auto pos = text.find("\"n_phi\": 0.5");
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, 12, "\"n_phi\": 1.0");
+  const entrain::Scheme gen = entrain::Scheme::load_buffer(text);
+  const entrain::Scheme seed = entrain::Scheme::load_default();
+  // seed sand: A_N = 0.111; the generalised form at A_N 0.2: compare ratios.
+  for (double d : {1e-4, 2e-4, 5e-4})
+    for (double f : {0.0, 2.0, 10.0, 50.0}) {
+      const double a = gen.threshold(gen.material("all-new"), d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f) / 0.2;
+      const double b = seed.threshold(seed.material("sand"), d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f) / 0.111;
+      EXPECT_NEAR(a / b, 1.0, 1e-15) << d << " " << f;
+    }
+}
+
+// eq13-ratio-power: N_e = xi u* (1 - u*t^2/u*^2) (u*/u*t)^m d^-3.
+TEST(Forms, RatioPowerRateMatchesHandValues) {
+  const entrain::Scheme s = entrain::Scheme::load_file(kFormsPath);
+  const int m = s.material("all-new");
+  // By hand: xi = 0.005, m = 2, u* = 0.6, u*t = 0.4, d = 200 um: 4.6875e8.
+  EXPECT_NEAR(s.rate(m, 2e-4, 0.6, 0.4), 4.6875e8, 4.6875e8 * 1e-14);
+  EXPECT_EQ(s.rate(m, 2e-4, 0.4, 0.4), 0.0);
+  EXPECT_EQ(s.rate(m, 2e-4, 0.3, 0.4), 0.0);
+  EXPECT_NEAR(s.expected_count(m, 2e-4, 0.6, 0.4, 1e-4, 1e-3), 4.6875e8 * 1e-7, 1e-5);
+  entrain_error e{};
+  double r = 0.0;
+  EXPECT_EQ(entrain_rate(s.get(), m, 2e-4, 0.6, 0.0, &r, &e), ENTRAIN_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(e.message).find("eq13-ratio-power"), std::string::npos) << e.message;
+  // The count kernel uses the same law.
+  const double us = 0.6, ut = 0.4, d = 2e-4, area = 1e-4;
+  std::vector<double> c(4), ex(4);
+  entrain_batch b{4, 1, 0, 1, 0};
+  ASSERT_EQ(entrain_sample_counts(s.get(), m, nullptr, 1, 1, &b, {&us, 0, 0}, {&d, 0, 0}, {&ut, 0, 0},
+                                  {&area, 0, 0}, 1e-6, {c.data(), 1, 0}, {ex.data(), 1, 0}, nullptr, nullptr),
+            ENTRAIN_OK);
+  for (double x : ex) EXPECT_NEAR(x, 4.6875e8 * 1e-10, 1e-12);
+}
+
+// A version 2 file naming the seed's forms samples exactly what the version 1 file does.
+TEST(Forms, SeedFormsInVersion2GiveVersion1Bits) {
+  const entrain::Scheme v2 = entrain::Scheme::load_file(kFormsPath);
+  std::string v1 = slurp(kFormsPath);
+  // The "seed-forms" material in version 1 spelling, alone.
+  Loaded l(v1);
+  ASSERT_EQ(l.st, ENTRAIN_OK);
+  entrain_material_params p2{};
+  ASSERT_EQ(entrain_scheme_material_params(l.s, l.material("seed-forms"), &p2, nullptr), ENTRAIN_OK);
+  const std::string text1 = R"({"format": "entrain-scheme", "version": 1, "name": "v1",
+    "provenance": {"producer": "test", "date": "2026-12-17"},
+    "materials": {"sand": {
+      "constants": {"particle_density_kg_m3": 2650.0, "air_density_kg_m3": 1.225, "gravity_m_s2": 9.8,
+                    "air_kinematic_viscosity_m2_s": 1.5e-5},
+      "threshold": {"law": "shao_lu_2000", "A_N": {"form": "squared", "value": 0.0123}},
+      "cohesion": {"rule": "F_phi_over_d", "default_F_phi_over_weight": 2.0},
+      "rate": {"law": "shao_2008", "xi": 0.01},
+      "takeoff_speed": {"distribution": "lognormal", "location": {"statistic": "median", "a_m_s": 0.1, "b": 0.25},
+                        "spread": {"rule": "constant_sigma_ln", "sigma_ln": 0.26}},
+      "takeoff_angle_alpha": {"distribution": "lognormal", "parameterization": "median_sigma_ln",
+                              "median_deg": 12.0, "sigma_ln": 0.8},
+      "lateral_angle_beta": {"distribution": "normal", "mean_deg": 0.0, "std_deg": 7.0}}}})";
+  const entrain::Scheme s1 = entrain::Scheme::load_buffer(text1);
+  EXPECT_EQ(s1.threshold(0, 2e-4), v2.threshold(v2.material("seed-forms"), 2e-4));
+  EXPECT_EQ(s1.rate(0, 2e-4, 0.5, 0.3), v2.rate(v2.material("seed-forms"), 2e-4, 0.5, 0.3));
+  for (bool fast : {false, true}) {
+    const size_t n = 777;
+    std::vector<double> us(n), a(3 * n), b(3 * n);
+    for (size_t i = 0; i < n; ++i) us[i] = 0.2 + 0.001 * double(i);
+    const double d = 2e-4;
+    entrain::Options o;
+    o.fast(fast);
+    const entrain_batch bt{n, 1, 5, 1, 0};
+    s1.sample_launch(0, &o, 9, 3, bt, {us.data(), 1, 0}, {&d, 0, 0}, {a.data(), 1, 0}, {a.data() + n, 1, 0},
+                     {a.data() + 2 * n, 1, 0});
+    v2.sample_launch(v2.material("seed-forms"), &o, 9, 3, bt, {us.data(), 1, 0}, {&d, 0, 0}, {b.data(), 1, 0},
+                     {b.data() + n, 1, 0}, {b.data() + 2 * n, 1, 0});
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0) << fast;
+  }
+}
+
+struct Sample {
+  std::vector<double> speed, alpha, beta;
+};
+
+// n launch vectors of one material at one u*, as speed, alpha = atan2(w, u), beta = atan(v/u).
+Sample launch(const entrain::Scheme& s, int m, bool fast, size_t n, double u_star, size_t chunk = 0) {
+  std::vector<double> u(n), v(n), w(n);
+  const double d = 2e-4;
+  entrain::Options o;
+  o.fast(fast);
+  if (chunk == 0) chunk = n;
+  for (size_t lo = 0; lo < n; lo += chunk) {
+    const size_t k = std::min(chunk, n - lo);
+    const entrain_batch b{k, 1, lo, 1, 0};
+    s.sample_launch(m, &o, 42, 7, b, {&u_star, 0, 0}, {&d, 0, 0}, {u.data() + lo, 1, 0}, {v.data() + lo, 1, 0},
+                    {w.data() + lo, 1, 0});
+  }
+  Sample r;
+  for (size_t i = 0; i < n; ++i) {
+    r.speed.push_back(std::sqrt(u[i] * u[i] + v[i] * v[i] + w[i] * w[i]));
+    r.alpha.push_back(std::atan2(w[i], u[i]));
+    r.beta.push_back(u[i] > 0.0 ? std::atan(v[i] / u[i]) : 0.0);
+  }
+  return r;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+TEST(Forms, Version2LaunchIsReproducibleAndSplitInvariant) {
+  const entrain::Scheme s = entrain::Scheme::load_file(kFormsPath);
+  for (const char* name : {"all-new", "weibull-speed", "weibull-alpha"})
+    for (bool fast : {false, true}) {
+      const int m = s.material(name);
+      const Sample a = launch(s, m, fast, 4099, 0.4);
+      const Sample b = launch(s, m, fast, 4099, 0.4);
+      EXPECT_TRUE(same_bits(a.speed, b.speed) && same_bits(a.alpha, b.alpha)) << name << fast;
+      for (size_t chunk : {1u, 3u, 17u, 255u, 256u, 257u}) {
+        const Sample c = launch(s, m, fast, 4099, 0.4, chunk);
+        EXPECT_TRUE(same_bits(a.speed, c.speed) && same_bits(a.alpha, c.alpha) && same_bits(a.beta, c.beta))
+            << name << " fast " << fast << " chunk " << chunk;
+      }
+    }
+}
+
+double mean_of(const std::vector<double>& x) {
+  double s = 0.0;
+  for (double v : x) s += v;
+  return s / double(x.size());
+}
+double std_of(const std::vector<double>& x) {
+  const double m = mean_of(x);
+  double s = 0.0;
+  for (double v : x) s += (v - m) * (v - m);
+  return std::sqrt(s / double(x.size() - 1));
+}
+double correlation(const std::vector<double>& x, const std::vector<double>& y) {
+  const double mx = mean_of(x), my = mean_of(y);
+  double sxy = 0.0, sxx = 0.0, syy = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  return sxy / std::sqrt(sxx * syy);
+}
+
+// Weibull with scale lambda and shape k: mean lambda Gamma(1 + 1/k), variance
+// lambda^2 (Gamma(1 + 2/k) - Gamma(1 + 1/k)^2).
+void expect_weibull_moments(const std::vector<double>& x, double scale, double k, const std::string& what) {
+  const double g1 = std::tgamma(1.0 + 1.0 / k), g2 = std::tgamma(1.0 + 2.0 / k);
+  const double mean = scale * g1, sd = scale * std::sqrt(g2 - g1 * g1);
+  const double n = double(x.size());
+  EXPECT_NEAR(mean_of(x), mean, 5.0 * sd / std::sqrt(n)) << what;
+  EXPECT_NEAR(std_of(x), sd, 5.0 * sd * std::sqrt(2.0 / n) * 1.5) << what;
+}
+
+void expect_lognormal_moments(const std::vector<double>& x, double median, double s, const std::string& what) {
+  const double mean = median * std::exp(0.5 * s * s), sd = mean * std::sqrt(std::expm1(s * s));
+  const double n = double(x.size());
+  EXPECT_NEAR(mean_of(x), mean, 5.0 * sd / std::sqrt(n)) << what;
+  EXPECT_NEAR(std_of(x), sd, 5.0 * sd * std::sqrt(2.0 / n) * 2.0) << what;
+}
+
+// A lognormal alpha is clamped at 90 deg (0.6 % of draws at median 12 deg, sigma_ln 0.8), which
+// moves its moments: its quartiles, below the clamp, are checked instead (5 standard errors).
+void expect_lognormal_quartiles(std::vector<double> x, double median, double s, const std::string& what) {
+  std::sort(x.begin(), x.end());
+  const double n = double(x.size());
+  for (double zq : {-0.6744897501960817, 0.0, 0.6744897501960817}) {
+    const double p = 0.5 * std::erfc(-zq / std::sqrt(2.0));
+    const double q = median * std::exp(s * zq);
+    const double pdf = std::exp(-0.5 * zq * zq) / (q * s * std::sqrt(2.0 * entrain::common::kPi));
+    const double se = std::sqrt(p * (1.0 - p) / n) / pdf;
+    EXPECT_NEAR(x[size_t(p * n)], q, 5.0 * se) << what << " quantile " << p;
+  }
+}
+
+TEST(Forms, Version2LaunchMomentsMatchTheForms) {
+  const entrain::Scheme s = entrain::Scheme::load_file(kFormsPath);
+  const double us = 0.4, median = 0.1 + 0.25 * us;
+  const double k_speed = 3.5, speed_scale = median / std::pow(std::log(2.0), 1.0 / k_speed);
+  const size_t n = 200000;
+  for (bool fast : {false, true}) {
+    const std::string tag = fast ? " fast" : " exact";
+    const Sample ww = launch(s, s.material("all-new"), fast, n, us);
+    expect_weibull_moments(ww.speed, speed_scale, k_speed, "all-new speed" + tag);
+    expect_weibull_moments(ww.alpha, 15.0 * kDeg, 1.4, "all-new alpha" + tag);
+    EXPECT_NEAR(mean_of(ww.beta), 0.0, 5.0 * 7.0 * kDeg / std::sqrt(double(n)));
+    EXPECT_NEAR(std_of(ww.beta), 7.0 * kDeg, 0.02 * 7.0 * kDeg);
+    const Sample wl = launch(s, s.material("weibull-speed"), fast, n, us);
+    expect_weibull_moments(wl.speed, speed_scale, k_speed, "weibull-speed speed" + tag);
+    expect_lognormal_quartiles(wl.alpha, 12.0 * kDeg, 0.8, "weibull-speed alpha" + tag);
+    EXPECT_NEAR(std_of(wl.beta), 7.0 * kDeg, 0.02 * 7.0 * kDeg);
+    const Sample lw = launch(s, s.material("weibull-alpha"), fast, n, us);
+    expect_lognormal_moments(lw.speed, median, 0.26, "weibull-alpha speed" + tag);
+    expect_weibull_moments(lw.alpha, 15.0 * kDeg, 1.4, "weibull-alpha alpha" + tag);
+    EXPECT_NEAR(std_of(lw.beta), 7.0 * kDeg, 0.02 * 7.0 * kDeg);
+    // Speed, alpha and beta come from separate uniforms: uncorrelated (5 sigma = 0.011).
+    for (const Sample* x : {&ww, &wl, &lw}) {
+      EXPECT_LT(std::fabs(correlation(x->speed, x->alpha)), 0.011) << tag;
+      EXPECT_LT(std::fabs(correlation(x->speed, x->beta)), 0.011) << tag;
+      EXPECT_LT(std::fabs(correlation(x->alpha, x->beta)), 0.011) << tag;
+    }
+  }
+}
+
+struct ErrorCase {
+  const char* from;
+  const char* to;
+  entrain_status status;
+  const char* pointer;
+  const char* in_message;
+};
+
+TEST(FormsErrors, NameTheFieldAndTheRange) {
+  const ErrorCase cases[] = {
+      {"\"n_phi\": 0.5", "\"n_phi\": 7", ENTRAIN_ERR_OUT_OF_RANGE, "/materials/all-new/threshold/n_phi", "[0.1, 4]"},
+      {"\"value\": 0.9,", "\"value\": -1,", ENTRAIN_ERR_OUT_OF_RANGE, "/materials/all-new/threshold/c_phi/value",
+       "[0, 1000]"},
+      {"\"form\": \"eq12-cohesion-power\"", "\"form\": \"eq12-cubic\"", ENTRAIN_ERR_UNKNOWN_VALUE,
+       "/materials/all-new/threshold/form", "eq12-cohesion-power"},
+      {"\"form\": \"eq12-cohesion-power\"", "\"law\": \"shao_lu_2000\"", ENTRAIN_ERR_MISSING_FIELD,
+       "/materials/all-new/threshold/form", "jia-wang-eq12"},
+      {"\"m\": 2.0", "\"m\": 11", ENTRAIN_ERR_OUT_OF_RANGE, "/materials/all-new/rate/m", "[-5, 10]"},
+      {"\"m\": 2.0", "\"k\": 2.0", ENTRAIN_ERR_UNKNOWN_FIELD, "/materials/all-new/rate/k", "m"},
+      {"\"shape_k\": 3.5", "\"shape_k\": 0", ENTRAIN_ERR_OUT_OF_RANGE,
+       "/materials/all-new/takeoff_speed/spread/shape_k", "[0.2, 50]"},
+      {"\"rule\": \"constant_shape\"", "\"rule\": \"constant_sigma_ln\"", ENTRAIN_ERR_UNKNOWN_VALUE,
+       "/materials/all-new/takeoff_speed/spread/rule", "constant_shape"},
+      {"\"scale_deg\": 15.0", "\"scale_deg\": 90.0", ENTRAIN_ERR_OUT_OF_RANGE,
+       "/materials/all-new/takeoff_angle_alpha/scale_deg", "(0, 90)"},
+      {"\"launch_reference_height_d\": 1.5", "\"launch_reference_height_d\": -1", ENTRAIN_ERR_OUT_OF_RANGE,
+       "/materials/all-new/launch_reference_height_d", "[0, 100]"},
+      {"\"distribution\": \"weibull\"", "\"distribution\": \"gamma\"", ENTRAIN_ERR_UNKNOWN_VALUE,
+       "/materials/all-new/takeoff_speed/distribution", "weibull"},
+  };
+  for (const ErrorCase& c : cases) {
+    Loaded l(forms_with(c.from, c.to));
+    EXPECT_EQ(l.st, c.status) << c.to << ": " << l.e.message;
+    EXPECT_STREQ(l.e.json_pointer, c.pointer) << c.to << ": " << l.e.message;
+    EXPECT_NE(std::string(l.e.message).find(c.in_message), std::string::npos) << c.to << ": " << l.e.message;
+  }
+}
+
+// Version 1 stays version 1: the new fields and shapes are refused there.
+TEST(FormsErrors, Version1RefusesVersion2Fields) {
+  const std::string v1 = slurp(kDefaultPath);
+  std::string t = v1;
+  t.replace(t.find("\"constants\""), 11, "\"launch_reference_height_d\": 1.0, \"constants\"");
+  Loaded h(t);
+  EXPECT_EQ(h.st, ENTRAIN_ERR_UNKNOWN_FIELD) << h.e.message;
+  EXPECT_STREQ(h.e.json_pointer, "/materials/sand/launch_reference_height_d");
+  t = v1;
+  t.replace(t.find("\"distribution\": \"lognormal\""), 27, "\"distribution\": \"weibull\"");
+  Loaded w(t);
+  EXPECT_EQ(w.st, ENTRAIN_ERR_UNKNOWN_VALUE) << w.e.message;
+  // A version 2 file must name its forms.
+  t = v1;
+  t.replace(t.find("\"version\": 1"), 12, "\"version\": 2");
+  Loaded f(t);
+  EXPECT_EQ(f.st, ENTRAIN_ERR_MISSING_FIELD) << f.e.message;
+  EXPECT_STREQ(f.e.json_pointer, "/materials/sand/threshold/form");
+}
+
+}  // namespace
