@@ -134,7 +134,8 @@ ENTRAIN_INLINE void forms_draws(const LaunchSetup& s, const M& m, double median,
   be = b < -kHalfPi ? -kHalfPi : (b > kHalfPi ? kHalfPi : b);
 }
 
-// forms_draws' uniforms and functions for the exact transform: 53-bit uniforms, libm.
+// forms_draws' uniforms and functions for the exact transform: 53-bit uniforms, libm. (The
+// fast transform runs the same mapping in passes: forms_passes.)
 struct ExactDraws {
   double u[4];
   double uniform(int i) const { return u[i]; }
@@ -214,35 +215,6 @@ struct FastScratch {
   double z0[kBlock], z1[kBlock], z2[kBlock];                // normals, then V, alpha, beta
   double ca[kBlock], sa[kBlock], cb[kBlock], sb[kBlock];    // cos and sin of alpha, beta
 };
-
-// forms_draws' uniforms and functions for the fast transform: the element's Philox words,
-// 32-bit uniforms, the own polynomials (bit-identical in every clone).
-struct FastDraws {
-  uint64_t w[4];
-  ENTRAIN_INLINE double uniform(int i) const { return fast::uniform32_t(w[i]); }
-  static ENTRAIN_INLINE double log(double x) { return fast::log_t(x); }
-  static ENTRAIN_INLINE double exp(double x) { return fast::exp_t(x); }
-  ENTRAIN_INLINE void sincos_2pi(int i, double& s, double& c) const { fast::sincos_2pi_word_t(w[i], s, c); }
-};
-
-// The fast transform's draws under the version 2 shapes: V, alpha and beta into t.z0..z2,
-// where the lognormal passes leave them.
-template <bool SW, bool AW>
-ENTRAIN_INLINE void fast_forms_pass(const LaunchSetup& s, size_t n, const double* median,
-                                    const double* sigma, FastScratch& t) {
-ENTRAIN_SIMD
-  for (size_t j = 0; j < n; ++j) {
-    const FastDraws m{{t.w0[j], t.w1[j], t.w2[j], t.w3[j]}};
-    forms_draws<SW, AW>(s, m, median[j], sigma[j], t.z0[j], t.z1[j], t.z2[j]);
-  }
-}
-
-ENTRAIN_INLINE void fast_forms(const LaunchSetup& s, size_t n, const double* median,
-                               const double* sigma, FastScratch& t) {
-  if (s.speed_weibull && s.alpha_weibull) return fast_forms_pass<true, true>(s, n, median, sigma, t);
-  if (s.speed_weibull) return fast_forms_pass<true, false>(s, n, median, sigma, t);
-  fast_forms_pass<false, true>(s, n, median, sigma, t);
-}
 
 // Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
 inline bool in_u_star(double x) { return x >= 0.0 && x <= std::numeric_limits<double>::max(); }
@@ -366,16 +338,63 @@ ENTRAIN_SIMD_SUM_NB
   return nb;
 }
 
+// The fast transform's draws under the version 2 shapes, the draw mapping of forms_draws, in
+// passes like the lognormal ones: V, alpha and beta into t.z0..z2. t.sa and t.ca serve as
+// scratch for the radii (the geometry passes overwrite them).
+template <int K, bool SW, bool AW>
+ENTRAIN_INLINE void forms_passes(const LaunchSetup& s, size_t n, const double* median,
+                                 const double* sigma, FastScratch& t) {
+  // -2 ln u1 and -2 ln u3 (and -2 ln u2, the beta radius when both shapes are Weibull).
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    D::st(t.r1 + j, -2.0 * fast::log_t(fast::uniform32_t(D::ldu(t.w0 + j))));
+    D::st(t.r2 + j, -2.0 * fast::log_t(fast::uniform32_t(D::ldu(t.w2 + j))));
+    if constexpr (SW && AW) D::st(t.sa + j, -2.0 * fast::log_t(fast::uniform32_t(D::ldu(t.w1 + j))));
+  });
+  // The radius of the normals used: pair A (Weibull alpha), pair B (Weibull speed), or u2's.
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) t.ca[j] = std::sqrt(SW && AW ? t.sa[j] : (SW ? t.r2[j] : t.r1[j]));
+  const double am = s.p.alpha_median_rad, as = s.p.alpha_sigma_ln;
+  const double aws = s.p.alpha_weibull_scale_rad, awk = s.p.alpha_weibull_k, swk = s.p.speed_weibull_k;
+  const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    using T = typename D::T;
+    T sn, cs;
+    fast::sincos_2pi_word_t(D::ldu((SW ? t.w3 : t.w1) + j), sn, cs);
+    const T r = D::ld(t.ca + j);
+    T V, a, b;
+    if constexpr (SW)
+      V = D::ld(median + j) * fast::exp_t(fast::log_t(0.5 * D::ld(t.r1 + j) * kInvLn2) / swk);
+    else
+      V = D::ld(median + j) * fast::exp_t(D::ld(sigma + j) * (r * cs));
+    if constexpr (AW)
+      a = aws * fast::exp_t(fast::log_t(0.5 * D::ld(t.r2 + j)) / awk);
+    else
+      a = am * fast::exp_t(as * (r * sn));
+    if constexpr (AW && !SW)
+      b = bm + bs * (r * sn);
+    else
+      b = bm + bs * (r * cs);
+    D::st(t.z0 + j, V);
+    D::st(t.z1 + j, fast::select(a < 0.0, T(0.0), fast::select(a > kHalfPi, T(kHalfPi), a)));
+    D::st(t.z2 + j, fast::select(b < -kHalfPi, T(-kHalfPi), fast::select(b > kHalfPi, T(kHalfPi), b)));
+  });
+}
+
 // The fast transform of one block after its Philox words are in t.w0..w3.
 template <int K>
 ENTRAIN_INLINE size_t fast_passes(const LaunchSetup& s, size_t n, const double* median,
                                   const double* sigma, const uint64_t* ok, FastScratch& t,
                                   double* u, double* v, double* w) {
-  if (s.speed_weibull || s.alpha_weibull) {
-    fast_forms(s, n, median, sigma, t);
-  } else {
+  if (s.speed_weibull && s.alpha_weibull)
+    forms_passes<K, true, true>(s, n, median, sigma, t);
+  else if (s.speed_weibull)
+    forms_passes<K, true, false>(s, n, median, sigma, t);
+  else if (s.alpha_weibull)
+    forms_passes<K, false, true>(s, n, median, sigma, t);
+  else
     lognormal_passes<K>(s, n, median, sigma, t);
-  }
   return geometry_passes<K>(s, n, ok, t, u, v, w);
 }
 

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "entrain/entrain.h"
@@ -54,6 +56,71 @@ void entrain_launch(benchmark::State& state, int transform) {
       double(state.iterations()) * double(kTotal),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
+
+// Version 2 shapes against today's lognormal form, on one scheme whose materials differ only
+// in the shapes (same location line, beta and constants), at batches of 4096.
+const char* kFormsScheme = R"({"format": "entrain-scheme", "version": 2, "name": "bench-forms",
+  "provenance": {"producer": "bench_launch", "date": "2026-12-17"}, "materials": {)";
+std::string forms_material(const char* name, bool weibull_speed, bool weibull_alpha) {
+  std::string m = std::string("\"") + name + R"(": {
+    "constants": {"particle_density_kg_m3": 2650.0, "air_density_kg_m3": 1.225, "gravity_m_s2": 9.8,
+                  "air_kinematic_viscosity_m2_s": 1.5e-5},
+    "threshold": {"form": "jia-wang-eq12", "A_N": {"form": "sqrt", "value": 0.111}},
+    "cohesion": {"rule": "F_phi_over_d", "default_F_phi_over_weight": 0.0},
+    "rate": {"form": "shao-2008-eq13", "xi": 0.01},
+    "takeoff_speed": {"distribution": ")";
+  m += weibull_speed ? R"(weibull", "location": {"statistic": "median", "a_m_s": 0.1, "b": 0.25},
+                         "spread": {"rule": "constant_shape", "shape_k": 3.5}},)"
+                     : R"(lognormal", "location": {"statistic": "median", "a_m_s": 0.1, "b": 0.25},
+                         "spread": {"rule": "constant_sigma_ln", "sigma_ln": 0.26}},)";
+  m += weibull_alpha ? R"("takeoff_angle_alpha": {"distribution": "weibull", "parameterization": "scale_shape",
+                           "scale_deg": 15.0, "shape_k": 1.4},)"
+                     : R"("takeoff_angle_alpha": {"distribution": "lognormal", "parameterization": "median_sigma_ln",
+                           "median_deg": 12.0, "sigma_ln": 0.8},)";
+  m += R"("lateral_angle_beta": {"distribution": "normal", "mean_deg": 0.0, "std_deg": 7.0}})";
+  return m;
+}
+struct FormsFixture {
+  entrain_scheme* s = nullptr;
+  FormsFixture() {
+    const std::string text = std::string(kFormsScheme) + forms_material("a-lognormal", false, false) + "," +
+                             forms_material("b-weibull-speed", true, false) + "," +
+                             forms_material("c-weibull-alpha", false, true) + "," +
+                             forms_material("d-weibull-both", true, true) + "}}";
+    entrain_error e{};
+    if (entrain_scheme_load_buffer(text.data(), text.size(), &s, &e) != ENTRAIN_OK) std::abort();
+  }
+  ~FormsFixture() { entrain_scheme_free(s); }
+};
+
+// One material of the forms scheme (0 lognormal, 1 Weibull speed, 2 Weibull alpha, 3 both).
+void forms_launch(benchmark::State& state, int transform) {
+  static FormsFixture f;
+  const int material = int(state.range(0));
+  constexpr size_t kBatch = 4096;
+  std::vector<double> u(kTotal), v(kTotal), w(kTotal);
+  entrain_options o;
+  entrain_options_init(&o);
+  o.transform = transform;
+  uint32_t step = 0;
+  for (auto _ : state) {
+    for (size_t lo = 0; lo < size_t(kTotal); lo += kBatch) {
+      entrain_batch b{kBatch, 1, lo, 1, 0};
+      entrain_sample_launch(f.s, material, &o, 1, step, &b, {&kUStar, 0, 0}, {&kD, 0, 0},
+                            {u.data() + lo, 1, 0}, {v.data() + lo, 1, 0}, {w.data() + lo, 1, 0},
+                            nullptr, nullptr);
+    }
+    ++step;
+    benchmark::DoNotOptimize(u.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * kTotal);
+  state.counters["ns_per_vector"] = benchmark::Counter(
+      double(state.iterations()) * double(kTotal),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+void BM_forms_exact(benchmark::State& s) { forms_launch(s, ENTRAIN_TRANSFORM_EXACT); }
+void BM_forms_fast(benchmark::State& s) { forms_launch(s, ENTRAIN_TRANSFORM_FAST); }
 
 void BM_entrain_exact(benchmark::State& s) { entrain_launch(s, ENTRAIN_TRANSFORM_EXACT); }
 void BM_entrain_fast(benchmark::State& s) { entrain_launch(s, ENTRAIN_TRANSFORM_FAST); }
@@ -113,4 +180,6 @@ BENCHMARK(BM_gsl_baseline)->Arg(kTotal)->UseRealTime();
 BENCHMARK(BM_entrain_exact)->RangeMultiplier(4)->Range(1, kTotal)->UseRealTime();
 BENCHMARK(BM_entrain_fast)->RangeMultiplier(4)->Range(1, kTotal)->UseRealTime();
 BENCHMARK(BM_entrain_counts)->UseRealTime();
+BENCHMARK(BM_forms_exact)->DenseRange(0, 3)->UseRealTime();
+BENCHMARK(BM_forms_fast)->DenseRange(0, 3)->UseRealTime();
 BENCHMARK_MAIN();
