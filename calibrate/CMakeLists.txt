@@ -7,7 +7,7 @@ find_package(Threads REQUIRED)
 
 # fit/: the fitting code alone (GSL), so that its tests need neither DEM nor campaigns.
 entrain_part_library(entrain_calibrate_fit calibrate/fit
-  SOURCES fit/scheme_fit.cpp fit/stats.cpp
+  SOURCES fit/scheme_fit.cpp fit/stats.cpp fit/form_select.cpp
   DEPENDS GSL::gsl entrain_common)
 add_library(entrain::calibrate_fit ALIAS entrain_calibrate_fit)
 

@@ -101,6 +101,89 @@ json material_json(const fit::MaterialFit& m, const fit::FitOptions& o) {
   return mj;
 }
 
+// ---- version 2: the selected forms ------------------------------------------------------------
+
+const fit::Estimate& param(const fit::FormCandidate& c, const std::string& name) {
+  for (const fit::FormParameter& p : c.params)
+    if (p.name == name) return p.estimate;
+  throw std::runtime_error("cannot write the scheme: form " + c.form + " has no parameter " + name);
+}
+
+// The selected form's name; the seed's where the fit made no selection.
+std::string selected_form(const fit::MaterialFit& m, fit::Law law, const char* seed) {
+  return m.forms.laws.empty() ? seed : m.forms.selected(law).form;
+}
+
+json threshold_v2(const fit::MaterialFit& m) {
+  if (m.forms.laws.empty()) {
+    json an = fitted(m.material, "A_N", m.A_N);
+    an["form"] = "sqrt";
+    return {{"form", "jia-wang-eq12"}, {"A_N", an}};
+  }
+  const fit::FormCandidate& c = m.forms.selected(fit::Law::threshold);
+  json an = fitted(m.material, "A_N", param(c, "A_N"));
+  an["form"] = "sqrt";
+  if (c.form == "jia-wang-eq12") return {{"form", c.form}, {"A_N", an}};
+  return {{"form", c.form},
+          {"A_N", an},
+          {"c_phi", fitted(m.material, "c_phi", param(c, "c_phi"))},
+          // A campaign with one non-zero cohesion level fixes n_phi at 1 (Eq. 12's exponent).
+          {"n_phi", c.k == 4 ? fitted(m.material, "n_phi", param(c, "n_phi")) : json(param(c, "n_phi").value)}};
+}
+
+json rate_v2(const fit::MaterialFit& m) {
+  if (m.forms.laws.empty()) return {{"form", "shao-2008-eq13"}, {"xi", fitted(m.material, "xi", m.xi)}};
+  const fit::FormCandidate& c = m.forms.selected(fit::Law::rate);
+  if (c.form == "shao-2008-eq13") return {{"form", c.form}, {"xi", fitted(m.material, "xi", param(c, "xi"))}};
+  return {{"form", c.form}, {"xi", fitted(m.material, "xi", param(c, "xi"))}, {"m", fitted(m.material, "m", param(c, "m"))}};
+}
+
+json speed_v2(const fit::MaterialFit& m, const json& v1) {
+  if (selected_form(m, fit::Law::takeoff_speed, "lognormal") == "lognormal") return v1;
+  const fit::FormCandidate& c = m.forms.selected(fit::Law::takeoff_speed);
+  json j = v1;
+  j["distribution"] = "weibull";
+  j["spread"] = {{"rule", "constant_shape"}, {"shape_k", fitted(m.material, "speed shape_k", param(c, "shape_k"))}};
+  return j;
+}
+
+json alpha_v2(const fit::MaterialFit& m, const json& v1) {
+  if (selected_form(m, fit::Law::takeoff_angle_alpha, "lognormal") == "lognormal") return v1;
+  const fit::FormCandidate& c = m.forms.selected(fit::Law::takeoff_angle_alpha);
+  return {{"distribution", "weibull"},
+          {"parameterization", "scale_shape"},
+          {"scale_deg", fitted(m.material, "alpha scale", param(c, "scale_rad"), kDegPerRad)},
+          {"shape_k", fitted(m.material, "alpha shape_k", param(c, "shape_k"))}};
+}
+
+// A material in version 2 spelling: named forms, the selected ones, and the reference height.
+json material_json_v2(const fit::MaterialFit& m, const fit::FitOptions& o, double height_d) {
+  json mj = material_json(m, o);
+  mj["threshold"] = threshold_v2(m);
+  mj["rate"] = rate_v2(m);
+  mj["takeoff_speed"] = speed_v2(m, mj["takeoff_speed"]);
+  mj["takeoff_angle_alpha"] = alpha_v2(m, mj["takeoff_angle_alpha"]);
+  mj["launch_reference_height_d"] = height_d;
+  return mj;
+}
+
+// The notes on the forms: each law's candidates and why the written one was chosen.
+std::vector<std::string> form_notes(const fit::MaterialFit& m) {
+  std::vector<std::string> out;
+  for (const fit::LawSelection& ls : m.forms.laws) {
+    std::string s = m.material + ": ";
+    for (std::size_t j = 0; j < ls.candidates.size(); ++j) {
+      const fit::FormCandidate& c = ls.candidates[j];
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%s%s (AIC %.4g, held-out %.4g)", j ? ", " : "", c.form.c_str(), c.aic,
+                    c.heldout_bed);
+      s += buf;
+    }
+    out.push_back(s + "; " + ls.reason + " (held-out: " + ls.heldout_measure + ").");
+  }
+  return out;
+}
+
 // The note on what a material's fit rests on.
 std::string material_note(const fit::MaterialFit& m) {
   char buf[512];
@@ -138,16 +221,50 @@ json provenance_json(const fit::SchemeFit& f, const Campaign& c, const std::vect
 
 }  // namespace
 
+namespace {
+
+// Reads a results type's takeoff_criterion_height_d where it has one (the DEM's take-off
+// criterion), else the seed's 1 d.
+template <class R>
+auto criterion_height(const R& r, int) -> decltype(double(r.takeoff_criterion_height_d)) {
+  const double h = r.takeoff_criterion_height_d;
+  return std::isfinite(h) && h >= 0.0 ? h : 1.0;
+}
+template <class R>
+double criterion_height(const R&, long) {
+  return 1.0;
+}
+
+}  // namespace
+
+double launch_reference_height_d(const std::vector<CaseResult>& results, const std::string& material) {
+  for (const CaseResult& r : results)
+    if (r.material == material) return criterion_height(r, 0);
+  return 1.0;
+}
+
 json scheme_json(const fit::SchemeFit& f, const Campaign& c, const std::vector<CaseResult>& results,
-                 const SchemeWriteInfo& info) {
+                 const SchemeWriteInfo& info, SchemeForms forms) {
+  bool version2 = false;
+  for (const fit::MaterialFit& m : f.materials)
+    version2 = version2 || (forms == SchemeForms::selected && !m.forms.laws.empty() && !m.forms.seed_forms_only()) ||
+               launch_reference_height_d(results, m.material) != 1.0;
   json mats = json::object();
   std::vector<std::string> notes = method_notes();
   for (const fit::MaterialFit& m : f.materials) {
-    mats[m.material] = material_json(m, f.options);
+    if (!version2) {
+      mats[m.material] = material_json(m, f.options);
+    } else {
+      fit::MaterialFit shown = m;
+      if (forms == SchemeForms::seed)
+        for (fit::LawSelection& ls : shown.forms.laws) ls.selected = 0;
+      mats[m.material] = material_json_v2(shown, f.options, launch_reference_height_d(results, m.material));
+      for (const std::string& n : form_notes(shown)) notes.push_back(n);
+    }
     notes.push_back(material_note(m));
   }
   return json{{"format", "entrain-scheme"},
-              {"version", 1},
+              {"version", version2 ? 2 : 1},
               {"name", "calibrated-" + c.name},
               {"description", "Entrainment scheme fitted by entrain-calibrate to the DEM campaign \"" + c.name +
                                   "\" (" + c.accuracy.name + " preset). " + c.description},

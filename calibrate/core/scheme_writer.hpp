@@ -1,4 +1,4 @@
-// The fitted scheme in the runtime's format (docs/scheme-format.md, version 1): every fitted
+// The fitted scheme in the runtime's format (docs/scheme-format.md, version 1 or 2): every fitted
 // number with its 95% interval and sample count, and the provenance (producer, date, the
 // campaign's settings and seeds).
 #pragma once
@@ -21,9 +21,20 @@ struct SchemeWriteInfo {
   std::string campaign_path;  // may be empty (embedded campaign)
 };
 
+// Which forms the writer writes: those the fit selected (fit::MaterialFit::forms), or the
+// seed's forms whatever was selected (the report's "before" scheme).
+enum class SchemeForms { selected, seed };
+
+// The seed's forms and a launch reference height of 1 d give format version 1, exactly as
+// before version 2 existed; any other selected form or height gives version 2.
 // Throws std::runtime_error naming the material and the parameter the data do not determine.
 nlohmann::json scheme_json(const fit::SchemeFit& fit, const Campaign& campaign,
-                           const std::vector<CaseResult>& results, const SchemeWriteInfo& info);
+                           const std::vector<CaseResult>& results, const SchemeWriteInfo& info,
+                           SchemeForms forms = SchemeForms::selected);
+
+// The launch reference height (grain diameters above the bed surface) of a material's case
+// results: their takeoff_criterion_height_d where the results carry one, else the seed's 1 d.
+double launch_reference_height_d(const std::vector<CaseResult>& results, const std::string& material);
 
 // Loads the text through libentrain's C API; returns "" when accepted, else the loader's
 // message with its JSON pointer.

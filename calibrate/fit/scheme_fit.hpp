@@ -71,6 +71,42 @@ struct SpeedGroup {
   LognormalFit fit;
 };
 
+// Candidate forms of one law (docs/scheme-format.md, version 2) and the choice among them by
+// held-out error and information criterion (docs/calibration.md, "Choosing the forms").
+enum class Law { threshold, rate, takeoff_speed, takeoff_angle_alpha };
+
+struct FormParameter {
+  std::string name;   // as the scheme format names it ("A_N", "c_phi", "m", "shape_k", ...)
+  Estimate estimate;  // value; 95% interval over beds where the form is selected
+};
+
+struct FormCandidate {
+  std::string form;  // the format's name: "jia-wang-eq12", "eq12-cohesion-power", "weibull", ...
+  std::vector<FormParameter> params;
+  bool identifiable = false;  // the campaign determines its parameters
+  int k = 0;                  // parameters of the likelihood (a fitted scatter included)
+  std::size_t n = 0;          // data of the likelihood
+  double log_likelihood = 0.0, aic = 0.0, bic = 0.0;
+  // Held-out error (LawSelection::heldout_measure), leaving out one physical bed, one cohesion
+  // level, one diameter in turn; NaN where the campaign has too few beds or levels.
+  double heldout_bed = 0.0, heldout_cohesion = 0.0, heldout_diameter = 0.0;
+  double ks_p = -1.0;  // shapes: KS p-value against the fitted distribution
+};
+
+struct LawSelection {
+  Law law = Law::threshold;
+  std::string heldout_measure;           // what the held-out numbers are
+  std::vector<FormCandidate> candidates; // [0]: the seed's form
+  std::size_t selected = 0;
+  std::string reason;                    // why this candidate (the rule, with its numbers)
+};
+
+struct FormSelection {
+  std::vector<LawSelection> laws;  // threshold, rate, take-off speed, alpha
+  const FormCandidate& selected(Law l) const;
+  bool seed_forms_only() const;    // every law keeps the seed's form
+};
+
 struct MaterialFit {
   std::string material;
   double density_kg_m3 = 0.0;
@@ -89,6 +125,7 @@ struct MaterialFit {
   Estimate beta_mean_rad, beta_std_rad;
   std::size_t alpha_excluded = 0;  // take-offs with alpha <= 0 (lognormal needs > 0)
   std::vector<SpeedGroup> speed_groups;
+  FormSelection forms;
 };
 
 struct SchemeFit {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -192,6 +193,115 @@ double expanded_level(double level, std::size_t n) {
   const double tail = gsl_cdf_ugaussian_P(-std::sqrt(static_cast<double>(n) / nu) * t);
   // Very few beds push the level to 1: the interval is then the whole bootstrap range.
   return std::min(1.0, 1.0 - 2.0 * tail);
+}
+
+double minimize_1d(const std::function<double(double)>& f, double lo, double hi, bool log_scale, int grid) {
+  if (!(lo < hi) || grid < 3 || (log_scale && !(lo > 0.0)))
+    throw std::invalid_argument("minimize_1d: needs lo < hi (lo > 0 on a log scale) and grid >= 3");
+  const double a = log_scale ? std::log(lo) : lo, b = log_scale ? std::log(hi) : hi;
+  auto g = [&](double t) {
+    const double v = f(log_scale ? std::exp(t) : t);
+    return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
+  };
+  const double h = (b - a) / (grid - 1);
+  int best = 0;
+  double fbest = g(a);
+  for (int i = 1; i < grid; ++i) {
+    const double v = g(a + h * i);
+    if (v < fbest) {
+      fbest = v;
+      best = i;
+    }
+  }
+  double x0 = a + h * std::max(best - 1, 0), x3 = a + h * std::min(best + 1, grid - 1);
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = x3 - phi * (x3 - x0), x2 = x0 + phi * (x3 - x0);
+  double f1 = g(x1), f2 = g(x2);
+  while (x3 - x0 > 1e-10 * std::max(1.0, std::fabs(x0) + std::fabs(x3))) {
+    if (f1 < f2) {
+      x3 = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = x3 - phi * (x3 - x0);
+      f1 = g(x1);
+    } else {
+      x0 = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = x0 + phi * (x3 - x0);
+      f2 = g(x2);
+    }
+  }
+  double t = 0.5 * (x0 + x3);
+  if (fbest < g(t)) t = a + h * best;  // the grid point, where the bracket's inside is worse
+  return log_scale ? std::exp(t) : t;
+}
+
+double weibull_log_pdf(double x, double scale, double k) {
+  const double z = x / scale;
+  return std::log(k / scale) + (k - 1.0) * std::log(z) - std::pow(z, k);
+}
+
+double weibull_cdf(double x, double scale, double k) {
+  return x <= 0.0 ? 0.0 : -std::expm1(-std::pow(x / scale, k));
+}
+
+namespace {
+
+void check_positive_sample(const std::vector<double>& x, const char* who) {
+  if (x.size() < 2) throw std::invalid_argument(std::string(who) + ": needs at least 2 values");
+  for (double v : x)
+    if (!(std::isfinite(v) && v > 0.0)) throw std::invalid_argument(std::string(who) + ": values must be finite and > 0");
+}
+
+constexpr double kShapeLo = 0.2, kShapeHi = 50.0;  // src/scheme_ranges.hpp's Weibull shape range
+
+double weibull_log_likelihood(const std::vector<double>& x, double scale, double k) {
+  double ll = 0.0;
+  for (double v : x) ll += weibull_log_pdf(v, scale, k);
+  return ll;
+}
+
+void weibull_ks(const std::vector<double>& x, WeibullFit& f) {
+  const double sc = f.scale, k = f.shape_k;
+  f.ks = ks_test(x, [sc, k](double v) { return weibull_cdf(v, sc, k); });
+}
+
+}  // namespace
+
+WeibullFit fit_weibull(const std::vector<double>& x, bool with_ks) {
+  check_positive_sample(x, "fit_weibull");
+  auto scale_at = [&](double k) {
+    double s = 0.0;
+    for (double v : x) s += std::pow(v, k);
+    return std::pow(s / static_cast<double>(x.size()), 1.0 / k);
+  };
+  WeibullFit f;
+  f.n = x.size();
+  f.shape_k = minimize_1d([&](double k) { return -weibull_log_likelihood(x, scale_at(k), k); }, kShapeLo,
+                          kShapeHi, true);
+  f.scale = scale_at(f.shape_k);
+  f.log_likelihood = weibull_log_likelihood(x, f.scale, f.shape_k);
+  if (with_ks) weibull_ks(x, f);
+  return f;
+}
+
+WeibullFit fit_weibull_unit_median(const std::vector<double>& r, bool with_ks) {
+  check_positive_sample(r, "fit_weibull_unit_median");
+  auto scale_at = [](double k) { return std::pow(std::log(2.0), -1.0 / k); };
+  WeibullFit f;
+  f.n = r.size();
+  f.shape_k = minimize_1d([&](double k) { return -weibull_log_likelihood(r, scale_at(k), k); }, kShapeLo,
+                          kShapeHi, true);
+  f.scale = scale_at(f.shape_k);
+  f.log_likelihood = weibull_log_likelihood(r, f.scale, f.shape_k);
+  if (with_ks) weibull_ks(r, f);
+  return f;
+}
+
+double aic(double log_likelihood, int k) { return 2.0 * k - 2.0 * log_likelihood; }
+double bic(double log_likelihood, int k, std::size_t n) {
+  return k * std::log(static_cast<double>(n)) - 2.0 * log_likelihood;
 }
 
 }  // namespace entrain::cal::fit

@@ -77,4 +77,33 @@ Interval percentile_interval(std::vector<double> v, double level);
 // Returns the two-sided level (at most 1) to pass to percentile_interval; n < 2 returns `level`.
 double expanded_level(double level, std::size_t n);
 
+// Minimum of f on [lo, hi] (lo < hi, f finite somewhere): a scan of `grid` equally spaced points
+// (in ln x when log_scale, which needs lo > 0), then golden-section search in the bracket of the
+// best grid point to a relative width 1e-10. Returns the abscissa.
+double minimize_1d(const std::function<double(double)>& f, double lo, double hi, bool log_scale = false,
+                   int grid = 64);
+
+// Weibull with scale lambda and shape k: f(x) = (k/lambda) (x/lambda)^(k-1) exp(-(x/lambda)^k).
+double weibull_log_pdf(double x, double scale, double shape_k);
+double weibull_cdf(double x, double scale, double shape_k);
+
+struct WeibullFit {
+  double scale = 0.0;
+  double shape_k = 0.0;
+  double log_likelihood = 0.0;
+  std::size_t n = 0;
+  KsResult ks;  // against the fitted Weibull (parameters estimated: conservative)
+};
+// Maximum likelihood (shape by profile likelihood: scale^k = mean of x^k at each k), shape in
+// [0.2, 50]. Throws std::invalid_argument for fewer than 2 values or any value not finite and > 0.
+WeibullFit fit_weibull(const std::vector<double>& x, bool with_ks = true);
+// The shape k of a Weibull whose median is fixed at 1 (scale (ln 2)^(-1/k)), by maximum likelihood
+// on ratios r = x / median(x); same checks as fit_weibull.
+WeibullFit fit_weibull_unit_median(const std::vector<double>& r, bool with_ks = true);
+
+// Akaike and Bayesian information criteria of a maximised log-likelihood with k parameters on n
+// data: AIC = 2k - 2 ln L, BIC = k ln n - 2 ln L.
+double aic(double log_likelihood, int k);
+double bic(double log_likelihood, int k, std::size_t n);
+
 }  // namespace entrain::cal::fit

@@ -1,0 +1,605 @@
+#include "calibrate/fit/form_select.hpp"
+
+#include <gsl/gsl_rng.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "calibrate/fit/stats.hpp"
+#include "common/constants.hpp"
+#include "common/hash.hpp"
+
+namespace entrain::cal::fit {
+
+double threshold_cohesion_power(double A_N, double c_phi, double n_phi, double d, double rho_p,
+                                double cohesion_G, double rho_f, double g) {
+  const double buoyant = (rho_p - rho_f) / rho_f * g * d;
+  return A_N * std::sqrt(buoyant * (1.0 + c_phi * std::pow(cohesion_G, n_phi)));
+}
+
+double rate_ratio_power(double xi, double m, double u, double ut, double d) {
+  if (!(u > ut)) return 0.0;
+  return xi * ((u - ut) * (u + ut) / u) * std::pow(u / ut, m) / (d * d * d);
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kLn2Pi = 1.8378770664093453;  // ln(2 pi)
+using Beds = std::vector<const BedRecord*>;
+using Params = std::vector<double>;
+
+struct Score {
+  double sum = 0.0;
+  std::size_t n = 0;
+  Score& operator+=(const Score& o) {
+    sum += o.sum;
+    n += o.n;
+    return *this;
+  }
+};
+
+// One candidate form: its fit, the log-likelihood the fit maximises, and the held-out loss.
+struct Model {
+  std::string form;
+  std::vector<std::string> names;        // parameter names, as the scheme format has them
+  std::function<int(const Beds&)> k;     // likelihood parameters for these data
+  std::function<bool(const Beds&)> identifiable;
+  std::function<Params(const Beds&)> fit;
+  std::function<Score(const Params&, const Beds&)> loglik;
+  std::function<Score(const Params&, const Beds&)> loss;  // held-out loss (sum, count)
+  std::function<double(const Params&, const Beds&)> ks = nullptr;
+  bool rms = false;  // the held-out measure is sqrt(sum / n), else sum / n
+};
+
+std::size_t distinct(const std::vector<double>& v) {
+  std::set<double> s(v.begin(), v.end());
+  return s.size();
+}
+
+// ---- threshold (Eq. 12 and its generalisation), log-normal scatter about the law --------------
+
+struct ThresholdPoint {
+  double y, buoyant, cohesion_G, eq12_regressor;
+};
+
+std::vector<ThresholdPoint> threshold_points(const Beds& beds, const FitOptions& o) {
+  std::vector<ThresholdPoint> p;
+  for (const BedRecord* b : beds)
+    if (b->threshold_found)
+      p.push_back({b->u_star_t_m_s, (b->density_kg_m3 - o.rho_f_kg_m3) / o.rho_f_kg_m3 * o.g_m_s2 * b->diameter_m,
+                   b->cohesion_G, shao_lu_regressor(b->diameter_m, b->density_kg_m3, b->cohesion_G, o.rho_f_kg_m3, o.g_m_s2)});
+  return p;
+}
+
+// ln of the law's prediction without A_N: ln x of Eq. 12, or 0.5 ln(B (1 + c F^n)).
+double threshold_log_shape(const ThresholdPoint& q, const Params& p, bool power) {
+  return power ? 0.5 * std::log(q.buoyant * (1.0 + p[1] * std::pow(q.cohesion_G, p[2])))
+               : std::log(q.eq12_regressor);
+}
+
+// ln A_N (the mean log residual) and the residual sum of squares at the shape parameters p.
+std::pair<double, double> threshold_ls(const std::vector<ThresholdPoint>& pts, const Params& p, bool power) {
+  double m = 0.0;
+  for (const auto& q : pts) m += std::log(q.y) - threshold_log_shape(q, p, power);
+  m /= static_cast<double>(pts.size());
+  double ss = 0.0;
+  for (const auto& q : pts) {
+    const double e = std::log(q.y) - m - threshold_log_shape(q, p, power);
+    ss += e * e;
+  }
+  return {m, ss};
+}
+
+bool fits_exponent(const std::vector<ThresholdPoint>& pts) {
+  std::vector<double> f;
+  for (const auto& q : pts)
+    if (q.cohesion_G > 0.0) f.push_back(q.cohesion_G);
+  return distinct(f) >= 2;
+}
+
+// c_phi minimising the squares at exponent n (c = 0 included).
+double best_c_phi(const std::vector<ThresholdPoint>& pts, double n) {
+  auto ss = [&](double c) { return threshold_ls(pts, {0.0, c, n}, true).second; };
+  const double c = minimize_1d(ss, 1e-4, 1e3, true, 48);
+  return ss(0.0) < ss(c) ? 0.0 : c;
+}
+
+Params fit_threshold(const Beds& beds, const FitOptions& o, bool power) {
+  const auto pts = threshold_points(beds, o);
+  if (!power) return {std::exp(threshold_ls(pts, {}, false).first)};
+  double n = 1.0;
+  if (fits_exponent(pts))
+    n = minimize_1d([&](double e) { return threshold_ls(pts, {0.0, best_c_phi(pts, e), e}, true).second; },
+                    0.1, 4.0, true, 24);
+  const double c = best_c_phi(pts, n);
+  return {std::exp(threshold_ls(pts, {0.0, c, n}, true).first), c, n};
+}
+
+double threshold_log_residual(const ThresholdPoint& q, const Params& p, bool power) {
+  return std::log(q.y) - std::log(p[0]) - threshold_log_shape(q, p, power);
+}
+
+Model threshold_model(const FitOptions& o, bool power) {
+  Model m;
+  m.form = power ? "eq12-cohesion-power" : "jia-wang-eq12";
+  m.names = power ? std::vector<std::string>{"A_N", "c_phi", "n_phi"} : std::vector<std::string>{"A_N"};
+  m.k = [o, power](const Beds& b) { return !power ? 2 : (fits_exponent(threshold_points(b, o)) ? 4 : 3); };
+  m.identifiable = [o, power](const Beds& b) {
+    const auto pts = threshold_points(b, o);
+    std::vector<double> f;
+    for (const auto& q : pts) f.push_back(q.cohesion_G);
+    return pts.size() >= (power ? 3u : 2u) && (!power || distinct(f) >= 2);
+  };
+  m.fit = [o, power](const Beds& b) { return fit_threshold(b, o, power); };
+  // Gaussian scatter of ln u*t about the law, its variance profiled out; in terms of u*t.
+  m.loglik = [o, power](const Params& p, const Beds& b) {
+    const auto pts = threshold_points(b, o);
+    double ss = 0.0, jac = 0.0;
+    for (const auto& q : pts) {
+      const double e = threshold_log_residual(q, p, power);
+      ss += e * e;
+      jac += std::log(q.y);
+    }
+    const double n = static_cast<double>(pts.size());
+    return Score{-0.5 * n * (kLn2Pi + std::log(ss / n) + 1.0) - jac, pts.size()};
+  };
+  m.loss = [o, power](const Params& p, const Beds& b) {
+    Score s;
+    for (const auto& q : threshold_points(b, o)) {
+      const double e = threshold_log_residual(q, p, power);
+      s += Score{e * e, 1};
+    }
+    return s;
+  };
+  m.rms = true;
+  return m;
+}
+
+// ---- rate (Eq. 13 and the ratio power), Poisson counts -----------------------------------------
+
+struct RateDatum {
+  double count, exposure, u, ut, d;
+};
+
+// The threshold the rate law is read with: the selected threshold law's prediction for the
+// bed's (material, d, F_phi), as a host computes it from the scheme.
+using ThresholdOf = std::function<double(const BedRecord&)>;
+
+// Every rate point above the threshold, with its count and exposure (area x window): the rate's
+// uncertainty is sqrt(max(count, 1)) / exposure (dem/experiment/rate_measurement.cpp).
+std::vector<RateDatum> rate_data(const Beds& beds, const ThresholdOf& ut_of) {
+  std::vector<RateDatum> out;
+  for (const BedRecord* b : beds) {
+    const double ut = ut_of(*b);
+    for (const RatePoint& r : b->rates) {
+      if (!(r.u_star_m_s > ut) || !(r.rate_sigma_per_m2_s > 0.0)) continue;
+      const double e = r.rate_per_m2_s > 0.0 ? r.rate_per_m2_s / (r.rate_sigma_per_m2_s * r.rate_sigma_per_m2_s)
+                                             : 1.0 / r.rate_sigma_per_m2_s;
+      out.push_back({std::round(r.rate_per_m2_s * e), e, r.u_star_m_s, ut, b->diameter_m});
+    }
+  }
+  return out;
+}
+
+double rate_mean_count(const RateDatum& q, double xi, double m) {
+  return q.exposure * rate_ratio_power(xi, m, q.u, q.ut, q.d);
+}
+
+// xi maximising the Poisson likelihood at exponent m: sum N / sum E g.
+double rate_xi(const std::vector<RateDatum>& pts, double m) {
+  double num = 0.0, den = 0.0;
+  for (const auto& q : pts) {
+    num += q.count;
+    den += rate_mean_count(q, 1.0, m);
+  }
+  return num / den;
+}
+
+Score rate_loglik(const std::vector<RateDatum>& pts, double xi, double m) {
+  Score s;
+  for (const auto& q : pts) {
+    const double mu = rate_mean_count(q, xi, m);
+    s += Score{q.count * std::log(mu) - mu - std::lgamma(q.count + 1.0), 1};
+  }
+  return s;
+}
+
+Model rate_model(bool power, const ThresholdOf& ut_of) {
+  Model m;
+  m.form = power ? "eq13-ratio-power" : "shao-2008-eq13";
+  m.names = power ? std::vector<std::string>{"xi", "m"} : std::vector<std::string>{"xi"};
+  m.k = [power](const Beds&) { return power ? 2 : 1; };
+  m.identifiable = [power, ut_of](const Beds& b) {
+    const auto pts = rate_data(b, ut_of);
+    std::vector<double> ratio;
+    for (const auto& q : pts) ratio.push_back(std::round(1e6 * q.u / q.ut));
+    double n = 0.0;
+    for (const auto& q : pts) n += q.count;
+    return n > 0.0 && pts.size() >= (power ? 3u : 1u) && (!power || distinct(ratio) >= 2);
+  };
+  m.fit = [power, ut_of](const Beds& b) {
+    const auto pts = rate_data(b, ut_of);
+    double e = 0.0;
+    if (power) e = minimize_1d([&](double x) { return -rate_loglik(pts, rate_xi(pts, x), x).sum; }, -5.0, 10.0, false, 61);
+    return power ? Params{rate_xi(pts, e), e} : Params{rate_xi(pts, 0.0)};
+  };
+  m.loglik = [power, ut_of](const Params& p, const Beds& b) {
+    return rate_loglik(rate_data(b, ut_of), p[0], power ? p[1] : 0.0);
+  };
+  // Poisson deviance per point.
+  m.loss = [power, ut_of](const Params& p, const Beds& b) {
+    Score s;
+    for (const auto& q : rate_data(b, ut_of)) {
+      const double mu = rate_mean_count(q, p[0], power ? p[1] : 0.0);
+      s += Score{2.0 * ((q.count > 0.0 ? q.count * std::log(q.count / mu) : 0.0) - (q.count - mu)), 1};
+    }
+    return s;
+  };
+  return m;
+}
+
+// ---- take-off speed: median line a + b u* with a lognormal or Weibull spread about it ----------
+
+// The median line through the (d, cohesion, u* level) groups' medians (exp of the mean log
+// speed), weights n, as the seed-form fit does (scheme_fit.cpp); {NaN, NaN} when undetermined.
+std::pair<double, double> speed_line(const Beds& beds, const FitOptions& o) {
+  std::map<std::tuple<double, double, std::size_t>, std::tuple<double, double, std::size_t>> g;
+  for (const BedRecord* b : beds)
+    for (std::size_t j = 0; j < b->rates.size(); ++j)
+      for (const Takeoff& t : b->rates[j].takeoffs)
+        if (t.speed_m_s > 0.0) {
+          auto& [ln_sum, u_sum, n] = g[{b->diameter_m, b->cohesion_G, j}];
+          ln_sum += std::log(t.speed_m_s);
+          u_sum += b->rates[j].u_star_m_s;
+          ++n;
+        }
+  std::vector<double> u, med, w;
+  for (const auto& [key, v] : g) {
+    const auto& [ln_sum, u_sum, n] = v;
+    if (n < o.min_group_takeoffs) continue;
+    u.push_back(u_sum / static_cast<double>(n));
+    med.push_back(std::exp(ln_sum / static_cast<double>(n)));
+    w.push_back(static_cast<double>(n));
+  }
+  if (distinct(u) < 2) return {kNaN, kNaN};
+  const LineFit l = fit_line(u, med, w);
+  return {l.a, l.b};
+}
+
+// Speeds over the line's median at their u*, and sum ln median (the likelihood's Jacobian).
+std::vector<double> speed_ratios(const Beds& beds, double a, double b, double& ln_median_sum) {
+  std::vector<double> r;
+  ln_median_sum = 0.0;
+  for (const BedRecord* bed : beds)
+    for (const RatePoint& q : bed->rates) {
+      const double med = a + b * q.u_star_m_s;
+      if (!(med > 0.0)) continue;
+      for (const Takeoff& t : q.takeoffs)
+        if (t.speed_m_s > 0.0) {
+          r.push_back(t.speed_m_s / med);
+          ln_median_sum += std::log(med);
+        }
+    }
+  return r;
+}
+
+// ln pdf of a unit-median ratio: lognormal (sigma_ln) or Weibull (shape k).
+double unit_median_log_pdf(double r, double shape, bool weibull) {
+  if (weibull) return weibull_log_pdf(r, std::pow(std::log(2.0), -1.0 / shape), shape);
+  const double z = std::log(r) / shape;
+  return -std::log(r) - std::log(shape) - 0.5 * kLn2Pi - 0.5 * z * z;
+}
+
+Score speed_loglik(const Params& p, const Beds& b, bool weibull) {
+  double jac = 0.0;
+  const auto r = speed_ratios(b, p[0], p[1], jac);
+  Score s{-jac, r.size()};
+  for (double v : r) s.sum += unit_median_log_pdf(v, p[2], weibull);
+  return s;
+}
+
+Model speed_model(const FitOptions& o, bool weibull) {
+  Model m;
+  m.form = weibull ? "weibull" : "lognormal";
+  m.names = {"a_m_s", "b", weibull ? "shape_k" : "sigma_ln"};
+  m.k = [](const Beds&) { return 3; };
+  m.identifiable = [o](const Beds& b) {
+    const auto [a, bb] = speed_line(b, o);
+    double jac = 0.0;
+    return std::isfinite(a) && speed_ratios(b, a, bb, jac).size() >= 2;
+  };
+  m.fit = [o, weibull](const Beds& b) {
+    const auto [a, bb] = speed_line(b, o);
+    double jac = 0.0;
+    const auto r = speed_ratios(b, a, bb, jac);
+    if (weibull) return Params{a, bb, fit_weibull_unit_median(r, false).shape_k};
+    double ss = 0.0;
+    for (double v : r) ss += std::log(v) * std::log(v);
+    return Params{a, bb, std::sqrt(ss / static_cast<double>(r.size()))};
+  };
+  m.loglik = [weibull](const Params& p, const Beds& b) { return speed_loglik(p, b, weibull); };
+  m.loss = [weibull](const Params& p, const Beds& b) {
+    Score s = speed_loglik(p, b, weibull);
+    s.sum = -s.sum;
+    return s;
+  };
+  m.ks = [weibull](const Params& p, const Beds& b) {
+    double jac = 0.0;
+    const auto r = speed_ratios(b, p[0], p[1], jac);
+    const double k = p[2], sc = std::pow(std::log(2.0), -1.0 / k);
+    if (weibull) return ks_test(r, [sc, k](double v) { return weibull_cdf(v, sc, k); }).p_value;
+    return ks_test(r, [k](double v) { return lognormal_cdf(v, 1.0, k); }).p_value;
+  };
+  return m;
+}
+
+// ---- take-off angle alpha: lognormal or Weibull, all take-offs with alpha > 0 pooled ----------
+
+std::vector<double> alphas(const Beds& beds) {
+  std::vector<double> a;
+  for (const BedRecord* b : beds)
+    for (const RatePoint& r : b->rates)
+      for (const Takeoff& t : r.takeoffs)
+        if (t.alpha_rad > 0.0) a.push_back(t.alpha_rad);
+  return a;
+}
+
+Score alpha_loglik(const Params& p, const Beds& b, bool weibull) {
+  Score s;
+  for (double x : alphas(b)) {
+    double l;
+    if (weibull) {
+      l = weibull_log_pdf(x, p[0], p[1]);
+    } else {
+      const double z = std::log(x / p[0]) / p[1];
+      l = -std::log(x) - std::log(p[1]) - 0.5 * kLn2Pi - 0.5 * z * z;
+    }
+    s += Score{l, 1};
+  }
+  return s;
+}
+
+Model alpha_model(bool weibull) {
+  Model m;
+  m.form = weibull ? "weibull" : "lognormal";
+  m.names = weibull ? std::vector<std::string>{"scale_rad", "shape_k"} : std::vector<std::string>{"median_rad", "sigma_ln"};
+  m.k = [](const Beds&) { return 2; };
+  m.identifiable = [](const Beds& b) { return alphas(b).size() >= 2; };
+  m.fit = [weibull](const Beds& b) {
+    const auto a = alphas(b);
+    if (weibull) {
+      const WeibullFit f = fit_weibull(a, false);
+      return Params{f.scale, f.shape_k};
+    }
+    const LognormalFit f = fit_lognormal(a, false);
+    return Params{f.median, f.sigma_ln};
+  };
+  m.loglik = [weibull](const Params& p, const Beds& b) { return alpha_loglik(p, b, weibull); };
+  m.loss = [weibull](const Params& p, const Beds& b) {
+    Score s = alpha_loglik(p, b, weibull);
+    s.sum = -s.sum;
+    return s;
+  };
+  m.ks = [weibull](const Params& p, const Beds& b) {
+    const double p0 = p[0], p1 = p[1];
+    if (weibull) return ks_test(alphas(b), [p0, p1](double v) { return weibull_cdf(v, p0, p1); }).p_value;
+    return ks_test(alphas(b), [p0, p1](double v) { return lognormal_cdf(v, p0, p1); }).p_value;
+  };
+  return m;
+}
+
+// ---- held-out splits, bootstrap, selection ------------------------------------------------------
+
+using SplitKey = std::function<std::string(const BedRecord&, std::size_t)>;
+
+std::string bed_unit(const BedRecord& b, std::size_t i) {
+  return b.bed_key.empty() ? "#" + std::to_string(i) : b.bed_key;
+}
+
+// The held-out measure leaving each group of `key` out in turn; NaN when a training set
+// cannot determine the form.
+double heldout(const Model& m, const Beds& beds, const SplitKey& key) {
+  std::set<std::string> groups;
+  for (std::size_t i = 0; i < beds.size(); ++i) groups.insert(key(*beds[i], i));
+  Score total;
+  for (const std::string& g : groups) {
+    Beds train, test;
+    for (std::size_t i = 0; i < beds.size(); ++i) (key(*beds[i], i) == g ? test : train).push_back(beds[i]);
+    if (!m.identifiable(train)) return kNaN;
+    total += m.loss(m.fit(train), test);
+  }
+  if (total.n == 0) return kNaN;
+  const double mean = total.sum / static_cast<double>(total.n);
+  return m.rms ? std::sqrt(mean) : mean;
+}
+
+struct Splits {
+  bool bed = false, cohesion = false, diameter = false;
+};
+
+Splits splits_of(const Beds& beds, const SelectionRule& rule) {
+  std::set<std::string> units;
+  std::vector<double> coh, dia;
+  for (std::size_t i = 0; i < beds.size(); ++i) {
+    units.insert(bed_unit(*beds[i], i));
+    coh.push_back(beds[i]->cohesion_G);
+    dia.push_back(beds[i]->diameter_m);
+  }
+  return {units.size() >= rule.min_physical_beds, distinct(coh) > 2, distinct(dia) > 2};
+}
+
+FormCandidate evaluate(const Model& m, const Beds& beds, const Splits& sp) {
+  FormCandidate c;
+  c.form = m.form;
+  c.identifiable = m.identifiable(beds);
+  const double nan = kNaN;
+  c.log_likelihood = c.aic = c.bic = c.heldout_bed = c.heldout_cohesion = c.heldout_diameter = nan;
+  if (!c.identifiable) return c;
+  const Params p = m.fit(beds);
+  for (std::size_t i = 0; i < m.names.size(); ++i) {
+    FormParameter fp{m.names[i], {}};
+    fp.estimate.value = p[i];
+    fp.estimate.ci = {nan, nan};
+    c.params.push_back(fp);
+  }
+  const Score ll = m.loglik(p, beds);
+  c.k = m.k(beds);
+  c.n = ll.n;
+  c.log_likelihood = ll.sum;
+  c.aic = aic(ll.sum, c.k);
+  c.bic = bic(ll.sum, c.k, ll.n);
+  if (sp.bed) c.heldout_bed = heldout(m, beds, bed_unit);
+  if (sp.cohesion)
+    c.heldout_cohesion = heldout(m, beds, [](const BedRecord& b, std::size_t) { return std::to_string(b.cohesion_G); });
+  if (sp.diameter)
+    c.heldout_diameter = heldout(m, beds, [](const BedRecord& b, std::size_t) { return std::to_string(b.diameter_m); });
+  if (m.ks) c.ks_p = m.ks(p, beds);
+  return c;
+}
+
+// 95% intervals of a selected form's parameters: refits on resamples of whole physical beds.
+void bootstrap_intervals(const Model& m, const Beds& beds, const FitOptions& o, std::uint64_t salt,
+                         FormCandidate& c) {
+  std::map<std::string, Beds> by_unit;
+  for (std::size_t i = 0; i < beds.size(); ++i) by_unit[bed_unit(*beds[i], i)].push_back(beds[i]);
+  std::vector<const Beds*> units;
+  for (const auto& [k, v] : by_unit) units.push_back(&v);
+  std::unique_ptr<gsl_rng, void (*)(gsl_rng*)> rng(gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free);
+  gsl_rng_set(rng.get(), static_cast<unsigned long>((o.bootstrap_seed ^ salt) & 0xffffffffull));
+  std::vector<std::vector<double>> cols(c.params.size());
+  for (int r = 0; r < o.bootstrap_replicates; ++r) {
+    Beds pick;
+    for (std::size_t k = 0; k < units.size(); ++k) {
+      const Beds* u = units[gsl_rng_uniform_int(rng.get(), units.size())];
+      pick.insert(pick.end(), u->begin(), u->end());
+    }
+    if (!m.identifiable(pick)) continue;
+    const Params p = m.fit(pick);
+    for (std::size_t i = 0; i < cols.size(); ++i) cols[i].push_back(p[i]);
+  }
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    Estimate& e = c.params[i].estimate;
+    e.samples = c.n;
+    e.beds = units.size();
+    if (!cols[i].empty() && cols[i].size() * 2 >= static_cast<std::size_t>(o.bootstrap_replicates))
+      e.ci = percentile_interval(cols[i], expanded_level(o.level, units.size()));
+  }
+}
+
+// held-out error of b not above a's in every split both have.
+bool heldout_no_worse(const FormCandidate& b, const FormCandidate& a) {
+  const double hb[] = {b.heldout_bed, b.heldout_cohesion, b.heldout_diameter};
+  const double ha[] = {a.heldout_bed, a.heldout_cohesion, a.heldout_diameter};
+  bool any = false;
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(ha[i])) continue;
+    if (!std::isfinite(hb[i]) || hb[i] > ha[i]) return false;
+    any = true;
+  }
+  return any;
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// Applies the rule (SelectionRule) to the candidates of one law; writes the reason.
+void choose(LawSelection& ls, const Splits& sp, const SelectionRule& rule) {
+  const FormCandidate& seed = ls.candidates[0];
+  ls.selected = 0;
+  if (!sp.bed) {
+    ls.reason = "seed form kept: fewer than " + std::to_string(rule.min_physical_beds) +
+                " beds, too few to hold one out";
+    return;
+  }
+  if (!seed.identifiable) {
+    ls.reason = "seed form kept: the results do not determine it";
+    return;
+  }
+  for (std::size_t j = 1; j < ls.candidates.size(); ++j) {
+    const FormCandidate& c = ls.candidates[j];
+    if (!c.identifiable || !(c.aic <= seed.aic - rule.min_aic_gain) || !heldout_no_worse(c, seed)) continue;
+    if (ls.selected == 0 || c.aic < ls.candidates[ls.selected].aic) ls.selected = j;
+  }
+  if (ls.selected == 0) {
+    ls.reason = "seed form kept: no candidate has AIC at least " + fmt(rule.min_aic_gain) +
+                " below it together with a held-out error no larger";
+    return;
+  }
+  const FormCandidate& c = ls.candidates[ls.selected];
+  ls.reason = c.form + " selected: AIC " + fmt(c.aic) + " against " + fmt(seed.aic) + ", held-out (bed) " +
+              fmt(c.heldout_bed) + " against " + fmt(seed.heldout_bed);
+}
+
+LawSelection select_law(Law law, const std::vector<Model>& models, const std::string& measure, const Beds& beds,
+                        const FitOptions& o, const SelectionRule& rule) {
+  LawSelection ls;
+  ls.law = law;
+  ls.heldout_measure = measure;
+  const Splits sp = splits_of(beds, rule);
+  for (const Model& m : models) ls.candidates.push_back(evaluate(m, beds, sp));
+  choose(ls, sp, rule);
+  if (ls.candidates[ls.selected].identifiable) {
+    const std::uint64_t salt = common::fnv1a64(beds.front()->material + "/" + models[ls.selected].form +
+                                               std::to_string(static_cast<int>(law)));
+    bootstrap_intervals(models[ls.selected], beds, o, salt, ls.candidates[ls.selected]);
+  }
+  return ls;
+}
+
+// The selected threshold law's prediction per bed record (NaN when it is undetermined).
+ThresholdOf threshold_of(const FormCandidate& c, const FitOptions& o) {
+  if (!c.identifiable) return [](const BedRecord&) { return kNaN; };
+  std::vector<double> p;
+  for (const FormParameter& fp : c.params) p.push_back(fp.estimate.value);
+  if (c.form == "jia-wang-eq12")
+    return [p, o](const BedRecord& b) {
+      return p[0] * shao_lu_regressor(b.diameter_m, b.density_kg_m3, b.cohesion_G, o.rho_f_kg_m3, o.g_m_s2);
+    };
+  return [p, o](const BedRecord& b) {
+    return threshold_cohesion_power(p[0], p[1], p[2], b.diameter_m, b.density_kg_m3, b.cohesion_G, o.rho_f_kg_m3,
+                                    o.g_m_s2);
+  };
+}
+
+}  // namespace
+
+FormSelection select_forms(const std::vector<const BedRecord*>& beds, const FitOptions& o, const SelectionRule& rule) {
+  FormSelection s;
+  s.laws.push_back(select_law(Law::threshold, {threshold_model(o, false), threshold_model(o, true)},
+                              "rms of ln(u*t scheme / u*t DEM) per held-out bed record", beds, o, rule));
+  const ThresholdOf ut_of = threshold_of(s.laws[0].candidates[s.laws[0].selected], o);
+  s.laws.push_back(select_law(Law::rate, {rate_model(false, ut_of), rate_model(true, ut_of)},
+                              "Poisson deviance per held-out rate point above the selected threshold law", beds, o,
+                              rule));
+  s.laws.push_back(select_law(Law::takeoff_speed, {speed_model(o, false), speed_model(o, true)},
+                              "negative log-likelihood per held-out take-off (nats)", beds, o, rule));
+  s.laws.push_back(select_law(Law::takeoff_angle_alpha, {alpha_model(false), alpha_model(true)},
+                              "negative log-likelihood per held-out take-off (nats)", beds, o, rule));
+  return s;
+}
+
+const FormCandidate& FormSelection::selected(Law l) const {
+  for (const LawSelection& ls : laws)
+    if (ls.law == l) return ls.candidates[ls.selected];
+  throw std::out_of_range("FormSelection: no such law");
+}
+
+bool FormSelection::seed_forms_only() const {
+  for (const LawSelection& ls : laws)
+    if (ls.selected != 0) return false;
+  return true;
+}
+
+}  // namespace entrain::cal::fit

@@ -1,0 +1,35 @@
+// Candidate forms of the threshold, rate, take-off speed and alpha laws (docs/scheme-format.md,
+// version 2), each fitted to a campaign's bed records by maximum likelihood, and the choice
+// among them by held-out error and AIC (docs/calibration.md, "Choosing the forms").
+#pragma once
+
+#include <vector>
+
+#include "calibrate/fit/scheme_fit.hpp"
+
+namespace entrain::cal::fit {
+
+// The rule: a candidate replaces the seed's form only when the campaign has at least
+// `min_physical_beds` beds, the candidate's parameters are determined by the data, its AIC is
+// at least `min_aic_gain` below the seed form's, and its held-out error is below the seed
+// form's in every held-out split the campaign allows.
+struct SelectionRule {
+  std::size_t min_physical_beds = 3;
+  double min_aic_gain = 2.0;
+};
+
+// Fits every candidate of every law for one material's records and selects; the selected
+// non-seed forms get 95% intervals by the bootstrap over physical beds of FitOptions.
+FormSelection select_forms(const std::vector<const BedRecord*>& beds, const FitOptions& o,
+                           const SelectionRule& rule = {});
+
+// The generalised Eq. 12: u*t = A_N sqrt(((rho_p - rho_f)/rho_f) g d (1 + c_phi F^n_phi)),
+// F = F_phi / G, the bond strength in grain weights (dimensionless throughout).
+double threshold_cohesion_power(double A_N, double c_phi, double n_phi, double diameter_m,
+                                double density_kg_m3, double cohesion_G, double rho_f_kg_m3,
+                                double g_m_s2);
+// Eq. 13 times (u*/u*t)^m, zero at and below the threshold.
+double rate_ratio_power(double xi, double m, double u_star_m_s, double u_star_t_m_s,
+                        double diameter_m);
+
+}  // namespace entrain::cal::fit
