@@ -685,19 +685,21 @@ void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf) {
   md << "## Form comparison\n\n"
         "Each candidate fitted by maximum likelihood to the campaign; held-out error leaving one physical bed out "
         "(and one cohesion level or diameter out where the campaign has more than two); AIC and BIC from the fit's "
-        "likelihood. A candidate replaces the seed's form when the campaign has at least 3 beds, its AIC is at least 2 "
+        "likelihood; for rates QAIC/QBIC, the likelihood divided by the over-dispersion phi (Pearson chi^2 / (n - k) of "
+        "the largest candidate, >= 1). A candidate replaces the seed's form when the campaign has at least 3 beds, its AIC is at least 2 "
         "below the seed form's and its held-out error is no larger in every split (docs/calibration.md).\n\n";
   for (const auto& m : sf.materials)
     for (const auto& ls : m.forms.laws) {
       md << "### " << m.material << ": " << law_name(ls.law) << "\n\nHeld-out measure: " << ls.heldout_measure << ". "
-         << ls.reason << ".\n\n| form | parameters | k | n | ln L | AIC | BIC | held-out bed | cohesion | diameter | KS p | |\n"
-         << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         << ls.reason << ".\n\n| form | parameters | k | n | ln L | AIC | BIC | phi | held-out bed | cohesion | diameter | KS p | |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
       for (std::size_t j = 0; j < ls.candidates.size(); ++j) {
         const fit::FormCandidate& c = ls.candidates[j];
         std::string ps;
         for (const auto& p : c.params) ps += (ps.empty() ? "" : ", ") + p.name + " = " + g(p.estimate.value);
         md << "| " << c.form << " | " << (c.identifiable ? ps : "not determined") << " | " << c.k << " | " << c.n << " | "
-           << g(c.log_likelihood, 6) << " | " << g(c.aic, 6) << " | " << g(c.bic, 6) << " | " << g(c.heldout_bed) << " | "
+           << g(c.log_likelihood, 6) << " | " << g(c.aic, 6) << " | " << g(c.bic, 6) << " | " << g(c.dispersion, 3) << " | "
+           << g(c.heldout_bed) << " | "
            << g(c.heldout_cohesion) << " | " << g(c.heldout_diameter) << " | " << (c.ks_p >= 0 ? g(c.ks_p, 3) : "-") << " | "
            << (j == ls.selected ? "selected" : "") << " |\n";
       }

@@ -143,6 +143,8 @@ json speed_v2(const fit::MaterialFit& m, const json& v1) {
   const fit::FormCandidate& c = m.forms.selected(fit::Law::takeoff_speed);
   json j = v1;
   j["distribution"] = "weibull";
+  j["location"]["a_m_s"] = fitted(m.material, "take-off speed intercept a", param(c, "a_m_s"));
+  j["location"]["b"] = fitted(m.material, "take-off speed slope b", param(c, "b"));
   j["spread"] = {{"rule", "constant_shape"}, {"shape_k", fitted(m.material, "speed shape_k", param(c, "shape_k"))}};
   return j;
 }

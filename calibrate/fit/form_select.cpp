@@ -57,6 +57,7 @@ struct Model {
   std::function<Score(const Params&, const Beds&)> loglik;
   std::function<Score(const Params&, const Beds&)> loss;  // held-out loss (sum, count)
   std::function<double(const Params&, const Beds&)> ks = nullptr;
+  std::function<Score(const Params&, const Beds&)> pearson = nullptr;  // counts: sum (N - mu)^2 / mu
   bool rms = false;  // the held-out measure is sqrt(sum / n), else sum / n
 };
 
@@ -137,7 +138,8 @@ Model threshold_model(const FitOptions& o, bool power) {
     const auto pts = threshold_points(b, o);
     std::vector<double> f;
     for (const auto& q : pts) f.push_back(q.cohesion_G);
-    return pts.size() >= (power ? 3u : 2u) && (!power || distinct(f) >= 2);
+    const bool cohesionless = std::find(f.begin(), f.end(), 0.0) != f.end();
+    return pts.size() >= (power ? 3u : 2u) && (!power || (distinct(f) >= 2 && cohesionless));
   };
   m.fit = [o, power](const Beds& b) { return fit_threshold(b, o, power); };
   // Gaussian scatter of ln u*t about the law, its variance profiled out; in terms of u*t.
@@ -235,6 +237,14 @@ Model rate_model(bool power, const ThresholdOf& ut_of) {
   m.loglik = [power, ut_of](const Params& p, const Beds& b) {
     return rate_loglik(rate_data(b, ut_of), p[0], power ? p[1] : 0.0);
   };
+  m.pearson = [power, ut_of](const Params& p, const Beds& b) {
+    Score s;
+    for (const auto& q : rate_data(b, ut_of)) {
+      const double mu = rate_mean_count(q, p[0], power ? p[1] : 0.0);
+      s += Score{(q.count - mu) * (q.count - mu) / mu, 1};
+    }
+    return s;
+  };
   // Poisson deviance per point.
   m.loss = [power, ut_of](const Params& p, const Beds& b) {
     Score s;
@@ -249,25 +259,38 @@ Model rate_model(bool power, const ThresholdOf& ut_of) {
 
 // ---- take-off speed: median line a + b u* with a lognormal or Weibull spread about it ----------
 
-// The median line through the (d, cohesion, u* level) groups' medians (exp of the mean log
-// speed), weights n, as the seed-form fit does (scheme_fit.cpp); {NaN, NaN} when undetermined.
-std::pair<double, double> speed_line(const Beds& beds, const FitOptions& o) {
-  std::map<std::tuple<double, double, std::size_t>, std::tuple<double, double, std::size_t>> g;
+// The median line through the (d, cohesion, u* level) groups' medians, weights n: for the
+// lognormal the exp of the mean log speed, as the seed-form fit does (scheme_fit.cpp); for the
+// Weibull, whose exp(E ln V) lies below its median by exp(-(gamma + ln ln 2)/k), the sample
+// median. {NaN, NaN} when undetermined.
+std::pair<double, double> speed_line(const Beds& beds, const FitOptions& o, bool weibull) {
+  struct Group {
+    std::vector<double> v;
+    double u_sum = 0.0;
+  };
+  std::map<std::tuple<double, double, std::size_t>, Group> g;
   for (const BedRecord* b : beds)
     for (std::size_t j = 0; j < b->rates.size(); ++j)
       for (const Takeoff& t : b->rates[j].takeoffs)
         if (t.speed_m_s > 0.0) {
-          auto& [ln_sum, u_sum, n] = g[{b->diameter_m, b->cohesion_G, j}];
-          ln_sum += std::log(t.speed_m_s);
-          u_sum += b->rates[j].u_star_m_s;
-          ++n;
+          Group& gr = g[{b->diameter_m, b->cohesion_G, j}];
+          gr.v.push_back(t.speed_m_s);
+          gr.u_sum += b->rates[j].u_star_m_s;
         }
   std::vector<double> u, med, w;
-  for (const auto& [key, v] : g) {
-    const auto& [ln_sum, u_sum, n] = v;
+  for (auto& [key, gr] : g) {
+    const std::size_t n = gr.v.size();
     if (n < o.min_group_takeoffs) continue;
-    u.push_back(u_sum / static_cast<double>(n));
-    med.push_back(std::exp(ln_sum / static_cast<double>(n)));
+    u.push_back(gr.u_sum / static_cast<double>(n));
+    double m = 0.0;
+    if (weibull) {
+      std::sort(gr.v.begin(), gr.v.end());
+      m = n % 2 ? gr.v[n / 2] : 0.5 * (gr.v[n / 2 - 1] + gr.v[n / 2]);
+    } else {
+      for (double v : gr.v) m += std::log(v);
+      m = std::exp(m / static_cast<double>(n));
+    }
+    med.push_back(m);
     w.push_back(static_cast<double>(n));
   }
   if (distinct(u) < 2) return {kNaN, kNaN};
@@ -312,13 +335,13 @@ Model speed_model(const FitOptions& o, bool weibull) {
   m.form = weibull ? "weibull" : "lognormal";
   m.names = {"a_m_s", "b", weibull ? "shape_k" : "sigma_ln"};
   m.k = [](const Beds&) { return 3; };
-  m.identifiable = [o](const Beds& b) {
-    const auto [a, bb] = speed_line(b, o);
+  m.identifiable = [o, weibull](const Beds& b) {
+    const auto [a, bb] = speed_line(b, o, weibull);
     double jac = 0.0;
     return std::isfinite(a) && speed_ratios(b, a, bb, jac).size() >= 2;
   };
   m.fit = [o, weibull](const Beds& b) {
-    const auto [a, bb] = speed_line(b, o);
+    const auto [a, bb] = speed_line(b, o, weibull);
     double jac = 0.0;
     const auto r = speed_ratios(b, a, bb, jac);
     if (weibull) return Params{a, bb, fit_weibull_unit_median(r, false).shape_k};
@@ -405,11 +428,13 @@ std::string bed_unit(const BedRecord& b, std::size_t i) {
   return b.bed_key.empty() ? "#" + std::to_string(i) : b.bed_key;
 }
 
-// The held-out measure leaving each group of `key` out in turn; NaN when a training set
-// cannot determine the form.
-double heldout(const Model& m, const Beds& beds, const SplitKey& key) {
+// The held-out measure leaving each group of `key` out in turn (those `may_leave_out` allows);
+// NaN when a training set cannot determine the form.
+double heldout(const Model& m, const Beds& beds, const SplitKey& key,
+               const std::function<bool(const BedRecord&)>& may_leave_out = nullptr) {
   std::set<std::string> groups;
-  for (std::size_t i = 0; i < beds.size(); ++i) groups.insert(key(*beds[i], i));
+  for (std::size_t i = 0; i < beds.size(); ++i)
+    if (!may_leave_out || may_leave_out(*beds[i])) groups.insert(key(*beds[i], i));
   Score total;
   for (const std::string& g : groups) {
     Beds train, test;
@@ -458,12 +483,36 @@ FormCandidate evaluate(const Model& m, const Beds& beds, const Splits& sp) {
   c.aic = aic(ll.sum, c.k);
   c.bic = bic(ll.sum, c.k, ll.n);
   if (sp.bed) c.heldout_bed = heldout(m, beds, bed_unit);
+  // The cohesionless level anchors A_N of every form: only the cohesive levels are left out.
   if (sp.cohesion)
-    c.heldout_cohesion = heldout(m, beds, [](const BedRecord& b, std::size_t) { return std::to_string(b.cohesion_G); });
+    c.heldout_cohesion = heldout(
+        m, beds, [](const BedRecord& b, std::size_t) { return std::to_string(b.cohesion_G); },
+        [](const BedRecord& b) { return b.cohesion_G > 0.0; });
   if (sp.diameter)
     c.heldout_diameter = heldout(m, beds, [](const BedRecord& b, std::size_t) { return std::to_string(b.diameter_m); });
   if (m.ks) c.ks_p = m.ks(p, beds);
+  if (m.pearson) {
+    const Score x2 = m.pearson(p, beds);
+    c.dispersion = x2.n > static_cast<std::size_t>(c.k) ? x2.sum / static_cast<double>(x2.n - c.k) : 1.0;
+  }
   return c;
+}
+
+// Counts over-dispersed beyond Poisson (the beds of one case differ by more than counting
+// noise): QAIC = 2 (k + 1) - 2 ln L / phi and QBIC likewise, phi the Pearson chi^2 / (n - k) of
+// the largest candidate (Burnham & Anderson 2002, Sec. 6.2), at least 1.
+void quasi_criteria(std::vector<FormCandidate>& cs) {
+  const FormCandidate* big = nullptr;
+  for (const FormCandidate& c : cs)
+    if (c.identifiable && (!big || c.k > big->k)) big = &c;
+  if (!big) return;
+  const double phi = std::max(1.0, big->dispersion);
+  for (FormCandidate& c : cs) {
+    if (!c.identifiable) continue;
+    c.dispersion = phi;
+    c.aic = 2.0 * (c.k + 1) - 2.0 * c.log_likelihood / phi;
+    c.bic = (c.k + 1) * std::log(static_cast<double>(c.n)) - 2.0 * c.log_likelihood / phi;
+  }
 }
 
 // 95% intervals of a selected form's parameters: refits on resamples of whole physical beds.
@@ -549,8 +598,13 @@ LawSelection select_law(Law law, const std::vector<Model>& models, const std::st
   ls.heldout_measure = measure;
   const Splits sp = splits_of(beds, rule);
   for (const Model& m : models) ls.candidates.push_back(evaluate(m, beds, sp));
+  if (law == Law::rate) quasi_criteria(ls.candidates);
   choose(ls, sp, rule);
-  if (ls.candidates[ls.selected].identifiable) {
+  // Intervals for what a version 2 file writes from the candidate: a selected alternative, and
+  // the seed's threshold and rate forms (refitted here with the selected threshold law); the
+  // seed's shapes are written from the seed-form fit's own intervals.
+  const bool written = ls.selected != 0 || law == Law::threshold || law == Law::rate;
+  if (written && ls.candidates[ls.selected].identifiable) {
     const std::uint64_t salt = common::fnv1a64(beds.front()->material + "/" + models[ls.selected].form +
                                                std::to_string(static_cast<int>(law)));
     bootstrap_intervals(models[ls.selected], beds, o, salt, ls.candidates[ls.selected]);

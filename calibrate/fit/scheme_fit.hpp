@@ -87,6 +87,9 @@ struct FormCandidate {
   int k = 0;                  // parameters of the likelihood (a fitted scatter included)
   std::size_t n = 0;          // data of the likelihood
   double log_likelihood = 0.0, aic = 0.0, bic = 0.0;
+  // Over-dispersion phi the criteria were divided by (QAIC, QBIC: rates, whose counts scatter
+  // from bed to bed beyond Poisson); 1 where the likelihood has its own scatter.
+  double dispersion = 1.0;
   // Held-out error (LawSelection::heldout_measure), leaving out one physical bed, one cohesion
   // level, one diameter in turn; NaN where the campaign has too few beds or levels.
   double heldout_bed = 0.0, heldout_cohesion = 0.0, heldout_diameter = 0.0;

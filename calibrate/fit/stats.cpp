@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -269,17 +270,64 @@ void weibull_ks(const std::vector<double>& x, WeibullFit& f) {
 
 }  // namespace
 
+namespace {
+
+// Newton's method on a concave profile log-likelihood's score in k, from the moment estimate
+// k0 = pi / (sqrt(6) std(ln x)), kept in [kShapeLo, kShapeHi]; score_and_slope(k, g, h) gives the
+// score g and its derivative h < 0. Falls back to minimize_1d on `nll` when it does not settle.
+double weibull_shape(const std::vector<double>& lx, const std::function<void(double, double&, double&)>& score_and_slope,
+                     const std::function<double(double)>& nll) {
+  double m = 0.0, v = 0.0;
+  for (double l : lx) m += l / static_cast<double>(lx.size());
+  for (double l : lx) v += (l - m) * (l - m) / static_cast<double>(lx.size());
+  double k = v > 0.0 ? std::clamp(1.2825498301618641 / std::sqrt(v), kShapeLo, kShapeHi) : 1.0;
+  for (int it = 0; it < 100; ++it) {
+    double g = 0.0, h = 0.0;
+    score_and_slope(k, g, h);
+    if (!(h < 0.0) || !std::isfinite(g)) break;
+    const double next = std::clamp(k - g / h, 0.5 * k, 2.0 * k);
+    if (std::fabs(next - k) <= 1e-13 * k) return std::clamp(next, kShapeLo, kShapeHi);
+    k = std::clamp(next, kShapeLo, kShapeHi);
+  }
+  return minimize_1d(nll, kShapeLo, kShapeHi, true);
+}
+
+std::vector<double> logs_of(const std::vector<double>& x) {
+  std::vector<double> l;
+  l.reserve(x.size());
+  for (double v : x) l.push_back(std::log(v));
+  return l;
+}
+
+}  // namespace
+
 WeibullFit fit_weibull(const std::vector<double>& x, bool with_ks) {
   check_positive_sample(x, "fit_weibull");
+  const std::vector<double> lx = logs_of(x);
+  const double n = static_cast<double>(x.size());
+  double mean_l = 0.0;
+  for (double l : lx) mean_l += l / n;
   auto scale_at = [&](double k) {
     double s = 0.0;
-    for (double v : x) s += std::pow(v, k);
-    return std::pow(s / static_cast<double>(x.size()), 1.0 / k);
+    for (double l : lx) s += std::exp(k * l);
+    return std::pow(s / n, 1.0 / k);
+  };
+  // Profile score with scale^k = mean x^k: 1/k + mean ln x - S1/S0, S_j = sum (ln x)^j x^k.
+  auto score = [&](double k, double& g, double& h) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    for (double l : lx) {
+      const double e = std::exp(k * (l - mean_l));  // scaled: the ratios are unchanged
+      s0 += e;
+      s1 += l * e;
+      s2 += l * l * e;
+    }
+    const double r1 = s1 / s0;
+    g = 1.0 / k + mean_l - r1;
+    h = -1.0 / (k * k) - (s2 / s0 - r1 * r1);
   };
   WeibullFit f;
   f.n = x.size();
-  f.shape_k = minimize_1d([&](double k) { return -weibull_log_likelihood(x, scale_at(k), k); }, kShapeLo,
-                          kShapeHi, true);
+  f.shape_k = weibull_shape(lx, score, [&](double k) { return -weibull_log_likelihood(x, scale_at(k), k); });
   f.scale = scale_at(f.shape_k);
   f.log_likelihood = weibull_log_likelihood(x, f.scale, f.shape_k);
   if (with_ks) weibull_ks(x, f);
@@ -288,11 +336,25 @@ WeibullFit fit_weibull(const std::vector<double>& x, bool with_ks) {
 
 WeibullFit fit_weibull_unit_median(const std::vector<double>& r, bool with_ks) {
   check_positive_sample(r, "fit_weibull_unit_median");
+  const std::vector<double> lr = logs_of(r);
   auto scale_at = [](double k) { return std::pow(std::log(2.0), -1.0 / k); };
+  // ln L = n ln k + n ln ln 2 + (k - 1) sum ln r - ln 2 sum r^k.
+  const double n = static_cast<double>(r.size());
+  double sum_l = 0.0;
+  for (double l : lr) sum_l += l;
+  auto score = [&](double k, double& g, double& h) {
+    double s1 = 0.0, s2 = 0.0;
+    for (double l : lr) {
+      const double e = std::exp(k * l);
+      s1 += l * e;
+      s2 += l * l * e;
+    }
+    g = n / k + sum_l - std::log(2.0) * s1;
+    h = -n / (k * k) - std::log(2.0) * s2;
+  };
   WeibullFit f;
   f.n = r.size();
-  f.shape_k = minimize_1d([&](double k) { return -weibull_log_likelihood(r, scale_at(k), k); }, kShapeLo,
-                          kShapeHi, true);
+  f.shape_k = weibull_shape(lr, score, [&](double k) { return -weibull_log_likelihood(r, scale_at(k), k); });
   f.scale = scale_at(f.shape_k);
   f.log_likelihood = weibull_log_likelihood(r, f.scale, f.shape_k);
   if (with_ks) weibull_ks(r, f);

@@ -1,0 +1,225 @@
+// The candidate forms' fits and the selection among them (docs/calibration.md, "Choosing the
+// forms"), on synthetic campaigns drawn from a known form: each fit recovers its parameters,
+// and the held-out selection picks the form the data came from.
+#include "calibrate/fit/form_select.hpp"
+#include "calibrate/fit/stats.hpp"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fit = entrain::cal::fit;
+
+namespace {
+
+using RngPtr = std::unique_ptr<gsl_rng, void (*)(gsl_rng*)>;
+RngPtr make_rng(unsigned long seed) {
+  RngPtr r(gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free);
+  gsl_rng_set(r.get(), seed);
+  return r;
+}
+
+// The true forms of a synthetic campaign.
+struct Truth {
+  bool power_threshold = false;  // eq12-cohesion-power, else Eq. 12
+  double A_N = 0.2, c_phi = 1.5, n_phi = 1.0;
+  double threshold_scatter_ln = 0.03;
+  bool ratio_rate = false;  // eq13-ratio-power, else Eq. 13
+  double xi = 5e-3, m = 1.5;
+  double exposure_m2_s = 2e-6;  // area x window: counts of some hundreds
+  bool weibull_speed = false, weibull_alpha = false;
+  double speed_a = 0.1, speed_b = 0.25, speed_sigma_ln = 0.25, speed_k = 3.0;
+  double alpha_median = 0.2, alpha_sigma_ln = 0.7, alpha_scale = 0.3, alpha_k = 1.6;
+  std::size_t takeoffs_per_rate = 150;
+};
+
+constexpr double kRhoP = 2650.0, kRhoF = 1.225, kG = 9.8;
+
+double true_threshold(const Truth& t, double d, double coh) {
+  if (t.power_threshold) return fit::threshold_cohesion_power(t.A_N, t.c_phi, t.n_phi, d, kRhoP, coh, kRhoF, kG);
+  return t.A_N * fit::shao_lu_regressor(d, kRhoP, coh, kRhoF, kG);
+}
+
+double true_rate(const Truth& t, double u, double ut, double d) {
+  return fit::rate_ratio_power(t.xi, t.ratio_rate ? t.m : 0.0, u, ut, d);
+}
+
+double draw_weibull(gsl_rng* r, double scale, double k) { return gsl_ran_weibull(r, scale, k); }
+
+// One record: the bed's threshold about the law, Poisson counts at u* = 1.3, 1.7, 2.2 times the
+// law's threshold, take-offs from the true shapes.
+fit::BedRecord record(const Truth& t, double d, double coh, int repeat, gsl_rng* r) {
+  fit::BedRecord b;
+  b.material = "sand";
+  b.density_kg_m3 = kRhoP;
+  b.diameter_m = d;
+  b.cohesion_G = coh;
+  b.repeat = repeat;
+  b.bed_key = "d" + std::to_string(d) + "-r" + std::to_string(repeat);
+  b.threshold_found = true;
+  const double ut = true_threshold(t, d, coh);
+  b.u_star_t_m_s = ut * std::exp(gsl_ran_gaussian(r, t.threshold_scatter_ln));
+  for (double level : {1.3, 1.7, 2.2}) {
+    fit::RatePoint p;
+    p.u_star_m_s = level * ut;
+    const double n = double(gsl_ran_poisson(r, t.exposure_m2_s * true_rate(t, p.u_star_m_s, ut, d)));
+    p.rate_per_m2_s = n / t.exposure_m2_s;
+    p.rate_sigma_per_m2_s = std::sqrt(std::max(n, 1.0)) / t.exposure_m2_s;
+    const double med = t.speed_a + t.speed_b * p.u_star_m_s;
+    for (std::size_t k = 0; k < t.takeoffs_per_rate; ++k) {
+      fit::Takeoff o;
+      o.speed_m_s = t.weibull_speed ? draw_weibull(r, med / std::pow(std::log(2.0), 1.0 / t.speed_k), t.speed_k)
+                                    : gsl_ran_lognormal(r, std::log(med), t.speed_sigma_ln);
+      o.alpha_rad = t.weibull_alpha ? draw_weibull(r, t.alpha_scale, t.alpha_k)
+                                    : gsl_ran_lognormal(r, std::log(t.alpha_median), t.alpha_sigma_ln);
+      o.beta_rad = gsl_ran_gaussian(r, 0.1);
+      p.takeoffs.push_back(o);
+    }
+    p.events = p.takeoffs.size();
+    b.rates.push_back(p);
+  }
+  return b;
+}
+
+// A campaign: `repeats` beds, each carrying every cohesion level (one physical bed per repeat).
+std::vector<fit::BedRecord> campaign(const Truth& t, const std::vector<double>& cohesions, int repeats,
+                                     unsigned long seed) {
+  auto rng = make_rng(seed);
+  std::vector<fit::BedRecord> out;
+  for (int k = 0; k < repeats; ++k)
+    for (double coh : cohesions) out.push_back(record(t, 2e-4, coh, k, rng.get()));
+  return out;
+}
+
+fit::FormSelection select(const std::vector<fit::BedRecord>& beds) {
+  std::vector<const fit::BedRecord*> p;
+  for (const auto& b : beds) p.push_back(&b);
+  fit::FitOptions o;
+  o.bootstrap_replicates = 40;
+  return fit::select_forms(p, o);
+}
+
+double param(const fit::FormCandidate& c, const std::string& name) {
+  for (const auto& p : c.params)
+    if (p.name == name) return p.estimate.value;
+  ADD_FAILURE() << c.form << " has no " << name;
+  return NAN;
+}
+
+const fit::LawSelection& law(const fit::FormSelection& s, fit::Law l) {
+  for (const auto& ls : s.laws)
+    if (ls.law == l) return ls;
+  throw std::runtime_error("no law");
+}
+
+}  // namespace
+
+TEST(FormStats, Minimize1dFindsTheMinimum) {
+  EXPECT_NEAR(fit::minimize_1d([](double x) { return (x - 2.0) * (x - 2.0); }, 0.0, 5.0), 2.0, 1e-6);
+  EXPECT_NEAR(fit::minimize_1d([](double x) { return std::pow(std::log(x / 30.0), 2); }, 0.1, 1e3, true), 30.0, 1e-4);
+  // The grid keeps the global minimum of a function with two wells.
+  auto two = [](double x) { return std::min((x - 1.0) * (x - 1.0) + 0.5, (x - 4.0) * (x - 4.0)); };
+  EXPECT_NEAR(fit::minimize_1d(two, 0.0, 5.0), 4.0, 1e-6);
+  EXPECT_THROW(fit::minimize_1d(two, 1.0, 1.0), std::invalid_argument);
+}
+
+TEST(FormStats, WeibullHandValuesAndRecovery) {
+  // By hand: f(1; 2, 1.5) = (1.5/2) (1/2)^0.5 exp(-(1/2)^1.5) = 0.3738...; F = 1 - exp(-0.35355).
+  EXPECT_NEAR(std::exp(fit::weibull_log_pdf(1.0, 2.0, 1.5)), 0.75 * std::sqrt(0.5) * std::exp(-std::pow(0.5, 1.5)), 1e-14);
+  EXPECT_NEAR(fit::weibull_cdf(1.0, 2.0, 1.5), 1.0 - std::exp(-std::pow(0.5, 1.5)), 1e-14);
+  auto rng = make_rng(3);
+  std::vector<double> x(20000), r(20000);
+  for (double& v : x) v = gsl_ran_weibull(rng.get(), 0.3, 1.6);
+  const fit::WeibullFit f = fit::fit_weibull(x);
+  EXPECT_NEAR(f.scale, 0.3, 0.3 * 0.02);
+  EXPECT_NEAR(f.shape_k, 1.6, 1.6 * 0.03);
+  EXPECT_GT(f.ks.p_value, 1e-3);
+  for (double& v : r) v = gsl_ran_weibull(rng.get(), std::pow(std::log(2.0), -1.0 / 3.0), 3.0);
+  EXPECT_NEAR(fit::fit_weibull_unit_median(r).shape_k, 3.0, 3.0 * 0.03);
+  EXPECT_THROW(fit::fit_weibull({1.0}), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(fit::aic(-10.0, 3), 26.0);
+  EXPECT_DOUBLE_EQ(fit::bic(-10.0, 3, 100), 3.0 * std::log(100.0) + 20.0);
+}
+
+// Data from the generalised forms: each fit recovers its parameters, and the selection picks
+// every true form.
+TEST(FormSelection, RecoversAndSelectsTheGeneralisedForms) {
+  Truth t;
+  t.power_threshold = true;
+  t.n_phi = 0.6;
+  t.ratio_rate = true;
+  t.weibull_speed = true;
+  t.weibull_alpha = true;
+  const auto beds = campaign(t, {0.0, 2.0, 10.0, 30.0}, 5, 11);
+  const fit::FormSelection s = select(beds);
+  const auto& thr = law(s, fit::Law::threshold);
+  ASSERT_EQ(thr.candidates[thr.selected].form, "eq12-cohesion-power") << thr.reason;
+  const auto& tc = thr.candidates[thr.selected];
+  EXPECT_EQ(tc.k, 4);  // three non-zero levels: n_phi fitted
+  EXPECT_NEAR(param(tc, "A_N"), 0.2, 0.2 * 0.03);
+  EXPECT_NEAR(param(tc, "c_phi"), 1.5, 1.5 * 0.15);
+  EXPECT_NEAR(param(tc, "n_phi"), 0.6, 0.06);
+  EXPECT_TRUE(std::isfinite(tc.heldout_cohesion));  // four cohesion levels: that split runs too
+  const auto& rate = law(s, fit::Law::rate);
+  ASSERT_EQ(rate.candidates[rate.selected].form, "eq13-ratio-power") << rate.reason;
+  EXPECT_NEAR(param(rate.candidates[rate.selected], "m"), 1.5, 0.2);
+  EXPECT_NEAR(param(rate.candidates[rate.selected], "xi"), 5e-3, 5e-3 * 0.15);
+  const auto& sp = law(s, fit::Law::takeoff_speed);
+  ASSERT_EQ(sp.candidates[sp.selected].form, "weibull") << sp.reason;
+  EXPECT_NEAR(param(sp.candidates[sp.selected], "shape_k"), 3.0, 0.15);
+  EXPECT_NEAR(param(sp.candidates[sp.selected], "b"), 0.25, 0.25 * 0.1);
+  const auto& al = law(s, fit::Law::takeoff_angle_alpha);
+  ASSERT_EQ(al.candidates[al.selected].form, "weibull") << al.reason;
+  EXPECT_NEAR(param(al.candidates[al.selected], "scale_rad"), 0.3, 0.3 * 0.03);
+  EXPECT_NEAR(param(al.candidates[al.selected], "shape_k"), 1.6, 1.6 * 0.04);
+  // The selected forms carry bootstrap intervals around their values.
+  for (const auto& p : tc.params) {
+    EXPECT_LE(p.estimate.ci.lo, p.estimate.value) << p.name;
+    EXPECT_GE(p.estimate.ci.hi, p.estimate.value) << p.name;
+  }
+  EXPECT_FALSE(s.seed_forms_only());
+}
+
+// Data from the seed's forms: the seed's forms stay, their fits recover the truth.
+TEST(FormSelection, KeepsTheSeedFormsOnSeedData) {
+  Truth t;
+  const auto beds = campaign(t, {0.0, 2.0, 10.0}, 5, 12);
+  const fit::FormSelection s = select(beds);
+  for (const auto& ls : s.laws) EXPECT_EQ(ls.selected, 0u) << ls.candidates[1].form << ": " << ls.reason;
+  EXPECT_TRUE(s.seed_forms_only());
+  EXPECT_NEAR(param(law(s, fit::Law::threshold).candidates[0], "A_N"), 0.2, 0.2 * 0.02);
+  EXPECT_NEAR(param(law(s, fit::Law::rate).candidates[0], "xi"), 5e-3, 5e-3 * 0.05);
+  EXPECT_NEAR(param(law(s, fit::Law::takeoff_speed).candidates[0], "sigma_ln"), 0.25, 0.01);
+  EXPECT_NEAR(param(law(s, fit::Law::takeoff_angle_alpha).candidates[0], "sigma_ln"), 0.7, 0.03);
+}
+
+// With n_phi = 1 Eq. 12 is the generalised form at c_phi = (pi/6) rho_p / (rho_p - rho_f): two
+// cohesion levels fix n_phi at 1 and the fit finds that c_phi on noiseless data.
+TEST(FormSelection, CohesionPowerContainsEq12) {
+  Truth t;
+  t.threshold_scatter_ln = 1e-9;
+  const auto beds = campaign(t, {0.0, 5.0}, 4, 13);
+  const fit::FormSelection s = select(beds);
+  const auto& thr = law(s, fit::Law::threshold);
+  const auto& c = thr.candidates[1];
+  EXPECT_EQ(c.k, 3);
+  EXPECT_EQ(param(c, "n_phi"), 1.0);
+  EXPECT_NEAR(param(c, "c_phi"), (M_PI / 6.0) * kRhoP / (kRhoP - kRhoF), 1e-5);
+  EXPECT_NEAR(param(c, "A_N"), 0.2, 1e-7);
+}
+
+// Too few beds to hold one out: the seed's forms, whatever the data.
+TEST(FormSelection, SmallCampaignKeepsTheSeedForms) {
+  Truth t;
+  t.power_threshold = true;
+  t.weibull_alpha = true;
+  const auto beds = campaign(t, {0.0, 2.0}, 2, 14);
+  const fit::FormSelection s = select(beds);
+  EXPECT_TRUE(s.seed_forms_only());
+  EXPECT_NE(s.laws[0].reason.find("fewer than 3 beds"), std::string::npos) << s.laws[0].reason;
+}
