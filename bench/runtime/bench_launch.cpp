@@ -32,9 +32,8 @@ Fixture& fixture() {
 constexpr double kUStar = 0.5, kD = 2e-4;
 constexpr int64_t kTotal = 1 << 16;  // events per iteration, so every batch size does the same work
 
-void entrain_launch(benchmark::State& state, int transform) {
-  Fixture& f = fixture();
-  const size_t batch = size_t(state.range(0));
+// kTotal launch vectors per iteration from material m of scheme s, in batches of `batch`.
+void launch_loop(benchmark::State& state, const entrain_scheme* s, int m, int transform, size_t batch) {
   std::vector<double> u(kTotal), v(kTotal), w(kTotal);
   entrain_options o;
   entrain_options_init(&o);
@@ -43,7 +42,7 @@ void entrain_launch(benchmark::State& state, int transform) {
   for (auto _ : state) {
     for (size_t lo = 0; lo < size_t(kTotal); lo += batch) {
       entrain_batch b{batch, 1, lo, 1, 0};
-      entrain_sample_launch(f.s, 1, &o, 1, step, &b, {&kUStar, 0, 0}, {&kD, 0, 0},
+      entrain_sample_launch(s, m, &o, 1, step, &b, {&kUStar, 0, 0}, {&kD, 0, 0},
                             {u.data() + lo, 1, 0}, {v.data() + lo, 1, 0}, {w.data() + lo, 1, 0},
                             nullptr, nullptr);
     }
@@ -55,6 +54,10 @@ void entrain_launch(benchmark::State& state, int transform) {
   state.counters["ns_per_vector"] = benchmark::Counter(
       double(state.iterations()) * double(kTotal),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void entrain_launch(benchmark::State& state, int transform) {
+  launch_loop(state, fixture().s, 1, transform, size_t(state.range(0)));
 }
 
 // Version 2 shapes against today's lognormal form, on one scheme whose materials differ only
@@ -96,28 +99,7 @@ struct FormsFixture {
 // One material of the forms scheme (0 lognormal, 1 Weibull speed, 2 Weibull alpha, 3 both).
 void forms_launch(benchmark::State& state, int transform) {
   static FormsFixture f;
-  const int material = int(state.range(0));
-  constexpr size_t kBatch = 4096;
-  std::vector<double> u(kTotal), v(kTotal), w(kTotal);
-  entrain_options o;
-  entrain_options_init(&o);
-  o.transform = transform;
-  uint32_t step = 0;
-  for (auto _ : state) {
-    for (size_t lo = 0; lo < size_t(kTotal); lo += kBatch) {
-      entrain_batch b{kBatch, 1, lo, 1, 0};
-      entrain_sample_launch(f.s, material, &o, 1, step, &b, {&kUStar, 0, 0}, {&kD, 0, 0},
-                            {u.data() + lo, 1, 0}, {v.data() + lo, 1, 0}, {w.data() + lo, 1, 0},
-                            nullptr, nullptr);
-    }
-    ++step;
-    benchmark::DoNotOptimize(u.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * kTotal);
-  state.counters["ns_per_vector"] = benchmark::Counter(
-      double(state.iterations()) * double(kTotal),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  launch_loop(state, f.s, int(state.range(0)), transform, 4096);
 }
 void BM_forms_exact(benchmark::State& s) { forms_launch(s, ENTRAIN_TRANSFORM_EXACT); }
 void BM_forms_fast(benchmark::State& s) { forms_launch(s, ENTRAIN_TRANSFORM_FAST); }

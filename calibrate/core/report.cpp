@@ -640,7 +640,7 @@ void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs) {
   for (const auto& pn : panels) {
     const bool rate = std::string(pn[0]) == "rate";
     p += std::string(rate ? "set logscale xy\n" : "unset logscale\n") + "set xlabel '" + pn[1] + "'\nset ylabel '" + pn[2] +
-         "'\nset key top left\nplot x with lines lc rgb 'gray' title '1:1'";
+         "'\nset key inside top left\nplot x with lines lc rgb 'gray' title '1:1'";
     int pt = 7;
     for (const auto& c : cs) {
       p += ", " + f + " skip 1 using (strcol(1) eq '" + c.label + "' && strcol(2) eq '" + pn[0] +

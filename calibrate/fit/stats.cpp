@@ -299,6 +299,19 @@ std::vector<double> logs_of(const std::vector<double>& x) {
   return l;
 }
 
+// The fit from the shape's score and the scale at each shape.
+WeibullFit weibull_fit_of(const std::vector<double>& x, const std::vector<double>& lx,
+                          const std::function<void(double, double&, double&)>& score,
+                          const std::function<double(double)>& scale_at, bool with_ks) {
+  WeibullFit f;
+  f.n = x.size();
+  f.shape_k = weibull_shape(lx, score, [&](double k) { return -weibull_log_likelihood(x, scale_at(k), k); });
+  f.scale = scale_at(f.shape_k);
+  f.log_likelihood = weibull_log_likelihood(x, f.scale, f.shape_k);
+  if (with_ks) weibull_ks(x, f);
+  return f;
+}
+
 }  // namespace
 
 WeibullFit fit_weibull(const std::vector<double>& x, bool with_ks) {
@@ -325,13 +338,7 @@ WeibullFit fit_weibull(const std::vector<double>& x, bool with_ks) {
     g = 1.0 / k + mean_l - r1;
     h = -1.0 / (k * k) - (s2 / s0 - r1 * r1);
   };
-  WeibullFit f;
-  f.n = x.size();
-  f.shape_k = weibull_shape(lx, score, [&](double k) { return -weibull_log_likelihood(x, scale_at(k), k); });
-  f.scale = scale_at(f.shape_k);
-  f.log_likelihood = weibull_log_likelihood(x, f.scale, f.shape_k);
-  if (with_ks) weibull_ks(x, f);
-  return f;
+  return weibull_fit_of(x, lx, score, scale_at, with_ks);
 }
 
 WeibullFit fit_weibull_unit_median(const std::vector<double>& r, bool with_ks) {
@@ -352,13 +359,7 @@ WeibullFit fit_weibull_unit_median(const std::vector<double>& r, bool with_ks) {
     g = n / k + sum_l - std::log(2.0) * s1;
     h = -n / (k * k) - std::log(2.0) * s2;
   };
-  WeibullFit f;
-  f.n = r.size();
-  f.shape_k = weibull_shape(lr, score, [&](double k) { return -weibull_log_likelihood(r, scale_at(k), k); });
-  f.scale = scale_at(f.shape_k);
-  f.log_likelihood = weibull_log_likelihood(r, f.scale, f.shape_k);
-  if (with_ks) weibull_ks(r, f);
-  return f;
+  return weibull_fit_of(r, lr, score, scale_at, with_ks);
 }
 
 double aic(double log_likelihood, int k) { return 2.0 * k - 2.0 * log_likelihood; }
