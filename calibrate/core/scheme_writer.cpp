@@ -50,6 +50,7 @@ fit::FitOptions fit_options_of(const Campaign& c) {
   fit::FitOptions o;
   o.bootstrap_replicates = c.fit.bootstrap_replicates;
   o.bootstrap_seed = c.fit.bootstrap_seed;
+  o.select_forms = true;
   return o;
 }
 

@@ -52,6 +52,10 @@ struct FitOptions {
   // A (material, d, cohesion, u* level) group enters the speed regression with at least this
   // many take-offs; smaller groups give a sigma_ln too noisy to use.
   std::size_t min_group_takeoffs = 5;
+  // Fit the candidate forms of format version 2 and select among them (MaterialFit::forms).
+  // Off by default, so that a caller who does not ask (the study's many refits) pays nothing
+  // and gets the seed-form fit alone; the calibration's fit_options_of turns it on.
+  bool select_forms = false;
 };
 
 struct Estimate {
