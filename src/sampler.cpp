@@ -75,8 +75,99 @@ inline void speed_params(const LaunchSetup& s, double u_star, double& median, do
   }
 }
 
+#if defined(__GNUC__)
+#define ENTRAIN_INLINE __attribute__((always_inline)) inline
+// Inlined into the kernel of each instruction set, whose target the lambda does not inherit.
+#define ENTRAIN_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define ENTRAIN_INLINE inline
+#define ENTRAIN_LAMBDA_INLINE
+#endif
+
+constexpr double kInvLn2 = 1.4426950408889634;  // 1 / ln 2
+
+// The draws of one element under the version 2 shapes (docs/scheme-format.md, "Sampling
+// draws"). Four uniforms u1..u4 (M::in(0..3)): radii -2 ln u1, -2 ln u3 and angles 2 pi u2,
+// 2 pi u4 of two Box-Muller pairs A and B, and the exponential variates E = -ln u1, -ln u3 a
+// Weibull takes (X = scale E^(1/k)). Each variate uses its own uniforms, so speed, alpha and
+// beta stay independent:
+//   Weibull speed, lognormal alpha: speed E(u1); alpha, beta the normals of pair B.
+//   lognormal speed, Weibull alpha: speed, beta the normals of pair A; alpha E(u3).
+//   both Weibull: speed E(u1), alpha E(u3), beta the normal sqrt(-2 ln u2) cos(2 pi u4).
+// Gives V, alpha and beta (clamped as in version 1); the same operations for both transforms,
+// with M's log, exp and Box-Muller angle.
+template <bool SW, bool AW, class M>
+ENTRAIN_INLINE void forms_draws(const LaunchSetup& s, const M& m, double median, double sigma,
+                                double& V, double& al, double& be) {
+  const entrain_material_params& p = s.p;
+  const double rA2 = -2.0 * m.log(m.uniform(0));
+  const double rB2 = -2.0 * m.log(m.uniform(2));
+  double z_speed = 0.0, z_alpha = 0.0, z_beta;
+  if constexpr (SW && AW) {
+    double sB, cB;
+    m.sincos_2pi(3, sB, cB);
+    z_beta = std::sqrt(-2.0 * m.log(m.uniform(1))) * cB;
+  } else if constexpr (SW) {
+    double sB, cB;
+    m.sincos_2pi(3, sB, cB);
+    const double rB = std::sqrt(rB2);
+    z_alpha = rB * sB;
+    z_beta = rB * cB;
+  } else {
+    double sA, cA;
+    m.sincos_2pi(1, sA, cA);
+    const double rA = std::sqrt(rA2);
+    z_speed = rA * cA;
+    z_beta = rA * sA;
+  }
+  if constexpr (SW)
+    V = median * m.exp(m.log(0.5 * rA2 * kInvLn2) / p.speed_weibull_k);  // median (E / ln 2)^(1/k)
+  else
+    V = median * m.exp(sigma * z_speed);
+  double a;
+  if constexpr (AW)
+    a = p.alpha_weibull_scale_rad * m.exp(m.log(0.5 * rB2) / p.alpha_weibull_k);
+  else
+    a = p.alpha_median_rad * m.exp(p.alpha_sigma_ln * z_alpha);
+  al = a < 0.0 ? 0.0 : (a > kHalfPi ? kHalfPi : a);
+  const double b = p.beta_mean_rad + p.beta_std_rad * z_beta;
+  be = b < -kHalfPi ? -kHalfPi : (b > kHalfPi ? kHalfPi : b);
+}
+
+// forms_draws' uniforms and functions for the exact transform: 53-bit uniforms, libm. (The
+// fast transform runs the same mapping in passes: forms_passes.)
+struct ExactDraws {
+  double u[4];
+  double uniform(int i) const { return u[i]; }
+  static double log(double x) { return std::log(x); }
+  static double exp(double x) { return std::exp(x); }
+  void sincos_2pi(int i, double& s, double& c) const {
+    s = std::sin(2.0 * kPi * u[i]);
+    c = std::cos(2.0 * kPi * u[i]);
+  }
+};
+
+// The exact transform under the version 2 shapes.
+template <bool SW, bool AW>
+void launch_exact_forms(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
+                        const double* sigma, double* u, double* v, double* w) {
+  for (size_t i = 0; i < n; ++i) {
+    const philox4x32_ctr_t a = philox(s.seed, s.purpose, id[i], s.step, 0);
+    const philox4x32_ctr_t b = philox(s.seed, s.purpose, id[i], s.step, 1);
+    const ExactDraws m{{u53(a.v[0], a.v[1]), u53(a.v[2], a.v[3]), u53(b.v[0], b.v[1]), u53(b.v[2], b.v[3])}};
+    double V, al, be;
+    forms_draws<SW, AW>(s, m, median[i], sigma[i], V, al, be);
+    compose(V, std::cos(al), std::sin(al), std::cos(be), std::sin(be), u[i], v[i], w[i]);
+  }
+}
+
 void launch_exact(const LaunchSetup& s, size_t n, const uint64_t* id, const double* median,
                   const double* sigma, double* u, double* v, double* w) {
+  if (s.speed_weibull || s.alpha_weibull) {
+    if (s.speed_weibull && s.alpha_weibull) return launch_exact_forms<true, true>(s, n, id, median, sigma, u, v, w);
+    if (s.speed_weibull) return launch_exact_forms<true, false>(s, n, id, median, sigma, u, v, w);
+    return launch_exact_forms<false, true>(s, n, id, median, sigma, u, v, w);
+  }
   const entrain_material_params& p = s.p;
   for (size_t i = 0; i < n; ++i) {
     const philox4x32_ctr_t a = philox(s.seed, s.purpose, id[i], s.step, 0);
@@ -125,15 +216,6 @@ struct FastScratch {
   double ca[kBlock], sa[kBlock], cb[kBlock], sb[kBlock];    // cos and sin of alpha, beta
 };
 
-#if defined(__GNUC__)
-#define ENTRAIN_INLINE __attribute__((always_inline)) inline
-// Inlined into the kernel of each instruction set, whose target the lambda does not inherit.
-#define ENTRAIN_LAMBDA_INLINE __attribute__((always_inline))
-#else
-#define ENTRAIN_INLINE inline
-#define ENTRAIN_LAMBDA_INLINE
-#endif
-
 // Finite and in range, as branch-free comparisons (NaN compares false) so the loops vectorise.
 inline bool in_u_star(double x) { return x >= 0.0 && x <= std::numeric_limits<double>::max(); }
 inline bool in_diameter(double x) { return x > 0.0 && x <= std::numeric_limits<double>::max(); }
@@ -174,11 +256,11 @@ ENTRAIN_SIMD
   for (size_t j = j0; j < n; ++j) body(Scalar{}, j);
 }
 
-// The fast transform of one block after its Philox words are in t.w0..w3.
+// The version 1 draws of the fast transform: Box-Muller normals, then the lognormal speed
+// and alpha and the normal beta, into t.z0..z2.
 template <int K>
-ENTRAIN_INLINE size_t fast_passes(const LaunchSetup& s, size_t n, const double* median,
-                                  const double* sigma, const uint64_t* ok, FastScratch& t,
-                                  double* u, double* v, double* w) {
+ENTRAIN_INLINE void lognormal_passes(const LaunchSetup& s, size_t n, const double* median,
+                                     const double* sigma, FastScratch& t) {
   // Box-Muller: both normals of (w0, w1), one of (w2, w3).
   each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
     using D = decltype(L);
@@ -218,6 +300,12 @@ ENTRAIN_SIMD
     const T be = bm + bs * D::ld(t.z2 + j);
     D::st(t.z2 + j, fast::select(be < -kHalfPi, T(-kHalfPi), fast::select(be > kHalfPi, T(kHalfPi), be)));
   });
+}
+
+// The vector from V, alpha and beta in t.z0..z2, with the checks of sample_launch folded in.
+template <int K>
+ENTRAIN_INLINE size_t geometry_passes(const LaunchSetup& s, size_t n, const uint64_t* ok,
+                                      FastScratch& t, double* u, double* v, double* w) {
   each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
     using D = decltype(L);
     typename D::T sa, ca;
@@ -248,6 +336,66 @@ ENTRAIN_SIMD_SUM_NB
     nb += bad ? 1 : 0;
   }
   return nb;
+}
+
+// The fast transform's draws under the version 2 shapes, the draw mapping of forms_draws, in
+// passes like the lognormal ones: V, alpha and beta into t.z0..z2. t.sa and t.ca serve as
+// scratch for the radii (the geometry passes overwrite them).
+template <int K, bool SW, bool AW>
+ENTRAIN_INLINE void forms_passes(const LaunchSetup& s, size_t n, const double* median,
+                                 const double* sigma, FastScratch& t) {
+  // -2 ln u1 and -2 ln u3 (and -2 ln u2, the beta radius when both shapes are Weibull).
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    D::st(t.r1 + j, -2.0 * fast::log_t(fast::uniform32_t(D::ldu(t.w0 + j))));
+    D::st(t.r2 + j, -2.0 * fast::log_t(fast::uniform32_t(D::ldu(t.w2 + j))));
+    if constexpr (SW && AW) D::st(t.sa + j, -2.0 * fast::log_t(fast::uniform32_t(D::ldu(t.w1 + j))));
+  });
+  // The radius of the normals used: pair A (Weibull alpha), pair B (Weibull speed), or u2's.
+ENTRAIN_SIMD
+  for (size_t j = 0; j < n; ++j) t.ca[j] = std::sqrt(SW && AW ? t.sa[j] : (SW ? t.r2[j] : t.r1[j]));
+  const double am = s.p.alpha_median_rad, as = s.p.alpha_sigma_ln;
+  const double aws = s.p.alpha_weibull_scale_rad, awk = s.p.alpha_weibull_k, swk = s.p.speed_weibull_k;
+  const double bm = s.p.beta_mean_rad, bs = s.p.beta_std_rad;
+  each<K>(n, [&](auto L, size_t j) ENTRAIN_LAMBDA_INLINE {
+    using D = decltype(L);
+    using T = typename D::T;
+    T sn, cs;
+    fast::sincos_2pi_word_t(D::ldu((SW ? t.w3 : t.w1) + j), sn, cs);
+    const T r = D::ld(t.ca + j);
+    T V, a, b;
+    if constexpr (SW)
+      V = D::ld(median + j) * fast::exp_t(fast::log_t(0.5 * D::ld(t.r1 + j) * kInvLn2) / swk);
+    else
+      V = D::ld(median + j) * fast::exp_t(D::ld(sigma + j) * (r * cs));
+    if constexpr (AW)
+      a = aws * fast::exp_t(fast::log_t(0.5 * D::ld(t.r2 + j)) / awk);
+    else
+      a = am * fast::exp_t(as * (r * sn));
+    if constexpr (AW && !SW)
+      b = bm + bs * (r * sn);
+    else
+      b = bm + bs * (r * cs);
+    D::st(t.z0 + j, V);
+    D::st(t.z1 + j, fast::select(a < 0.0, T(0.0), fast::select(a > kHalfPi, T(kHalfPi), a)));
+    D::st(t.z2 + j, fast::select(b < -kHalfPi, T(-kHalfPi), fast::select(b > kHalfPi, T(kHalfPi), b)));
+  });
+}
+
+// The fast transform of one block after its Philox words are in t.w0..w3.
+template <int K>
+ENTRAIN_INLINE size_t fast_passes(const LaunchSetup& s, size_t n, const double* median,
+                                  const double* sigma, const uint64_t* ok, FastScratch& t,
+                                  double* u, double* v, double* w) {
+  if (s.speed_weibull && s.alpha_weibull)
+    forms_passes<K, true, true>(s, n, median, sigma, t);
+  else if (s.speed_weibull)
+    forms_passes<K, true, false>(s, n, median, sigma, t);
+  else if (s.alpha_weibull)
+    forms_passes<K, false, true>(s, n, median, sigma, t);
+  else
+    lognormal_passes<K>(s, n, median, sigma, t);
+  return geometry_passes<K>(s, n, ok, t, u, v, w);
 }
 
 // One block of the fast transform: Philox words, then the passes. One form per instruction
@@ -494,7 +642,7 @@ size_t sample_counts(const CountSetup& s, const Walk& wk, entrain_view u_star, e
     } else {
       ut = at(u_star_t, c);
     }
-    const double lambda = rate_per_m2_s(s.p.xi, us, ut, dd) * A * s.dt_s * s.inv_weight;
+    const double lambda = rate_per_m2_s(s.p, us, ut, dd) * A * s.dt_s * s.inv_weight;
     bool ok = true;
     if (s.check)
       ok = good_u_star(us) && good_diameter(dd) && std::isfinite(A) && A >= 0.0 &&
