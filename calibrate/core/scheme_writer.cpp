@@ -224,25 +224,12 @@ json provenance_json(const fit::SchemeFit& f, const Campaign& c, const std::vect
 
 }  // namespace
 
-namespace {
-
-// Reads a results type's takeoff_criterion_height_d where it has one (the DEM's take-off
-// criterion), else the seed's 1 d.
-template <class R>
-auto criterion_height(const R& r, int) -> decltype(double(r.takeoff_criterion_height_d)) {
-  const double h = r.takeoff_criterion_height_d;
-  return std::isfinite(h) && h >= 0.0 ? h : 1.0;
-}
-template <class R>
-double criterion_height(const R&, long) {
-  return 1.0;
-}
-
-}  // namespace
-
 double launch_reference_height_d(const std::vector<CaseResult>& results, const std::string& material) {
+  // The DEM's take-off criterion (the centre's height above H_bed, in d) of the material's cases;
+  // results written before the field was recorded carry the seed's 1 d.
   for (const CaseResult& r : results)
-    if (r.material == material) return criterion_height(r, 0);
+    if (r.material == material && std::isfinite(r.takeoff_criterion_height_d) && r.takeoff_criterion_height_d >= 0.0)
+      return r.takeoff_criterion_height_d;
   return 1.0;
 }
 
