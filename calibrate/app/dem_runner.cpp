@@ -37,6 +37,7 @@ ex::CaseSpec experiment_spec(const CaseSpec& c, const AccuracyPreset& p) {
   s.rate_duration_s = p.rate_duration_s;
   s.rate_transient_s = p.rate_transient_s;
   s.rate_max_erosion_d = p.rate_max_erosion_d;
+  s.rate_target_takeoffs = p.rate_target_takeoffs;
   s.frozen_depth_d = p.frozen_depth_d;
   s.threads = 1;  // parallelism is over cases (one worker thread each)
   return s;

@@ -117,7 +117,7 @@ const std::vector<AccuracyPreset>& presets() {
 void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   namespace r = preset_ranges;
   common::check_keys(o, ptr, {"dt_fraction", "box_x_d", "box_y_d", "box_z_d", "grains_per_d2",
-                              "threshold_window_s", "rate_duration_s", "rate_transient_s", "rate_max_erosion_d",
+                              "threshold_window_s", "rate_duration_s", "rate_transient_s", "rate_max_erosion_d", "rate_target_takeoffs",
                               "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol"});
   auto number = [&](const char* key, double& to, const common::Range& range, const char* unit) {
     to = common::get_number_or(o, ptr, key, to, range, unit);
@@ -134,6 +134,11 @@ void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
     number("rate_max_erosion_d", p.rate_max_erosion_d, r::kMaxErosion_d, "d");
     if (p.rate_max_erosion_d > 0.0 && p.rate_max_erosion_d < r::kMinErosion_d)
       fail(ptr + "/rate_max_erosion_d", "must be 0 (never) or in [0.25, 1000] d, got " + short_num(p.rate_max_erosion_d));
+  }
+  if (o.contains("rate_target_takeoffs")) {
+    p.rate_target_takeoffs = common::integer_value(o["rate_target_takeoffs"], ptr + "/rate_target_takeoffs", 0, r::kMaxRateTargetTakeoffs);
+    if (p.rate_target_takeoffs > 0 && p.rate_target_takeoffs < r::kMinRateTargetTakeoffs)
+      fail(ptr + "/rate_target_takeoffs", "must be 0 (never) or in [25, 1000000000] (5 take-offs per steadiness block), got " + std::to_string(p.rate_target_takeoffs));
   }
   number("h0_d", p.h0_d, r::kH0_d, "d");
   if (o.contains("repeats"))
@@ -284,7 +289,7 @@ std::vector<std::string> preset_names() {
 }
 
 nlohmann::json preset_to_json(const AccuracyPreset& p) {
-  return json{{"preset", p.name},
+  json j{{"preset", p.name},
               {"dt_fraction", p.dt_fraction},
               {"box_x_d", p.box_x_d},
               {"box_y_d", p.box_y_d},
@@ -299,6 +304,9 @@ nlohmann::json preset_to_json(const AccuracyPreset& p) {
               {"insert_height_d", p.insert_height_d},
               {"h0_d", p.h0_d},
               {"threshold_rel_tol", p.threshold_rel_tol}};
+  // Written only when set: a campaign without a target keeps its hash and its stored results.
+  if (p.rate_target_takeoffs > 0) j["rate_target_takeoffs"] = p.rate_target_takeoffs;
+  return j;
 }
 
 Campaign parse_campaign(const json& j) {

@@ -30,6 +30,7 @@ struct AccuracyPreset {
   double rate_duration_s = 0.1;     // simulated wind time of each rate run
   double rate_transient_s = 0.01;   // the steady window starts this long after the first take-off
   double rate_max_erosion_d = 2.0;  // a rate run ends once the bed has come down this far; 0 = never
+  std::int64_t rate_target_takeoffs = 0;  // a rate run ends at this many take-offs in its window; 0 = never
   int repeats = 5;                  // new beds per (material, d, cohesion)
   double frozen_depth_d = 0.0;      // grains deeper than this below the surface are frozen; 0 = none
   double insert_height_d = 0.0;     // bed procedure: grains inserted below this height; 0 = whole box

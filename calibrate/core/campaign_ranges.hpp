@@ -4,6 +4,7 @@
 // common/field_ranges.hpp; the rules here say what a calibration case can be set up for.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "common/constants.hpp"
@@ -39,6 +40,9 @@ inline constexpr common::Range kTransient_s = common::Range::closed(0.0, 100.0);
 // rate_max_erosion_d: 0 (never) or in [kMinErosion_d, 1000]
 inline constexpr common::Range kMaxErosion_d = common::Range::closed(0.0, 1000.0);
 inline constexpr double kMinErosion_d = 0.25;
+// rate_target_takeoffs: 0 (never) or in [kMinRateTargetTakeoffs, kMaxRateTargetTakeoffs], the
+// least being 5 take-offs per block of the rate runs' 5-block steadiness test
+inline constexpr std::int64_t kMinRateTargetTakeoffs = 25, kMaxRateTargetTakeoffs = 1000000000;
 inline constexpr common::Range kH0_d = common::Range::open_closed(1.0, 1000.0);  // also below box_z_d
 inline constexpr common::Range kFrozenDepth_d = common::Range::closed(0.0, 100.0);
 inline constexpr common::Range kInsertHeight_d = common::Range::closed(0.0, 1000.0);  // at most box_z_d

@@ -141,7 +141,7 @@ void parse_air_and_effects(const json& c, const std::string& P, CaseSpec& s) {
 
 void parse_windows(const json& w, const std::string& p, CaseSpec& s) {
   check_keys(w, p, {"threshold_s", "rate_duration_s", "rate_transient_s", "rate_blocks",
-                    "rate_max_erosion_d"});
+                    "rate_max_erosion_d", "rate_target_takeoffs"});
   s.threshold_window_s = get_number_or(w, p, "threshold_s", s.threshold_window_s, er::kWindow_s, "s");
   s.rate_duration_s = get_number_or(w, p, "rate_duration_s", s.rate_duration_s, er::kWindow_s, "s");
   s.rate_transient_s =
@@ -149,6 +149,8 @@ void parse_windows(const json& w, const std::string& p, CaseSpec& s) {
   s.rate_blocks = static_cast<int>(get_integer_or(w, p, "rate_blocks", s.rate_blocks, er::kRateBlocks));
   s.rate_max_erosion_d =
       get_number_or(w, p, "rate_max_erosion_d", s.rate_max_erosion_d, er::kMaxErosion_d, "d");
+  s.rate_target_takeoffs = get_integer_or(w, p, "rate_target_takeoffs", s.rate_target_takeoffs,
+                                          er::kRateTargetTakeoffs);
 }
 
 void parse_case(const json& c, CaseSpec& s) {
@@ -268,7 +270,7 @@ json to_json(const ThresholdResult& t) {
 }
 
 json to_json(const RateResult& r) {
-  return {{"u_star_m_s", r.u_star_m_s},
+  json j = {{"u_star_m_s", r.u_star_m_s},
           {"rate_per_m2_s", r.rate_per_m2_s},
           {"rate_uncertainty_per_m2_s", r.rate_uncertainty_per_m2_s},
           {"window_start_s", r.window_start_s},
@@ -289,6 +291,9 @@ json to_json(const RateResult& r) {
           {"steps", r.run.cost.steps},
           {"particle_steps", r.run.cost.particle_steps},
           {"wall_s", r.run.cost.wall_s}};
+  // Written only for a run stopped at its target count: without a target the record is as before.
+  if (r.run.ended_at_target) j["ended_at_target"] = true;
+  return j;
 }
 
 void write_events_csv(const std::string& path, const std::vector<TakeoffEvent>& ev) {

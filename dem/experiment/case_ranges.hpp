@@ -26,6 +26,10 @@ inline constexpr Range kRateBlocks = Range::closed(2.0, 100.0);
 /// Erosion limit of a rate run in diameters: 0 (off) or at least kMinErosion_d.
 inline constexpr Range kMaxErosion_d = Range::closed(0.0, 1000.0);
 inline constexpr double kMinErosion_d = 0.25;
+/// Target take-off count of a rate run: 0 (off) or at least kMinTakeoffsPerBlock per block of
+/// the steadiness test, the chi-square's rule of at least 5 expected counts per cell.
+inline constexpr Range kRateTargetTakeoffs = Range::closed(0.0, 1e9);
+inline constexpr int kMinTakeoffsPerBlock = 5;
 /// Depth of the frozen layer in diameters: 0 (off) or at least kMinFrozenDepth_d.
 inline constexpr Range kFrozenDepth_d = Range::closed(0.0, 1000.0);
 inline constexpr double kMinFrozenDepth_d = 1.5;

@@ -45,6 +45,17 @@ void validate_air_and_wind(const CaseSpec& s) {
     check_range("case.aero.shading_slope", s.aero.shading_slope, ranges::kShadingSlope);
 }
 
+void validate_rate_target(const CaseSpec& s) {
+  check_range("case.rate_target_takeoffs", static_cast<double>(s.rate_target_takeoffs),
+              ranges::kRateTargetTakeoffs, "(0 = off)");
+  const std::int64_t least = std::int64_t{ranges::kMinTakeoffsPerBlock} * s.rate_blocks;
+  if (s.rate_target_takeoffs > 0 && s.rate_target_takeoffs < least)
+    throw ConfigError("case.rate_target_takeoffs must be 0 (off) or in [" + std::to_string(least) +
+                      ", 1000000000] (" + std::to_string(ranges::kMinTakeoffsPerBlock) +
+                      " take-offs per steadiness block, rate_blocks = " + std::to_string(s.rate_blocks) +
+                      "), got " + std::to_string(s.rate_target_takeoffs));
+}
+
 void validate_windows(const CaseSpec& s) {
   check_range("case.threshold_window_s", s.threshold_window_s, ranges::kWindow_s, "s");
   check_range("case.rate_duration_s", s.rate_duration_s, ranges::kWindow_s, "s");
@@ -55,6 +66,7 @@ void validate_windows(const CaseSpec& s) {
   if (s.rate_max_erosion_d > 0.0 && s.rate_max_erosion_d < ranges::kMinErosion_d)
     throw ConfigError("case.rate_max_erosion_d must be 0 (off) or in [0.25, 1000] (a quarter of a "
                       "grain layer at least), got " + common::format_number(s.rate_max_erosion_d));
+  validate_rate_target(s);
 }
 
 void validate_cost_and_outputs(const CaseSpec& s) {

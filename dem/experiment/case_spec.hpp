@@ -65,6 +65,11 @@ struct CaseSpec {
   /// inventory, not its rate (docs/physics.md (part 2), "A bed that erodes"). 0 = off,
   /// else [0.25, 1000].
   double rate_max_erosion_d = 2.0;
+  /// Rate run: the run and its window end in the step of the window's rate_target_takeoffs-th
+  /// take-off, rate_duration_s staying the cap; the rate is then (N - 1) / (A T), unbiased for
+  /// a count-stopped window (docs/physics.md (part 2), "Rate"). 0 = off (the window runs to
+  /// the end), else at least 5 take-offs per steadiness block (5 rate_blocks), up to 1e9.
+  std::int64_t rate_target_takeoffs = 0;
 
   // ---- cost ----
   /// Grains whose centre lies deeper than frozen_depth_d * d below H_bed are frozen (not

@@ -22,7 +22,42 @@ void rate_without_takeoff(RateResult& r, double area) {
   r.steadiness_p_value = 1.0;
 }
 
+// The window's steadiness test and block counts.
+void test_steadiness(RateResult& r, const std::vector<TakeoffEvent>& events, int blocks) {
+  const Steadiness st = steadiness_of(events, r.window_start_s, r.window_end_s, blocks);
+  r.block_counts = st.block_counts;
+  r.steadiness_p_value = st.p_value;
+  r.steady = st.steady;
+}
+
+// A run stopped at its target count N: the window ends in the step of its N-th take-off.
+// For a Poisson process of rate lambda the time T from the window's start to the N-th event is
+// Gamma(N, lambda), so E[N / T] = lambda N / (N - 1): counting to N and dividing by T
+// overestimates. (N - 1) / T is unbiased, with standard deviation lambda / sqrt(N - 2).
+// Given T, the N - 1 earlier events are uniform over the window, so the steadiness test takes
+// the events before the last step, not the one that ended the run (always in the last block).
+void rate_at_target(RateResult& r, const CaseSpec& s, double area) {
+  r.window_start_s = r.run.first_takeoff_s + s.rate_transient_s;
+  r.window_end_s = r.run.events.back().time_s;
+  const double T = r.window_end_s - r.window_start_s;
+  if (!(T > 0.0)) return;
+  std::vector<TakeoffEvent> before_end;
+  for (const TakeoffEvent& ev : r.run.events) {
+    if (ev.time_s < r.window_start_s) continue;
+    ++r.count_in_window;
+    if (ev.time_s < r.window_end_s) before_end.push_back(ev);
+  }
+  test_steadiness(r, before_end, s.rate_blocks);
+  const CountStoppedRate q = count_stopped_rate(s.rate_target_takeoffs, T, area);
+  r.rate_per_m2_s = q.rate_per_m2_s;
+  r.rate_uncertainty_per_m2_s = q.uncertainty_per_m2_s;
+}
+
 void rate_in_window(RateResult& r, const CaseSpec& s, double area) {
+  if (r.run.ended_at_target) {
+    rate_at_target(r, s, area);
+    return;
+  }
   r.window_start_s = r.run.first_takeoff_s + s.rate_transient_s;
   r.window_end_s = r.run.duration_s;
   if (r.run.ended_eroded) {
@@ -58,12 +93,22 @@ void write_trajectories(const CaseSpec& s, double u_star, const std::vector<Traj
 
 }  // namespace
 
+CountStoppedRate count_stopped_rate(std::int64_t target, double window_s, double area_m2) {
+  const double n = static_cast<double>(target);
+  CountStoppedRate q;
+  q.rate_per_m2_s = (n - 1.0) / (area_m2 * window_s);
+  q.uncertainty_per_m2_s = q.rate_per_m2_s / std::sqrt(std::max(n - 2.0, 1.0));
+  return q;
+}
+
 RateResult measure_rate(const CaseSpec& s, const PreparedBed& bed, double u_star,
                         const ProgressFn& progress) {
   validate_case_spec(s);
   WindRunOptions o;
   o.duration_s = s.rate_duration_s;
   o.max_erosion_m = s.rate_max_erosion_d * s.diameter_m;
+  o.target_takeoffs = s.rate_target_takeoffs;
+  o.target_delay_s = s.rate_transient_s;
   RateResult r;
   r.u_star_m_s = u_star;
   r.run = run_wind(s, bed, u_star, o, progress);

@@ -11,4 +11,15 @@ bool ErosionStop::after_step(Engine&, const WindStep&) {
   return true;
 }
 
+bool TakeoffCountStop::after_step(Engine&, const WindStep&) {
+  if (run_.first_takeoff_s < 0.0) return false;
+  // The window's start as measure_rate computes it, and its test: an event at the start counts.
+  const double start = run_.first_takeoff_s + delay_;
+  for (; seen_ < run_.events.size(); ++seen_)
+    if (!(run_.events[seen_].time_s < start)) ++counted_;
+  if (counted_ < target_) return false;
+  run_.ended_at_target = true;
+  return true;
+}
+
 }  // namespace entrain::dem::experiment

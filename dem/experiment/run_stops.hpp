@@ -1,5 +1,5 @@
-// Ends of a wind run other than its duration: the first take-off (threshold probes), and the
-// bed surface come down by the allowed erosion (rate runs).
+// Ends of a wind run other than its duration: the first take-off (threshold probes), the bed
+// surface come down by the allowed erosion, and a target count of take-offs (rate runs).
 #pragma once
 
 #include "dem/experiment/bed_height.hpp"
@@ -30,6 +30,22 @@ class ErosionStop final : public WindObserver {
   double max_erosion_;
   const BedHeight& bed_height_;
   WindRun& run_;
+};
+
+/// Ends the run (WindRun::ended_at_target) in the step that brings the take-offs at or after
+/// first take-off + delay_s to `target` (WindRunOptions::target_takeoffs > 0).
+class TakeoffCountStop final : public WindObserver {
+ public:
+  TakeoffCountStop(std::int64_t target, double delay_s, WindRun& run)
+      : target_(target), delay_(delay_s), run_(run) {}
+  bool after_step(Engine& engine, const WindStep& step) override;
+
+ private:
+  std::int64_t target_;
+  double delay_;
+  WindRun& run_;
+  std::size_t seen_ = 0;      // events looked at so far
+  std::int64_t counted_ = 0;  // of those, the ones in the count window
 };
 
 }  // namespace entrain::dem::experiment

@@ -39,6 +39,8 @@ void validate_wind_options(double u_star, const WindRunOptions& opt) {
       check_range("rest_hold_t_ref", opt.rest_hold_t_ref, ranges::kRestHold_t_ref);
     }
     check_range("max_erosion_m", opt.max_erosion_m, Range::closed(0.0, inf), "m (0 = no limit)");
+    check_range("target_takeoffs", static_cast<double>(opt.target_takeoffs), Range::closed(0.0, inf), "(0 = no target)");
+    check_range("target_delay_s", opt.target_delay_s, Range::closed(0.0, inf), "s");
   } catch (const common::FieldError& e) {
     throw ConfigError(e.what());
   }
@@ -110,6 +112,7 @@ class RunObservers {
                  {x.path, bonds_, x.trajectories}, x.run),
         first_takeoff_(x.run),
         eroded_(opt.max_erosion_m, x.bed_height, x.run),
+        at_target_(opt.target_takeoffs, opt.target_delay_s, x.run),
         rest_(opt.rest_speed_v_ref * reference_speed(s, x.engine),
               opt.rest_hold_t_ref * std::sqrt(s.diameter_m / gravity_of(x.engine)), motion_, x.run),
         step_rule_(rule, skin_of(s, x.engine), x.engine, motion_, x.run) {
@@ -118,6 +121,7 @@ class RunObservers {
     if (x.deep) in_order_.push_back(x.deep);
     if (report_) in_order_.push_back(&*report_);
     if (opt.stop_at_first_takeoff) in_order_.push_back(&first_takeoff_);
+    if (opt.target_takeoffs > 0) in_order_.push_back(&at_target_);
     if (opt.max_erosion_m > 0.0) in_order_.push_back(&eroded_);
     if (opt.stop_at_rest) in_order_.push_back(&rest_);
     in_order_.push_back(&step_rule_);
@@ -136,6 +140,7 @@ class RunObservers {
   std::optional<WindProgress> report_;
   FirstTakeoffStop first_takeoff_;
   ErosionStop eroded_;
+  TakeoffCountStop at_target_;
   RestDetector rest_;
   AdaptiveStep step_rule_;
   std::vector<WindObserver*> in_order_;

@@ -45,6 +45,9 @@ struct WindRun {
   /// The run ended before duration_s because the bed surface had come down by
   /// WindRunOptions::max_erosion_m (take-offs of the run's last step included).
   bool ended_eroded = false;
+  /// The run ended before duration_s because WindRunOptions::target_takeoffs take-offs had come
+  /// in its count window (the last of them in the run's last step).
+  bool ended_at_target = false;
 };
 
 struct WindRunOptions {
@@ -63,6 +66,10 @@ struct WindRunOptions {
   double rest_hold_t_ref = 1.0;     ///< [0.1, 100]
   /// End the run once H_bed (Eq. 11) has come down this far from its start; 0 = never.
   double max_erosion_m = 0.0;
+  /// End the run in the step that brings the take-offs at or after first take-off +
+  /// target_delay_s to target_takeoffs (a rate run stopped at a target count); 0 = never.
+  std::int64_t target_takeoffs = 0;
+  double target_delay_s = 0.0;
 };
 
 /// Runs the wind at u* on the prepared bed (loaded afresh) for duration_s.

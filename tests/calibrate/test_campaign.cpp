@@ -254,3 +254,31 @@ TEST(Campaign, UnreadableFileIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/campaign.json"), std::string::npos);
   }
 }
+
+// The rate runs' target count (docs/calibration.md, "Stopping at a target count"): off in every
+// preset, off leaves the campaign's hash as it was, set it is a changed campaign, and a bad
+// value names its field and range.
+TEST(Campaign, RateTargetTakeoffsIsAKnobOffByDefault) {
+  for (const std::string& n : preset_names()) {
+    EXPECT_EQ(preset_by_name(n).rate_target_takeoffs, 0) << n;
+    EXPECT_FALSE(preset_to_json(preset_by_name(n)).contains("rate_target_takeoffs")) << n;
+  }
+  json j = minimal();
+  const Campaign off = parse_campaign(j);
+  j["accuracy"] = {{"preset", "quick"}, {"overrides", {{"rate_target_takeoffs", 0}}}};
+  EXPECT_EQ(campaign_hash(parse_campaign(j)), campaign_hash(off));
+  j["accuracy"]["overrides"] = {{"rate_target_takeoffs", 100}};
+  const Campaign on = parse_campaign(j);
+  EXPECT_EQ(on.accuracy.rate_target_takeoffs, 100);
+  EXPECT_DOUBLE_EQ(on.accuracy.rate_duration_s, off.accuracy.rate_duration_s);
+  EXPECT_NE(campaign_hash(on), campaign_hash(off));
+  EXPECT_EQ(campaign_hash(parse_campaign(campaign_to_json(on))), campaign_hash(on));
+  for (const json& bad : {json(10), json(-1), json(2.5), json("100")}) {
+    j["accuracy"]["overrides"] = {{"rate_target_takeoffs", bad}};
+    const std::string e = error_of(j);
+    EXPECT_NE(e.find("/accuracy/overrides/rate_target_takeoffs"), std::string::npos) << bad << ": " << e;
+    if (bad == json(10)) {
+      EXPECT_NE(e.find("[25, 1000000000]"), std::string::npos) << e;
+    }
+  }
+}
