@@ -130,7 +130,7 @@ int finalize(const ResultStore& store, const Finalize& f, const std::string& pro
     info.producer = "entrain-calibrate " + calibrate_version();
     info.date_utc = utc_now_iso8601();
     info.campaign_hash = store.hash();
-    info.campaign_path = f.campaign_path;
+    info.campaign_path = store.campaign_file().empty() ? f.campaign_path : store.campaign_file();
     scheme = scheme_json(sf, c, results, info);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: fit failed: %s\n", program.c_str(), e.what());
@@ -274,7 +274,8 @@ int merge_command(const Options& o, const Finalize& fin, const std::string& prog
     if (s.hash() != ins.front().hash())
       throw StoreError("cannot merge \"" + s.dir() + "\" (campaign hash " + s.hash() + ") with \"" +
                        ins.front().dir() + "\" (hash " + ins.front().hash() + "): different campaigns");
-  const ResultStore target = ResultStore::open_or_create(o.out_dir, ins.front().campaign());
+  const ResultStore target =
+      ResultStore::open_or_create(o.out_dir, ins.front().campaign(), ins.front().campaign_file());
   std::size_t copied = 0, present = 0;
   for (const auto& s : ins)
     for (const auto& id : s.finished()) {
@@ -294,11 +295,12 @@ int merge_command(const Options& o, const Finalize& fin, const std::string& prog
 // takes part in each collective, so a failing rank never leaves the others waiting. Null when
 // any rank failed.
 std::unique_ptr<ResultStore> open_store_on_every_rank(const MpiSession& mpi, const std::string& out_dir,
-                                                      const Campaign& c, const std::string& who) {
+                                                      const Campaign& c, const std::string& campaign_file,
+                                                      const std::string& who) {
   std::unique_ptr<ResultStore> store;
   auto open = [&]() -> long {
     try {
-      store = std::make_unique<ResultStore>(ResultStore::open_or_create(out_dir, c));
+      store = std::make_unique<ResultStore>(ResultStore::open_or_create(out_dir, c, campaign_file));
       return 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
@@ -320,7 +322,7 @@ int run_command(Options o, Finalize fin, const MpiSession& mpi, const RunnerFact
   std::string who = program;
   if (mpi.size() > 1) who += " rank " + std::to_string(mpi.rank()) + "/" + std::to_string(mpi.size());
   if (shard.count > 1) who += " shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count);
-  const std::unique_ptr<ResultStore> store = open_store_on_every_rank(mpi, o.out_dir, c, who);
+  const std::unique_ptr<ResultStore> store = open_store_on_every_rank(mpi, o.out_dir, c, o.campaign_path, who);
   if (!store) return 1;
   const auto all = enumerate_cases(c);
   const auto mine = select_cases(all, shard, Partition{mpi.rank(), mpi.size()});

@@ -76,7 +76,8 @@ std::string default_store_dir(const Campaign& c) {
   return "calibration-" + c.name + "-" + campaign_hash(c).substr(0, 8);
 }
 
-ResultStore ResultStore::open_or_create(const std::string& dir, const Campaign& c) {
+ResultStore ResultStore::open_or_create(const std::string& dir, const Campaign& c,
+                                        const std::string& campaign_file) {
   const std::string hash = campaign_hash(c);
   const fs::path d(dir);
   const fs::path meta = d / "store.json";
@@ -97,9 +98,12 @@ ResultStore ResultStore::open_or_create(const std::string& dir, const Campaign& 
   if (ec) throw StoreError("cannot create \"" + (d / "cases").string() + "\": " + ec.message());
   // campaign.json first: a store.json always has its campaign beside it.
   write_file_atomic((d / "campaign.json").string(), campaign_to_json(c).dump(2) + "\n");
-  write_file_atomic(meta.string(),
-                    json{{"format", kStoreFormat}, {"version", 1}, {"campaign_hash", hash}}.dump(2) + "\n");
-  return ResultStore(dir, hash, c);
+  json m{{"format", kStoreFormat}, {"version", 1}, {"campaign_hash", hash}};
+  if (!campaign_file.empty()) m["campaign_file"] = campaign_file;
+  write_file_atomic(meta.string(), m.dump(2) + "\n");
+  ResultStore s(dir, hash, c);
+  s.campaign_file_ = campaign_file;
+  return s;
 }
 
 ResultStore ResultStore::open_existing(const std::string& dir) {
@@ -126,7 +130,10 @@ ResultStore ResultStore::open_existing(const std::string& dir) {
     throw StoreError("\"" + dir + "\": campaign.json (hash " + campaign_hash(c) + ") does not match store.json (hash " +
                      hash + "); the store was edited by hand or written by an incompatible version");
   fs::create_directories(d / "cases");
-  return ResultStore(dir, hash, c);
+  ResultStore s(dir, hash, c);
+  if (meta.contains("campaign_file") && meta["campaign_file"].is_string())
+    s.campaign_file_ = meta["campaign_file"].get<std::string>();
+  return s;
 }
 
 std::string ResultStore::case_path(const std::string& id) const {

@@ -3,7 +3,9 @@
 // finished case and never leaves a half-written one. The directory is bound to the campaign's
 // hash: results of a changed campaign are refused, never mixed.
 //
-//   <dir>/store.json      {"format": "entrain-calibration-store", "version": 1, "campaign_hash"}
+//   <dir>/store.json      {"format": "entrain-calibration-store", "version": 1, "campaign_hash",
+//                          "campaign_file" (the file the campaign was started from; absent for
+//                          the embedded campaign)}
 //   <dir>/campaign.json   the normalised campaign
 //   <dir>/cases/<id>.json {"campaign_hash", "case": CaseResult}
 #pragma once
@@ -33,13 +35,18 @@ class ResultStore {
   // Creates the store for this campaign, or opens it if it already holds this campaign.
   // Throws StoreError if the directory holds another campaign (different hash) or is not a
   // store but not empty.
-  static ResultStore open_or_create(const std::string& dir, const Campaign& c);
+  // campaign_file: the file the campaign was read from ("" for the embedded one), kept by a new
+  // store so that every way of finishing the campaign (one process, ranks, merged shards, a
+  // later fit) names the same file in the scheme's provenance; an existing store keeps its own.
+  static ResultStore open_or_create(const std::string& dir, const Campaign& c,
+                                    const std::string& campaign_file = "");
   // Opens an existing store read-write; its campaign comes from its campaign.json.
   static ResultStore open_existing(const std::string& dir);
 
   const std::string& dir() const { return dir_; }
   const std::string& hash() const { return hash_; }
   const Campaign& campaign() const { return campaign_; }
+  const std::string& campaign_file() const { return campaign_file_; }
 
   // Ids of the cases with a valid result file. Files that cannot be read as this campaign's
   // results are listed in `problems` (and not counted as finished).
@@ -58,6 +65,7 @@ class ResultStore {
   std::string dir_;
   std::string hash_;
   Campaign campaign_;
+  std::string campaign_file_;
 };
 
 // Default output directory of a campaign: calibration-<name>-<first 8 hex of the hash>.

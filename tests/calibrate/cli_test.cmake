@@ -27,7 +27,10 @@ function(materials_of dir outvar)
   endif()
   file(READ ${dir}/scheme.json text)
   string(JSON m GET "${text}" materials)
-  set(${outvar} "${m}" PARENT_SCOPE)
+  # The provenance's settings too (campaign, its hash and file, cases, bootstrap): every way of
+  # finishing a campaign names the file it was started from, a merge included.
+  string(JSON settings GET "${text}" provenance settings)
+  set(${outvar} "${m}\n${settings}" PARENT_SCOPE)
 endfunction()
 
 function(expect_same_scheme a b what)
