@@ -37,6 +37,7 @@ ex::CaseSpec experiment_spec(const CaseSpec& c, const AccuracyPreset& p) {
   s.rate_duration_s = p.rate_duration_s;
   s.rate_transient_s = p.rate_transient_s;
   s.rate_max_erosion_d = p.rate_max_erosion_d;
+  s.rate_target_takeoffs = p.rate_target_takeoffs;
   s.frozen_depth_d = p.frozen_depth_d;
   s.wind_ramp_s = p.wind_ramp_s;
   s.h_bed_porosity = p.h_bed_porosity;

@@ -50,6 +50,9 @@ struct WindRun {
   bool ended_eroded = false;
   /// The first bond the wind broke (found = false: none, or an unbonded bed).
   FirstBrokenBond first_broken_bond;
+  /// The run ended before duration_s because WindRunOptions::target_takeoffs take-offs had come
+  /// in its count window (the last of them in the run's last step).
+  bool ended_at_target = false;
 };
 
 struct WindRunOptions {
@@ -68,6 +71,12 @@ struct WindRunOptions {
   double rest_hold_t_ref = 1.0;     ///< [0.1, 100]
   /// End the run once H_bed (Eq. 11) has come down this far from its start; 0 = never.
   double max_erosion_m = 0.0;
+  /// End the run in the step that brings the take-offs at or after first take-off +
+  /// target_delay_s (and after target_not_before_s + target_delay_s: the ramp's end) to
+  /// target_takeoffs (a rate run stopped at a target count); 0 = never.
+  std::int64_t target_takeoffs = 0;
+  double target_not_before_s = 0.0;
+  double target_delay_s = 0.0;
 };
 
 /// Runs the wind at u* on the prepared bed (loaded afresh) for duration_s.
