@@ -101,6 +101,17 @@ struct Finalize {
   std::string campaign_path;
 };
 
+// Results that determine no scheme (a threshold study) still get their report: thresholds,
+// figures against the published curves, cost.
+void report_without_scheme(const ResultStore& store, const fit::SchemeFit& sf, const std::string& program) {
+  try {
+    const ReportSummary rs = write_report(store, sf, json(), (fs::path(store.dir()) / "report").string());
+    std::fprintf(stderr, "%s: report without a scheme written to %s\n", program.c_str(), rs.summary_path.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: report failed: %s\n", program.c_str(), e.what());
+  }
+}
+
 // Fits the store's results and writes scheme.json (and the report); returns the exit status.
 int finalize(const ResultStore& store, const Finalize& f, const std::string& program) {
   const Campaign& c = store.campaign();
@@ -134,6 +145,7 @@ int finalize(const ResultStore& store, const Finalize& f, const std::string& pro
     scheme = scheme_json(sf, c, results, info);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: fit failed: %s\n", program.c_str(), e.what());
+    if (f.report && !sf.materials.empty()) report_without_scheme(store, sf, program);
     return 1;
   }
   const std::string text = scheme.dump(2) + "\n";

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "calibrate/fit/launch_fit.hpp"
+#include "calibrate/fit/published_thresholds.hpp"
 #include "calibrate/core/scheme_writer.hpp"
 #include "calibrate/fit/stats.hpp"
 #include "common/constants.hpp"
@@ -171,9 +172,33 @@ ReportData report_data(const Campaign& c, const std::vector<CaseResult>& results
   return r;
 }
 
-// Fig. 2 and 3 data: per (material, d, cohesion) the thresholds found, and Shao and Lu's
-// u*t = A_N x with the seed's and the fitted A_N.
+// The air of the published curves: the campaign's density and gravity, the DEM's viscosity.
+ThresholdAir published_air(const ReportData& r) {
+  ThresholdAir a;
+  a.density_kg_m3 = r.rho_f;
+  a.gravity_m_s2 = r.grav;
+  return a;
+}
+
+// The published cohesionless curves (fit/published_thresholds.hpp) at one (material, d), as CSV
+// cells.
+std::string published_cells(double d, double density, const ThresholdAir& air) {
+  std::string cells;
+  for (const PublishedThreshold& c : published_thresholds())
+    cells += "," + g(c.threshold_m_s(d, density, air), 6);
+  return cells;
+}
+
+std::string published_header() {
+  std::string h;
+  for (const PublishedThreshold& c : published_thresholds()) h += "," + c.key;
+  return h;
+}
+
+// Fig. 2 and 3 data: per (material, d, cohesion) the thresholds found, Shao and Lu's
+// u*t = A_N x with the seed's and the fitted A_N, and the published cohesionless curves at d.
 void write_threshold_csv(Writer& w, const ReportData& r) {
+  const ThresholdAir air = published_air(r);
   std::vector<std::string> rows;
   for (const auto& [k, gr] : r.groups) {
     if (gr.ut.empty()) continue;
@@ -183,14 +208,38 @@ void write_threshold_csv(Writer& w, const ReportData& r) {
     const auto& [mat, d, coh] = k;
     const double x = fit::shao_lu_regressor(d, r.density.at(mat), coh, r.rho_f, r.grav);
     rows.push_back(csvq(mat) + "," + g(coh, 6) + "," + g(d * 1e6, 6) + "," + g(mean, 6) + "," + g(*mn, 6) + "," +
-                   g(*mx, 6) + "," + std::to_string(gr.ut.size()) + "," + g(0.111 * x, 6) + "," + g(r.an_fit(mat) * x, 6));
+                   g(*mx, 6) + "," + std::to_string(gr.ut.size()) + "," + g(0.111 * x, 6) + "," + g(r.an_fit(mat) * x, 6) +
+                   published_cells(d, r.density.at(mat), air));
   }
-  w.csv("fig2_threshold_vs_diameter.csv",
-        "material,cohesion_G,diameter_um,u_star_t_mean_m_s,u_star_t_min_m_s,u_star_t_max_m_s,beds,shao_lu_seed_m_s,shao_lu_fitted_m_s",
-        rows);
-  w.csv("fig3_threshold_vs_cohesion.csv",
-        "material,cohesion_G,diameter_um,u_star_t_mean_m_s,u_star_t_min_m_s,u_star_t_max_m_s,beds,shao_lu_seed_m_s,shao_lu_fitted_m_s",
-        rows);
+  const std::string header =
+      "material,cohesion_G,diameter_um,u_star_t_mean_m_s,u_star_t_min_m_s,u_star_t_max_m_s,beds,shao_lu_seed_m_s,shao_lu_fitted_m_s" +
+      published_header();
+  w.csv("fig2_threshold_vs_diameter.csv", header, rows);
+  w.csv("fig3_threshold_vs_cohesion.csv", header, rows);
+}
+
+// Fig. 2's published cohesionless curves over d, per material (columns 3, 4, 5 after d).
+void write_published_curves(Writer& w, const ReportData& r) {
+  const ThresholdAir air = published_air(r);
+  std::vector<std::string> rows;
+  for (const auto& m : r.c.materials)
+    for (int i = 0; i <= 60; ++i) {
+      const double d = 50e-6 * std::pow(1000e-6 / 50e-6, i / 60.0);
+      rows.push_back(m.name + "," + g(d * 1e6, 6) + published_cells(d, m.density_kg_m3, air));
+    }
+  w.csv("fig2_published_curves.csv", "material,diameter_um" + published_header(), rows);
+}
+
+// Fig. 2's plot commands for the published curves: thin lines of the material's colour.
+std::string published_curve_plots(Writer& w, const std::string& material, int lt) {
+  std::string p;
+  const std::string file = quote(w.path("fig2_published_curves.csv"));
+  int col = 3, dash = 3;
+  for (const PublishedThreshold& c : published_thresholds())
+    p += ", " + file + " skip 1 using 2:(strcol(1) eq '" + material + "' ? $" + std::to_string(col++) +
+         " : NaN) with lines lw 1 lt " + std::to_string(lt) + " dt " + std::to_string(dash++) + " title '" + c.label +
+         " (" + material + ")'";
+  return p;
 }
 
 // Shao and Lu curves, seed A_N and fitted A_N: over d (Fig. 2) and over cohesion (Fig. 3).
@@ -218,8 +267,8 @@ void write_shao_lu_curves(Writer& w, const ReportData& r) {
 }
 
 void plot_thresholds(Writer& w, const Campaign& c) {
-  std::string p2 = "set title 'u*_t vs d (Fig. 2): runs (mean, min-max); Shao and Lu, fitted A_N (solid), A_N = 0.111 (dashed)'\nset xrange [40:1100]\n"
-                   "set xlabel 'd (um)'\nset ylabel 'u*_t (m/s)'\nset logscale x\nplot ";
+  std::string p2 = "set title 'u*_t vs d (Fig. 2): runs (mean, min-max); Eq. 12, fitted A_N (solid), A_N = 0.111 (dashed); published curves (thin)'\nset xrange [40:1100]\n"
+                   "set xlabel 'd (um)'\nset ylabel 'u*_t (m/s)'\nset logscale xy\nset key inside left top font ',8'\nplot ";
   std::string p3 = "set title 'u*_t vs cohesion (Fig. 3): runs (mean, min-max); Shao and Lu, fitted A_N (solid), A_N = 0.111 (dashed)'\nset xlabel 'F_{/Symbol F} (G)'\nset ylabel 'u*_t (m/s)'\nplot ";
   int lt = 1;
   bool first2 = true, first3 = true;
@@ -234,6 +283,11 @@ void plot_thresholds(Writer& w, const Campaign& c) {
       first2 = false;
       ++lt;
     }
+  lt = 1;
+  for (const auto& m : c.materials) {
+    p2 += published_curve_plots(w, m.name, lt);
+    lt += static_cast<int>(c.cohesions_G.size());
+  }
   lt = 1;
   for (const auto& m : c.materials)
     for (double d : c.diameters_m) {
@@ -763,6 +817,10 @@ double sample_std(const std::vector<double>& v) {
   return std::sqrt(ss / (v.size() - 1));
 }
 
+// A written scheme (an object with its provenance); a report of results that determine no scheme
+// gets null.
+bool has_scheme(const json& scheme) { return scheme.is_object() && scheme.contains("provenance"); }
+
 // Every threshold group and every rate point against the scheme. A threshold is within when
 // |scheme/DEM - 1| <= max(bed-to-bed scatter / mean, 10%); a rate point within k sigma when
 // |scheme - DEM| <= k Poisson sigma. The scheme's rate uses the scheme's own threshold, as a
@@ -843,6 +901,7 @@ void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs) {
 }
 
 void summary_scheme_vs_dem(std::ostringstream& md, const std::vector<SchemeComparison>& cs) {
+  if (cs.empty()) return;  // no scheme to compare
   md << "## Scheme vs DEM\n\n"
         "Every campaign point against the scheme through libentrain: thresholds as the bed mean with the bed-to-bed "
         "standard deviation, rates per bed with their Poisson sigma, the scheme's rate at the scheme's own threshold "
@@ -899,6 +958,7 @@ void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf) {
 
 // The seed-forms scheme and, when the written one differs, the written one.
 std::vector<SchemeComparison> scheme_comparisons(const ReportData& r, const json& scheme) {
+  if (!has_scheme(scheme)) return {};  // results that determine no scheme (a threshold study)
   SchemeWriteInfo info;
   info.producer = scheme["provenance"].value("producer", "");
   info.date_utc = scheme["provenance"].value("date", "");
@@ -913,6 +973,15 @@ std::vector<SchemeComparison> scheme_comparisons(const ReportData& r, const json
   return out;
 }
 
+// summary.md's provenance line of the scheme, or why there is none.
+std::string scheme_provenance(const json& scheme) {
+  if (!has_scheme(scheme))
+    return "none: the results do not determine one (e.g. a threshold study without rate runs above the "
+           "threshold); thresholds and figures below";
+  return "`../scheme.json` (producer `" + scheme["provenance"].value("producer", "") + "`, " +
+         scheme["provenance"].value("date", "") + ")";
+}
+
 // summary.md: provenance, Table 3 per material, thresholds, cost, the figures written.
 std::string summary_markdown(const ResultStore& store, const ReportData& r, const json& scheme,
                              const ReportSummary& written, const std::vector<SchemeComparison>& vs_dem) {
@@ -922,8 +991,7 @@ std::string summary_markdown(const ResultStore& store, const ReportData& r, cons
   md << "# Calibration report: " << c.name << "\n\n";
   md << "Campaign `" << c.name << "` (hash `" << store.hash() << "`), accuracy preset `" << c.accuracy.name << "`, "
      << results.size() << " of " << enumerate_cases(c).size() << " cases, runner `"
-     << (results.empty() ? "" : results.front().runner) << "`. Scheme: `../scheme.json` (producer `"
-     << scheme["provenance"].value("producer", "") << "`, " << scheme["provenance"].value("date", "") << ").\n\n";
+     << (results.empty() ? "" : results.front().runner) << "`. Scheme: " << scheme_provenance(scheme) << ".\n\n";
   md << "Intervals are 95% bootstrap intervals over beds (" << r.sf.options.bootstrap_replicates
      << " replicates, whole beds resampled, expanded for the number of beds); n is the number of samples behind a value. "
         "KS p-values are against the fitted distribution with estimated parameters (conservative).\n\n";
@@ -954,6 +1022,7 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
   const ReportData r = report_data(store.campaign(), results, sf);
   write_threshold_csv(w, r);
   write_shao_lu_curves(w, r);
+  write_published_curves(w, r);
   plot_thresholds(w, r.c);
   figure_response_time(w, r);
   figure_rate(w, r);
@@ -961,8 +1030,10 @@ ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& sf, c
   figure_angles(w, r);
   figure_launch(w, r);
   const std::vector<SchemeComparison> vs_dem = scheme_comparisons(r, scheme);
-  write_scheme_vs_dem_csv(w, vs_dem);
-  plot_scheme_vs_dem(w, vs_dem);
+  if (!vs_dem.empty()) {
+    write_scheme_vs_dem_csv(w, vs_dem);
+    plot_scheme_vs_dem(w, vs_dem);
+  }
   const std::string sp = w.path("summary.md");
   write_file_atomic(sp, summary_markdown(store, r, scheme, w.summary, vs_dem));
   w.summary.summary_path = sp;

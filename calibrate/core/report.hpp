@@ -24,6 +24,8 @@ struct ReportSummary {
 // The gnuplot program: $ENTRAIN_GNUPLOT if set, else "gnuplot" on PATH.
 std::string gnuplot_program();
 
+/// `scheme` null: the results determine no scheme (a threshold study); the report then has the
+/// thresholds, figures and cost, without Table 3's rate and the scheme-vs-DEM comparison.
 ReportSummary write_report(const ResultStore& store, const fit::SchemeFit& fit,
                            const nlohmann::json& scheme, const std::string& dir);
 
