@@ -300,6 +300,28 @@ TEST(Report, WritesCsvFiguresAndSummary) {
   fs::remove_all(dir);
 }
 
+// A threshold study determines no scheme: its report still has the thresholds beside the
+// published curves, and says there is no scheme.
+TEST(Report, WithoutASchemeKeepsThresholdsAndPublishedCurves) {
+  const std::string dir = fresh_dir("report-no-scheme");
+  fit::SchemeFit sf;
+  calibrated_scheme(dir, &sf);
+  const ResultStore s = ResultStore::open_existing(dir);
+  const ReportSummary r = write_report(s, sf, json(), (fs::path(dir) / "report").string());
+  std::ifstream csv(fs::path(dir) / "report" / "fig2_threshold_vs_diameter.csv");
+  std::string header;
+  std::getline(csv, header);
+  for (const char* k : {"bagnold_1941_m_s", "iversen_white_1982_m_s", "shao_lu_2000_m_s"})
+    EXPECT_NE(header.find(k), std::string::npos) << k;
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / "fig2_published_curves.csv"));
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "report" / "fig_scheme_vs_dem.csv"));
+  std::ifstream md(r.summary_path);
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("Scheme: none"), std::string::npos);
+  EXPECT_EQ(text.find("## Scheme vs DEM"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(Report, MissingGnuplotIsAWarningNotAFailure) {
   const std::string dir = fresh_dir("nognuplot");
   fit::SchemeFit sf;
