@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 using namespace entrain::cal;
@@ -240,6 +241,8 @@ TEST(Campaign, ShippedCampaignFilesParse) {
   EXPECT_EQ(t2.diameters_m, (std::vector<double>{200e-6, 300e-6, 400e-6, 600e-6}));  // Table 2
   EXPECT_EQ(t2.cohesions_G.front(), 0.0);
   EXPECT_EQ(t2.cohesions_G.back(), 50.0);
+  EXPECT_GE(t2.cohesions_G.size(), 4u);  // four levels, one of them the seed's modest cohesion (<= 5 G)
+  EXPECT_TRUE(std::any_of(t2.cohesions_G.begin(), t2.cohesions_G.end(), [](double c) { return c > 0.0 && c <= 5.0; }));
   EXPECT_EQ(t2.repeats, 5);
   const Campaign q = load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/quick.json");
   EXPECT_EQ(campaign_hash(q), campaign_hash(parse_campaign(quick_campaign_json())))
