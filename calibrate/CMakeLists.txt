@@ -19,6 +19,8 @@ set(ENTRAIN_CALIBRATE_CORE_IO_SOURCES
   core/cli.cpp
   core/estimate.cpp
   core/report.cpp
+  core/report_launch.cpp
+  core/report_scheme.cpp
   core/results.cpp
   core/scheme_writer.cpp
   core/store.cpp)

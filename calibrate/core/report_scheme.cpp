@@ -1,0 +1,203 @@
+// The report's "Scheme vs DEM" (every campaign point, the DEM's measurement beside the scheme's
+// prediction through libentrain) and "Form comparison" (each candidate form's fit and held-out
+// error).
+#include "calibrate/core/report_scheme.hpp"
+
+#include <sstream>
+
+#include "calibrate/core/scheme_writer.hpp"
+#include "entrain/entrain.h"
+
+namespace entrain::cal::report_parts {
+
+
+// The scheme's threshold and rate for a material, through the C API; NaN where it refuses.
+struct LoadedScheme {
+  entrain_scheme* s = nullptr;
+  explicit LoadedScheme(const json& j) {
+    const std::string text = j.dump();
+    if (entrain_scheme_load_buffer(text.data(), text.size(), &s, nullptr) != ENTRAIN_OK) s = nullptr;
+  }
+  ~LoadedScheme() { entrain_scheme_free(s); }
+  LoadedScheme(const LoadedScheme&) = delete;
+  LoadedScheme& operator=(const LoadedScheme&) = delete;
+  int material(const std::string& name) const {
+    int m = -1;
+    return s && entrain_scheme_material_index(s, name.c_str(), &m, nullptr) == ENTRAIN_OK ? m : -1;
+  }
+  double threshold(int m, double d, double coh) const {
+    double ut = NAN;
+    if (m < 0 || entrain_threshold(s, m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, coh, nullptr, &ut, nullptr) != ENTRAIN_OK)
+      return NAN;
+    return ut;
+  }
+  double rate(int m, double d, double u, double ut) const {
+    double r = NAN;
+    if (m < 0 || entrain_rate(s, m, d, u, ut, &r, nullptr) != ENTRAIN_OK) return NAN;
+    return r;
+  }
+};
+
+double sample_std(const std::vector<double>& v) {
+  if (v.size() < 2) return NAN;
+  double m = 0.0, ss = 0.0;
+  for (double x : v) m += x / v.size();
+  for (double x : v) ss += (x - m) * (x - m);
+  return std::sqrt(ss / (v.size() - 1));
+}
+
+bool has_scheme(const json& scheme) { return scheme.is_object() && scheme.contains("provenance"); }
+
+// Every threshold group and every rate point against the scheme. A threshold is within when
+// |scheme/DEM - 1| <= max(bed-to-bed scatter / mean, 10%); a rate point within k sigma when
+// |scheme - DEM| <= k Poisson sigma. The scheme's rate uses the scheme's own threshold, as a
+// host would.
+SchemeComparison compare_scheme(const ReportData& r, const json& scheme, const std::string& label) {
+  SchemeComparison out;
+  out.label = label;
+  const LoadedScheme ls(scheme);
+  for (const auto& [k, gr] : r.groups) {
+    const auto& [mat, d, coh] = k;
+    if (gr.ut.empty()) continue;
+    SchemePoint p{"threshold", mat, d, coh, NAN, gr.ut.size()};
+    for (double v : gr.ut) p.dem = (std::isnan(p.dem) ? 0.0 : p.dem) + v / gr.ut.size();
+    p.scatter = sample_std(gr.ut);
+    p.scheme = ls.threshold(ls.material(mat), d, coh);
+    const double tol = std::max(std::isfinite(p.scatter) ? p.scatter / p.dem : 0.0, 0.10);
+    p.within = std::fabs(p.scheme / p.dem - 1.0) <= tol;
+    ++out.thresholds;
+    out.thresholds_within += p.within;
+    out.points.push_back(p);
+  }
+  for (const auto& res : r.results)
+    for (const auto& q : res.rates) {
+      const int m = ls.material(res.material);
+      SchemePoint p{"rate", res.material, res.diameter_m, res.cohesion_G, q.u_star_m_s, 1};
+      p.dem = q.rate_per_m2_s;
+      p.scatter = q.rate_sigma_per_m2_s;
+      p.scheme = ls.rate(m, res.diameter_m, q.u_star_m_s, ls.threshold(m, res.diameter_m, res.cohesion_G));
+      p.steady = q.steady;
+      const double dev = std::fabs(p.scheme - p.dem);
+      p.within = dev <= 3.0 * p.scatter;
+      if (p.steady) {
+        ++out.rates;
+        out.rates_within3 += p.within;
+        out.rates_within2 += dev <= 2.0 * p.scatter;
+      }
+      out.points.push_back(p);
+    }
+  return out;
+}
+
+std::string percent(double x) { return std::isfinite(x) ? g(100.0 * x, 3) + "%" : "n/a"; }
+
+void write_scheme_vs_dem_csv(Writer& w, const std::vector<SchemeComparison>& cs) {
+  std::vector<std::string> rows;
+  for (const auto& c : cs)
+    for (const auto& p : c.points)
+      rows.push_back(c.label + "," + p.quantity + "," + p.material + "," + g(p.d * 1e6, 6) + "," + g(p.cohesion_G, 6) + "," +
+                     g(p.u_star, 6) + "," + std::to_string(p.beds) + "," + g(p.dem, 8) + "," + g(p.scatter, 8) + "," +
+                     g(p.scheme, 8) + "," + g(p.scheme / p.dem - 1.0, 6) + "," + (p.steady ? "1" : "0") + "," +
+                     (p.within ? "1" : "0"));
+  w.csv("fig_scheme_vs_dem.csv",
+        "scheme,quantity,material,diameter_um,cohesion_G,u_star_m_s,beds,dem,dem_scatter,scheme_value,relative_error,steady,"
+        "within",
+        rows);
+}
+
+// Two panels, thresholds and rates: the scheme's prediction against the DEM's measurement with
+// its scatter, one point style per scheme, and the 1:1 line.
+void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs) {
+  const std::string f = quote(w.path("fig_scheme_vs_dem.csv"));
+  std::string p = "set multiplot layout 1,2 title 'Scheme vs DEM (error bars: bed-to-bed scatter, Poisson sigma)'\n";
+  const char* panels[][3] = {{"threshold", "u*_t DEM (m/s)", "u*_t scheme (m/s)"},
+                             {"rate", "N_e DEM (m^{-2} s^{-1})", "N_e scheme (m^{-2} s^{-1})"}};
+  for (const auto& pn : panels) {
+    const bool rate = std::string(pn[0]) == "rate";
+    p += std::string(rate ? "set logscale xy\n" : "unset logscale\n") + "set xlabel '" + pn[1] + "'\nset ylabel '" + pn[2] +
+         "'\nset key inside top left\nplot x with lines lc rgb 'gray' title '1:1'";
+    int pt = 7;
+    for (const auto& c : cs) {
+      p += ", " + f + " skip 1 using (strcol(1) eq '" + c.label + "' && strcol(2) eq '" + pn[0] +
+           "' ? $8 : NaN):10:9 with xerrorbars pt " + std::to_string(pt) + " title '" + c.label + "'";
+      pt += 2;
+    }
+    p += "\n";
+  }
+  w.plot("fig_scheme_vs_dem", p + "unset multiplot");
+}
+
+void summary_scheme_vs_dem(std::ostringstream& md, const std::vector<SchemeComparison>& cs) {
+  if (cs.empty()) return;  // no scheme to compare
+  md << "## Scheme vs DEM\n\n"
+        "Every campaign point against the scheme through libentrain: thresholds as the bed mean with the bed-to-bed "
+        "standard deviation, rates per bed with their Poisson sigma, the scheme's rate at the scheme's own threshold "
+        "(as a host uses it). Figure `fig_scheme_vs_dem.png`, data `fig_scheme_vs_dem.csv`.\n\n";
+  for (const auto& c : cs) {
+    md << "### " << c.label << "\n\n" << "Thresholds within max(scatter, 10%): " << c.thresholds_within << " of "
+       << c.thresholds << "; steady rate points within 3 Poisson sigma: " << c.rates_within3 << " of " << c.rates << " ("
+       << percent(c.rates ? double(c.rates_within3) / c.rates : NAN) << "; within 2 sigma: " << c.rates_within2 << ").\n\n";
+    md << "| quantity | material | d (um) | F_phi (G) | u* (m/s) | DEM | scatter / sigma | scheme | error | within |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& p : c.points)
+      md << "| " << p.quantity << (p.steady ? "" : " (not steady)") << " | " << p.material << " | " << g(p.d * 1e6) << " | "
+         << g(p.cohesion_G) << " | " << g(p.u_star) << " | " << g(p.dem) << " | " << g(p.scatter, 3) << " | " << g(p.scheme)
+         << " | " << percent(p.scheme / p.dem - 1.0) << " | " << (p.within ? "yes" : "no") << " |\n";
+    md << "\n";
+  }
+}
+
+std::string law_name(fit::Law l) {
+  switch (l) {
+    case fit::Law::threshold: return "threshold";
+    case fit::Law::rate: return "rate";
+    case fit::Law::takeoff_speed: return "take-off speed";
+    case fit::Law::takeoff_angle_alpha: return "alpha";
+  }
+  return "";
+}
+
+void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf) {
+  md << "## Form comparison\n\n"
+        "Each candidate fitted by maximum likelihood to the campaign; held-out error leaving one physical bed out "
+        "(and one cohesion level or diameter out where the campaign has more than two); AIC and BIC from the fit's "
+        "likelihood; for rates QAIC/QBIC, the likelihood divided by the over-dispersion phi (Pearson chi^2 / (n - k) of "
+        "the largest candidate, >= 1). A candidate replaces the seed's form when the campaign has at least 3 beds, its AIC is at least 2 "
+        "below the seed form's and its held-out error is no larger in every split (docs/calibration.md).\n\n";
+  for (const auto& m : sf.materials)
+    for (const auto& ls : m.forms.laws) {
+      md << "### " << m.material << ": " << law_name(ls.law) << "\n\nHeld-out measure: " << ls.heldout_measure << ". "
+         << ls.reason << ".\n\n| form | parameters | k | n | ln L | AIC | BIC | phi | held-out bed | cohesion | diameter | KS p | |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      for (std::size_t j = 0; j < ls.candidates.size(); ++j) {
+        const fit::FormCandidate& c = ls.candidates[j];
+        std::string ps;
+        for (const auto& p : c.params) ps += (ps.empty() ? "" : ", ") + p.name + " = " + g(p.estimate.value);
+        md << "| " << c.form << " | " << (c.identifiable ? ps : "not determined") << " | " << c.k << " | " << c.n << " | "
+           << g(c.log_likelihood, 6) << " | " << g(c.aic, 6) << " | " << g(c.bic, 6) << " | " << g(c.dispersion, 3) << " | "
+           << g(c.heldout_bed) << " | "
+           << g(c.heldout_cohesion) << " | " << g(c.heldout_diameter) << " | " << (c.ks_p >= 0 ? g(c.ks_p, 3) : "-") << " | "
+           << (j == ls.selected ? "selected" : "") << " |\n";
+      }
+      md << "\n";
+    }
+}
+
+// The seed-forms scheme and, when the written one differs, the written one.
+std::vector<SchemeComparison> scheme_comparisons(const ReportData& r, const json& scheme) {
+  if (!has_scheme(scheme)) return {};  // results that determine no scheme (a threshold study)
+  SchemeWriteInfo info;
+  info.producer = scheme["provenance"].value("producer", "");
+  info.date_utc = scheme["provenance"].value("date", "");
+  std::vector<SchemeComparison> out;
+  try {
+    const json seed = scheme_json(r.sf, r.c, r.results, info, SchemeForms::seed);
+    out.push_back(compare_scheme(r, seed, "seed forms"));
+  } catch (const std::runtime_error&) {
+    // the results do not determine the seed forms: only the written scheme is compared
+  }
+  if (out.empty() || scheme.value("version", 1) != 1) out.push_back(compare_scheme(r, scheme, "written scheme"));
+  return out;
+}
+
+}  // namespace entrain::cal::report_parts

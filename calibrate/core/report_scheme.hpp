@@ -1,0 +1,41 @@
+// The report's "Scheme vs DEM" and "Form comparison" sections (report_scheme.cpp).
+#pragma once
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "calibrate/core/report_kit.hpp"
+
+namespace entrain::cal::report_parts {
+
+// One campaign point of the scheme-vs-DEM comparison: the DEM's measurement with its scatter
+// (thresholds: bed mean and bed-to-bed standard deviation; rates: one bed's rate and its
+// Poisson sigma) beside the scheme's prediction through libentrain.
+struct SchemePoint {
+  std::string quantity;  // "threshold" or "rate"
+  std::string material;
+  double d = 0.0, cohesion_G = 0.0, u_star = NAN;
+  std::size_t beds = 0;
+  double dem = NAN, scatter = NAN, scheme = NAN;
+  bool steady = true, within = false;
+};
+
+struct SchemeComparison {
+  std::string label;  // "seed forms", "selected forms"
+  std::vector<SchemePoint> points;
+  std::size_t thresholds = 0, thresholds_within = 0, rates = 0, rates_within3 = 0, rates_within2 = 0;
+};
+
+/// A written scheme (an object with its provenance); a report of results that determine no
+/// scheme gets null.
+bool has_scheme(const json& scheme);
+/// The seed-forms scheme and, when the written one differs, the written one, each compared with
+/// every campaign point; empty without a scheme.
+std::vector<SchemeComparison> scheme_comparisons(const ReportData& r, const json& scheme);
+void write_scheme_vs_dem_csv(Writer& w, const std::vector<SchemeComparison>& cs);
+void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs);
+void summary_scheme_vs_dem(std::ostringstream& md, const std::vector<SchemeComparison>& cs);
+void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf);
+
+}  // namespace entrain::cal::report_parts
