@@ -1,11 +1,14 @@
 #include "calibrate/core/scheme_writer.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <ctime>
+#include <map>
 #include <set>
 #include <stdexcept>
 
 #include "calibrate/core/degrees.hpp"
+#include "calibrate/fit/published_thresholds.hpp"
 #include "common/constants.hpp"
 #include "entrain/entrain.h"
 
@@ -199,6 +202,52 @@ std::string material_note(const fit::MaterialFit& m) {
   return buf;
 }
 
+// The campaign's cohesionless thresholds against the published curves
+// (fit/published_thresholds.hpp): per (material, d) the bed mean, and each curve's value and the
+// DEM's ratio to it, so that the file says how far its thresholds lie from wind-tunnel data
+// (docs/physics.md, "Thresholds against data").
+json thresholds_vs_published(const fit::SchemeFit& f, const Campaign& c, const std::vector<CaseResult>& results) {
+  ThresholdAir air;
+  air.density_kg_m3 = f.options.rho_f_kg_m3;
+  air.gravity_m_s2 = f.options.g_m_s2;
+  json out = json::array();
+  for (const MaterialSpec& m : c.materials)
+    for (double d : c.diameters_m) {
+      double sum = 0.0;
+      int n = 0;
+      for (const CaseResult& r : results)
+        if (r.material == m.name && r.diameter_m == d && r.cohesion_G == 0.0 && r.threshold_found) {
+          sum += r.u_star_t_m_s;
+          ++n;
+        }
+      if (n == 0) continue;
+      const double dem = sum / n;
+      json curves = json::object();
+      for (const PublishedThreshold& p : published_thresholds()) {
+        const double u = p.threshold_m_s(d, m.density_kg_m3, air);
+        curves[p.key] = {{"value_m_s", u}, {"dem_over_curve", u > 0.0 ? dem / u : 0.0}};
+      }
+      out.push_back({{"material", m.name}, {"diameter_um", d * 1e6}, {"beds", n}, {"dem_m_s", dem}, {"curves", curves}});
+    }
+  return out;
+}
+
+// One note per material: its cohesionless thresholds over Iversen & White's (1982) curve.
+std::vector<std::string> published_notes(const json& vs) {
+  std::map<std::string, std::string> by_material;
+  for (const json& e : vs) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%.3g at %g um", by_material.count(e["material"]) ? ", " : "",
+                  e["curves"]["iversen_white_1982_m_s"]["dem_over_curve"].get<double>(), e["diameter_um"].get<double>());
+    by_material[e["material"]] += buf;
+  }
+  std::vector<std::string> notes;
+  for (const auto& [m, text] : by_material)
+    notes.push_back(m + ": the DEM's cohesionless u*t over Iversen & White's (1982) measured curve: " + text +
+                    " (provenance.settings.thresholds_vs_published; docs/physics.md, \"Thresholds against data\").");
+  return notes;
+}
+
 // The provenance: producer, date, the campaign and fit settings, and every seed used.
 json provenance_json(const fit::SchemeFit& f, const Campaign& c, const std::vector<CaseResult>& results,
                      const SchemeWriteInfo& info) {
@@ -215,7 +264,8 @@ json provenance_json(const fit::SchemeFit& f, const Campaign& c, const std::vect
                 {"bootstrap_replicates", f.options.bootstrap_replicates},
                 {"bootstrap_seed", f.options.bootstrap_seed},
                 {"bootstrap_failed_replicates", f.bootstrap_failed},
-                {"runner", results.empty() ? "" : results.front().runner}};
+                {"runner", results.empty() ? "" : results.front().runner},
+                {"thresholds_vs_published", thresholds_vs_published(f, c, results)}};
   json seeds = json::array();
   seeds.push_back(c.seed);
   for (std::uint64_t s : seeds_set) seeds.push_back(s);
@@ -253,12 +303,14 @@ json scheme_json(const fit::SchemeFit& f, const Campaign& c, const std::vector<C
     }
     notes.push_back(material_note(m));
   }
+  const json prov = provenance_json(f, c, results, info);
+  for (const std::string& n : published_notes(prov["settings"]["thresholds_vs_published"])) notes.push_back(n);
   return json{{"format", "entrain-scheme"},
               {"version", version2 ? 2 : 1},
               {"name", "calibrated-" + c.name},
               {"description", "Entrainment scheme fitted by entrain-calibrate to the DEM campaign \"" + c.name +
                                   "\" (" + c.accuracy.name + " preset). " + c.description},
-              {"provenance", provenance_json(f, c, results, info)},
+              {"provenance", prov},
               {"notes", notes},
               {"materials", mats}};
 }

@@ -268,6 +268,21 @@ TEST(Scheme, ProvenanceNamesProducerDateSettingsSeeds) {
   EXPECT_EQ(j["provenance"]["settings"]["campaign"]["name"], "tiny");
   EXPECT_GE(j["provenance"]["seeds"].size(), 2u);
   EXPECT_EQ(j["provenance"]["seeds"][0], 7);
+  // The cohesionless thresholds beside the published curves, with the DEM's ratio to each.
+  const json& vs = j["provenance"]["settings"]["thresholds_vs_published"];
+  ASSERT_FALSE(vs.empty());
+  for (const json& e : vs) {
+    EXPECT_EQ(e["material"], "sand");
+    const double dem = e["dem_m_s"].get<double>();
+    EXPECT_GT(dem, 0.0);
+    for (const char* k : {"bagnold_1941_m_s", "iversen_white_1982_m_s", "shao_lu_2000_m_s"}) {
+      const json& cv = e["curves"][k];
+      EXPECT_NEAR(cv["dem_over_curve"].get<double>() * cv["value_m_s"].get<double>(), dem, 1e-12 * dem) << k;
+    }
+  }
+  bool noted = false;
+  for (const json& n : j["notes"]) noted = noted || n.get<std::string>().find("Iversen & White") != std::string::npos;
+  EXPECT_TRUE(noted);
   const json& xi = j["materials"]["sand"]["rate"]["xi"];
   EXPECT_TRUE(xi.contains("ci95"));
   EXPECT_TRUE(xi.contains("n"));
