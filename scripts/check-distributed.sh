@@ -44,24 +44,10 @@ timed merge "$cal" merge --out "$out/merged" "$out/shard0" "$out/shard1" "$out/s
 
 # Every JSON file of the three result directories (the bed caches aside), clock and machine
 # fields removed, written beside the original as FILE.noclock; then cmp of each against `one`.
-python3 - "$out" <<'PY'
-import json, os, re, sys
-clock = re.compile(r"^(date|created|host|hostname|wall_s|cpu_s|.*_wall_s|.*_cpu_s|seconds|elapsed_s)$")
-def strip(v):
-    if isinstance(v, dict):
-        return {k: strip(x) for k, x in v.items() if not clock.match(k)}
-    if isinstance(v, list):
-        return [strip(x) for x in v]
-    return v
-for way in ("one", "mpi", "merged"):
-    top = os.path.join(sys.argv[1], way)
-    for d, dirs, files in os.walk(top):
-        dirs[:] = [x for x in dirs if x not in ("bed-cache", "report")]
-        for f in files:
-            if f.endswith(".json"):
-                p = os.path.join(d, f)
-                json.dump(strip(json.load(open(p))), open(p + ".noclock", "w"), sort_keys=True, indent=1)
-PY
+for way in one mpi merged; do
+  (cd "$out/$way" && find . \( -path ./bed-cache -o -path ./report \) -prune -o -name '*.json' -type f -print) |
+    while read -r f; do python3 scripts/strip-clock.py "$out/$way/$f" "$out/$way/$f.noclock"; done
+done
 files=$(cd "$out/one" && find . -path ./bed-cache -prune -o -name '*.json' -type f -print | sort)
 cases=$(echo "$files" | grep -c '^./cases/')
 for way in mpi merged; do

@@ -46,17 +46,7 @@ same() { echo "\$ cmp $1 $2"; cmp "$1" "$2" && echo "  identical"; }
 same_json() {
   local a b
   for f in "$1" "$2"; do
-    python3 - "$f" "$f.noclock" <<'PY'
-import json, re, sys
-clock = re.compile(r"^(date|created|wall_s|cpu_s|.*_wall_s|.*_cpu_s|seconds|elapsed_s|rate_per_s|steps_per_s)$")
-def strip(v):
-    if isinstance(v, dict):
-        return {k: strip(x) for k, x in v.items() if not clock.match(k)}
-    if isinstance(v, list):
-        return [strip(x) for x in v]
-    return v
-json.dump(strip(json.load(open(sys.argv[1]))), open(sys.argv[2], "w"), sort_keys=True, indent=1)
-PY
+    python3 scripts/strip-clock.py "$f" "$f.noclock"
   done
   echo "\$ cmp $1 $2   (clock fields removed)"; cmp "$1.noclock" "$2.noclock" && echo "  identical"
 }
