@@ -5,9 +5,10 @@
 
 namespace entrain::dem::experiment {
 
-RestDetector::RestDetector(double rest_speed_m_s, double hold_s, const StepMotion& motion,
-                           WindRun& run)
-    : still2_(std::pow(rest_speed_m_s, 2)), hold_s_(hold_s), motion_(motion), run_(run) {}
+RestDetector::RestDetector(double rest_speed_m_s, double hold_s, double steady_from_s,
+                           const StepMotion& motion, WindRun& run)
+    : still2_(std::pow(rest_speed_m_s, 2)), hold_s_(hold_s), steady_from_s_(steady_from_s), motion_(motion),
+      run_(run) {}
 
 void RestDetector::start_hold(double t, double v2) {
   since_ = t;
@@ -16,7 +17,7 @@ void RestDetector::start_hold(double t, double v2) {
 
 bool RestDetector::after_step(Engine&, const WindStep& step) {
   const double t = step.time_s, v2max = motion_.max_speed2_m2_s2();
-  if (!(v2max < still2_)) {
+  if (t < steady_from_s_ || !(v2max < still2_)) {
     since_ = -1.0;
     return false;
   }

@@ -12,7 +12,11 @@ namespace entrain::dem::experiment {
 
 class RestDetector final : public WindObserver {
  public:
-  RestDetector(double rest_speed_m_s, double hold_s, const StepMotion& motion, WindRun& run);
+  /// steady_from_s: the time (since the wind's start) from which the wind is steady, the end of
+  /// its ramp (0 for a step): a hold starts no earlier, since a bed at rest under a rising wind
+  /// may move again.
+  RestDetector(double rest_speed_m_s, double hold_s, double steady_from_s, const StepMotion& motion,
+               WindRun& run);
   /// Ends the run (WindRun::ended_at_rest, at_rest_from_s) once the bed has been at rest for
   /// the hold.
   bool after_step(Engine& engine, const WindStep& step) override;
@@ -23,6 +27,7 @@ class RestDetector final : public WindObserver {
 
   double still2_;  // rest speed squared: speeds are compared as squares
   double hold_s_;
+  double steady_from_s_;
   const StepMotion& motion_;
   WindRun& run_;
   double since_ = -1.0;              // start of the current hold; -1: not at rest

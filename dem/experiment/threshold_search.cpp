@@ -20,11 +20,11 @@ class Prober {
       : spec_(s), bed_(bed), progress_(progress), r_(r) {
     spec_.trajectory_sample = 0;
     // The window counts from the ramp's end; a take-off during the ramp entrains too (the wind
-    // it came at is below u*). A bed at rest under a rising wind may move again, so a probe
-    // with a ramp runs its whole window.
+    // it came at is below u*). A bed at rest under a rising wind may move again, so the rest
+    // that ends a probe is looked for only once the ramp is over and the wind is steady.
     opt_.duration_s = s.wind_ramp_s + threshold_window_length_s(s);
     opt_.stop_at_first_takeoff = true;
-    opt_.stop_at_rest = q.stop_at_rest && s.wind_ramp_s == 0.0;
+    opt_.stop_at_rest = q.stop_at_rest;
   }
 
   ThresholdProbe operator()(double u) {

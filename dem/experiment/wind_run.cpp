@@ -124,7 +124,8 @@ class RunObservers {
         eroded_(opt.max_erosion_m, x.bed_height, x.run),
         at_target_(opt.target_takeoffs, opt.target_not_before_s, opt.target_delay_s, x.run),
         rest_(opt.rest_speed_v_ref * reference_speed(s, x.engine),
-              opt.rest_hold_t_ref * std::sqrt(s.diameter_m / gravity_of(x.engine)), motion_, x.run),
+              opt.rest_hold_t_ref * std::sqrt(s.diameter_m / gravity_of(x.engine)), s.wind_ramp_s, motion_,
+              x.run),
         step_rule_(rule, skin_of(s, x.engine), x.engine, motion_, x.run) {
     if (progress) report_.emplace(progress, u_star, opt.duration_s);
     in_order_ = {&motion_};

@@ -552,6 +552,24 @@ TEST(WindRamp, AProbeRunsTheRampAndThenTheWholeWindow) {
   EXPECT_TRUE(w.events.empty());
 }
 
+// Under a ramp the rest that ends a run is looked for only once the wind is steady: the run
+// rests from the ramp's end on, never before, and its outcome is the full run's.
+TEST(WindRamp, ARunEndsAtRestOnlyAfterTheRamp) {
+  CaseSpec s = small_case();
+  s.wind_ramp_s = 0.01;
+  WindRunOptions o;
+  o.duration_s = s.wind_ramp_s + 0.04;
+  const WindRun full = run_wind(s, small_bed(), 0.2, o);
+  o.stop_at_rest = true;
+  const WindRun rest = run_wind(s, small_bed(), 0.2, o);
+  EXPECT_TRUE(full.events.empty());
+  ASSERT_TRUE(rest.ended_at_rest);
+  EXPECT_GE(rest.at_rest_from_s, s.wind_ramp_s);
+  EXPECT_TRUE(rest.events.empty());
+  EXPECT_EQ(rest.grains_end, full.grains_end);
+  EXPECT_LT(rest.cost.steps, full.cost.steps);
+}
+
 // H_bed = H0 - p d with the seed's p = 0.5 instead of the measured porosity: the start height
 // moves by (p_measured - 0.5) d, exactly; the run starts from it.
 TEST(BedPorosityReading, MovesTheStartHeightByTheDifferenceInPorosityTimesD) {

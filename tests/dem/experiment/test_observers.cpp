@@ -172,7 +172,7 @@ TEST(RestDetector, EndsAfterTheHoldWhenNothingSpeedsUpAndNotBefore) {
   WindRun run;
   StepMotion motion(run);
   const double hold = 100.0 * e.dt_s();
-  RestDetector rest(1e-5, hold, motion, run);
+  RestDetector rest(1e-5, hold, 0.0, motion, run);
   int steps = 0;
   for (int k = 0; k < 1000; ++k) {
     e.step();
@@ -191,7 +191,7 @@ TEST(RestDetector, AGrainFasterThanTheRestSpeedKeepsTheRunGoing) {
   Engine e = free_grains({{1e-4, 0.0, 0.0}});
   WindRun run;
   StepMotion motion(run);
-  RestDetector rest(1e-5, 10.0 * e.dt_s(), motion, run);
+  RestDetector rest(1e-5, 10.0 * e.dt_s(), 0.0, motion, run);
   for (int k = 0; k < 100; ++k) {
     e.step();
     const WindStep s{k, e.time_s(), e.dt_s()};
