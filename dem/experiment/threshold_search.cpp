@@ -24,6 +24,7 @@ class Prober {
     // that ends a probe is looked for only once the ramp is over and the wind is steady.
     opt_.duration_s = s.wind_ramp_s + threshold_window_length_s(s);
     opt_.stop_at_first_takeoff = true;
+    opt_.record_launch = false;  // a probe keeps the first take-off's time only
     opt_.stop_at_rest = q.stop_at_rest;
   }
 

@@ -130,7 +130,9 @@ class RunObservers {
     if (progress) report_.emplace(progress, u_star, opt.duration_s);
     in_order_ = {&motion_};
     if (x.sleep) in_order_.push_back(x.sleep);
-    in_order_.insert(in_order_.end(), {&bonds_, &launch_, &takeoff_});
+    in_order_.push_back(&bonds_);
+    if (opt.record_launch) in_order_.push_back(&launch_);
+    in_order_.push_back(&takeoff_);
     if (x.deep) in_order_.push_back(x.deep);
     if (report_) in_order_.push_back(&*report_);
     if (opt.stop_at_first_takeoff) in_order_.push_back(&first_takeoff_);

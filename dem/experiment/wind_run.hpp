@@ -58,6 +58,10 @@ struct WindRun {
 struct WindRunOptions {
   double duration_s = 0.05;
   bool stop_at_first_takeoff = false;
+  /// Track every take-off's launch at last contact (TakeoffEvent::last_contact); off, the record
+  /// is the criterion's state. Threshold probes, which keep only the first take-off's time, leave
+  /// it off: the tracker reads the engine and changes nothing, so the outcome is the same.
+  bool record_launch = true;
   /// End the run once the bed is at rest: for rest_hold_t_ref sqrt(d / g) on end, every unfrozen
   /// grain slower than rest_speed_v_ref sqrt(g d), and the fastest no faster (within 1%) in
   /// the hold's second half than in its first, so nothing speeds up. The wind is steady and the
