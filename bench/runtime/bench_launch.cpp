@@ -63,7 +63,7 @@ void entrain_launch(benchmark::State& state, int transform) {
 // Version 2 shapes against today's lognormal form, on one scheme whose materials differ only
 // in the shapes (same location line, beta and constants), at batches of 4096.
 const char* kFormsScheme = R"({"format": "entrain-scheme", "version": 2, "name": "bench-forms",
-  "provenance": {"producer": "bench_launch", "date": "2026-12-17"}, "materials": {)";
+  "provenance": {"producer": "bench_launch", "date": "2000-01-01"}, "materials": {)";
 std::string forms_material(const char* name, bool weibull_speed, bool weibull_alpha) {
   std::string m = std::string("\"") + name + R"(": {
     "constants": {"particle_density_kg_m3": 2650.0, "air_density_kg_m3": 1.225, "gravity_m_s2": 9.8,

@@ -163,7 +163,7 @@ TEST(Forms, SeedFormsInVersion2GiveVersion1Bits) {
   entrain_material_params p2{};
   ASSERT_EQ(entrain_scheme_material_params(l.s, l.material("seed-forms"), &p2, nullptr), ENTRAIN_OK);
   const std::string text1 = R"({"format": "entrain-scheme", "version": 1, "name": "v1",
-    "provenance": {"producer": "test", "date": "2026-12-17"},
+    "provenance": {"producer": "test", "date": "2000-01-01"},
     "materials": {"sand": {
       "constants": {"particle_density_kg_m3": 2650.0, "air_density_kg_m3": 1.225, "gravity_m_s2": 9.8,
                     "air_kinematic_viscosity_m2_s": 1.5e-5},
