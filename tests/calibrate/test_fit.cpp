@@ -3,6 +3,7 @@
 #include "calibrate/fit/scheme_fit.hpp"
 #include "calibrate/fit/stats.hpp"
 #include "tests/calibrate/synthetic_model.hpp"
+#include "gsl_rng.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,12 +17,8 @@ using entrain::cal::testing::synthetic_bed;
 
 namespace {
 
-using RngPtr = std::unique_ptr<gsl_rng, void (*)(gsl_rng*)>;
-RngPtr make_rng(unsigned long seed) {
-  RngPtr r(gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free);
-  gsl_rng_set(r.get(), seed);
-  return r;
-}
+using entrain::cal::testing::make_rng;
+using entrain::cal::testing::RngPtr;
 
 }  // namespace
 

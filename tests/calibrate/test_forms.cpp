@@ -3,6 +3,7 @@
 // and the held-out selection picks the form the data came from.
 #include "calibrate/fit/form_select.hpp"
 #include "calibrate/fit/stats.hpp"
+#include "gsl_rng.hpp"
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
@@ -17,12 +18,8 @@ namespace fit = entrain::cal::fit;
 
 namespace {
 
-using RngPtr = std::unique_ptr<gsl_rng, void (*)(gsl_rng*)>;
-RngPtr make_rng(unsigned long seed) {
-  RngPtr r(gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free);
-  gsl_rng_set(r.get(), seed);
-  return r;
-}
+using entrain::cal::testing::make_rng;
+using entrain::cal::testing::RngPtr;
 
 // The true forms of a synthetic campaign.
 struct Truth {
