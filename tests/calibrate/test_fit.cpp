@@ -3,7 +3,7 @@
 #include "calibrate/fit/scheme_fit.hpp"
 #include "calibrate/fit/stats.hpp"
 #include "tests/calibrate/synthetic_model.hpp"
-#include "gsl_rng.hpp"
+#include "tests/calibrate/gsl_rng.hpp"
 
 #include <gtest/gtest.h>
 

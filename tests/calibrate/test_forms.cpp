@@ -3,7 +3,7 @@
 // and the held-out selection picks the form the data came from.
 #include "calibrate/fit/form_select.hpp"
 #include "calibrate/fit/stats.hpp"
-#include "gsl_rng.hpp"
+#include "tests/calibrate/gsl_rng.hpp"
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
