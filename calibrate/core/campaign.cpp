@@ -91,6 +91,10 @@ std::vector<AccuracyPreset> make_presets() {
   production.name = "production";
   production.dt_fraction = 0.1;
   production.threshold_window_s = 0.1;
+  // A wind that rises over 0.02 s loads the bed quasi-statically: the step's overshoot of the
+  // contacts' first swing (a drag ratio of about 1.5) lowers bonded thresholds by a fifth, and
+  // no natural wind rises in a contact time (docs/physics.md, "Wind ramp").
+  production.wind_ramp_s = 0.02;
 
   AccuracyPreset reference;
   reference.name = "reference";

@@ -217,15 +217,17 @@ TEST(Campaign, PresetsAreOrderedByCost) {
 }
 
 // docs/accuracy.md: the study's recommendation, one knob from each neighbour.
-TEST(Campaign, ProductionIsStandardWithTheReferenceWindowAndTheQuickStep) {
+TEST(Campaign, ProductionIsStandardWithTheReferenceWindowTheQuickStepAndARamp) {
   const auto& q = preset_by_name("quick");
   const auto& s = preset_by_name("standard");
   const auto& p = preset_by_name("production");
   const auto& r = preset_by_name("reference");
   EXPECT_EQ(p.threshold_window_s, r.threshold_window_s);
   EXPECT_EQ(p.dt_fraction, q.dt_fraction);
+  EXPECT_EQ(p.wind_ramp_s, 0.02);  // docs/physics.md, "Wind ramp": the calibration's wind rises
+  for (const auto* other : {&q, &s, &r}) EXPECT_EQ(other->wind_ramp_s, 0.0) << other->name;
   nlohmann::json a = preset_to_json(p), b = preset_to_json(s);
-  for (const char* k : {"preset", "threshold_window_s", "dt_fraction"}) {
+  for (const char* k : {"preset", "threshold_window_s", "dt_fraction", "wind_ramp_s"}) {
     a.erase(k);
     b.erase(k);
   }

@@ -89,6 +89,30 @@ TEST(Store, SavesAtomicallyAndRefusesAnotherCampaign) {
   fs::remove_all(other);
 }
 
+// A store written while every preset had the step states no ramp; it is read as the step it
+// was run with, under its own hash, while a production campaign made now ramps and says so.
+TEST(Store, AStoreThatStatesNoRampIsTheStepItWasRunWith) {
+  const std::string dir = fresh_dir("step-store");
+  fs::create_directories(dir);
+  const fs::path shipped = ENTRAIN_SOURCE_DIR "/data/studies/threshold-vs-diameter-sand";
+  for (const char* f : {"store.json", "campaign.json"}) fs::copy_file(shipped / f, fs::path(dir) / f);
+  ASSERT_FALSE(json::parse(std::ifstream(fs::path(dir) / "campaign.json"))["accuracy"]["overrides"].contains("wind_ramp_s"));
+  const ResultStore old_store = ResultStore::open_existing(dir);
+  EXPECT_EQ(old_store.campaign().accuracy.name, "production");
+  EXPECT_EQ(old_store.campaign().accuracy.wind_ramp_s, 0.0);
+  // Its campaign file says the step, and so matches the store.
+  EXPECT_NO_THROW(ResultStore::open_or_create(dir, load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/studies/threshold-vs-diameter-sand.json")));
+
+  const std::string now = fresh_dir("ramp-store");
+  json j = campaign_to_json(tiny_campaign());
+  j["accuracy"] = "production";
+  ResultStore::open_or_create(now, parse_campaign(j));
+  EXPECT_EQ(json::parse(std::ifstream(fs::path(now) / "campaign.json"))["accuracy"]["overrides"]["wind_ramp_s"], 0.02);
+  EXPECT_EQ(ResultStore::open_existing(now).campaign().accuracy.wind_ramp_s, 0.02);
+  fs::remove_all(dir);
+  fs::remove_all(now);
+}
+
 TEST(Execute, RunsEveryCaseOnceAndResumes) {
   const std::string dir = fresh_dir("exec");
   const Campaign c = tiny_campaign();
