@@ -15,5 +15,13 @@ if [ ! -x "$build/calibrate/entrain-calibrate" ]; then
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release ${MPIRUN:+-DENTRAIN_MPI=ON} >/dev/null
   cmake --build "$build" -j"$(nproc)" --target entrain-calibrate
 fi
+# A fresh machine goes on from the shipped store (data/table2: the finished cases of earlier
+# sessions) instead of starting over; scripts/publish-table2.sh copies new cases back.
+if [ ! -e "$out" ] && [ -f data/table2/store.json ]; then
+  mkdir -p "$out/cases"
+  cp data/table2/store.json data/table2/campaign.json "$out/"
+  cp data/table2/cases/*.json "$out/cases/" 2>/dev/null || true
+  echo "resuming from data/table2 ($(ls "$out/cases" | wc -l) finished cases)" >&2
+fi
 ${MPIRUN:-} "$build/calibrate/entrain-calibrate" run campaigns/jia-wang-table2.json --out "$out" "$@"
 echo "scheme: $out/scheme.json   report: $out/report/summary.md" >&2

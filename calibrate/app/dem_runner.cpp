@@ -43,6 +43,8 @@ ex::CaseSpec experiment_spec(const CaseSpec& c, const AccuracyPreset& p) {
   s.h_bed_porosity = p.h_bed_porosity;
   s.threshold_window_t_ref = p.threshold_window_t_ref;
   s.sleep.enabled = p.sleep;
+  s.aero.lift = p.lift;
+  s.aero.shading = p.shading;
   s.threads = 1;  // parallelism is over cases (one worker thread each)
   return s;
 }

@@ -141,7 +141,7 @@ void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   common::check_keys(o, ptr, {"dt_fraction", "box_x_d", "box_y_d", "box_z_d", "grains_per_d2",
                               "threshold_window_s", "rate_duration_s", "rate_transient_s", "rate_max_erosion_d", "rate_target_takeoffs",
                               "repeats", "frozen_depth_d", "insert_height_d", "h0_d", "threshold_rel_tol",
-                              "wind_ramp_s", "h_bed_porosity", "threshold_window_t_ref", "sleep"});
+                              "wind_ramp_s", "h_bed_porosity", "threshold_window_t_ref", "sleep", "lift", "shading"});
   auto number = [&](const char* key, double& to, const common::Range& range, const char* unit) {
     to = common::get_number_or(o, ptr, key, to, range, unit);
   };
@@ -171,6 +171,8 @@ void apply_overrides(AccuracyPreset& p, const json& o, const std::string& ptr) {
   number("threshold_rel_tol", p.threshold_rel_tol, r::kThresholdRelTol, "");
   apply_reading_overrides(p, o, ptr);
   p.sleep = common::get_bool_or(o, ptr, "sleep", p.sleep);
+  p.lift = common::get_bool_or(o, ptr, "lift", p.lift);
+  p.shading = common::get_bool_or(o, ptr, "shading", p.shading);
   if (p.rate_transient_s >= p.rate_duration_s)
     fail(ptr + "/rate_transient_s", "must be below rate_duration_s = " + short_num(p.rate_duration_s) + " s, got " + short_num(p.rate_transient_s));
   if (p.h0_d >= p.box_z_d)
@@ -340,6 +342,8 @@ nlohmann::json preset_to_json(const AccuracyPreset& p) {
   readings_to_json(p, j);
   // Written only when on: every preset has it off, and their JSON stays as it was.
   if (p.sleep) j["sleep"] = true;
+  if (p.lift) j["lift"] = true;
+  if (p.shading) j["shading"] = true;
   // Written only when set: a campaign without a target keeps its hash and its stored results.
   if (p.rate_target_takeoffs > 0) j["rate_target_takeoffs"] = p.rate_target_takeoffs;
   return j;

@@ -42,6 +42,9 @@ struct AccuracyPreset {
   double wind_ramp_s = 0.0;             // u* rises linearly over this time; 0 = a step
   double h_bed_porosity = -1.0;         // p of H_bed = H0 - p d; < 0 = the bed's measured porosity
   double threshold_window_t_ref = 0.0;  // window in sqrt(d/g); 0 = threshold_window_s
+  // Effects the seed leaves out (fluid::AeroOptions, docs/physics.md): off, as in the seed.
+  bool lift = false;     // Saffman-type lift on exposed grains, at the case default coefficient
+  bool shading = false;  // upstream grains shade the drag, at the case default slope
 };
 
 // The presets by name; throws CampaignError for an unknown name (lists the allowed ones).

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 using namespace entrain::cal;
@@ -293,23 +294,31 @@ TEST(Campaign, ReadingKnobsParseNameTheirRangeAndKeepTheHashAtDefaults) {
   }
 }
 
-// Sleeping grains (docs/physics.md (part 2), "Sleeping grains (cost)"): off in every preset, whose
-// JSON does not mention it; an override turns it on, and the campaign is then another one.
-TEST(Campaign, SleepIsOffInEveryPresetAndAnOverrideTurnsItOn) {
-  for (const std::string& n : preset_names()) {
-    EXPECT_FALSE(preset_by_name(n).sleep) << n;
-    EXPECT_FALSE(preset_to_json(preset_by_name(n)).contains("sleep")) << n;
+// The switches of effects beyond the seed's reading: sleeping grains (docs/physics.md (part 2),
+// "Sleeping grains (cost)"), lift and shading (docs/physics.md, the aerodynamics). Off in every
+// preset, whose JSON does not mention them; an override turns one on, and the campaign is then
+// another one.
+TEST(Campaign, SleepLiftAndShadingAreOffInEveryPresetAndAnOverrideTurnsThemOn) {
+  const std::map<std::string, bool AccuracyPreset::*> knobs{
+      {"sleep", &AccuracyPreset::sleep}, {"lift", &AccuracyPreset::lift}, {"shading", &AccuracyPreset::shading}};
+  for (const auto& [key, field] : knobs) {
+    for (const std::string& n : preset_names()) {
+      EXPECT_FALSE(preset_by_name(n).*field) << n << " " << key;
+      EXPECT_FALSE(preset_to_json(preset_by_name(n)).contains(key)) << n << " " << key;
+    }
+    json j = minimal();
+    j["accuracy"] = {{"preset", "standard"}, {"overrides", {{key, true}}}};
+    const Campaign on = parse_campaign(j);
+    EXPECT_TRUE(on.accuracy.*field) << key;
+    for (const auto& [other, other_field] : knobs)
+      if (other != key) EXPECT_FALSE(on.accuracy.*other_field) << key << " turned on " << other;
+    EXPECT_EQ(preset_to_json(on.accuracy).at(key), true);
+    json off = minimal();
+    off["accuracy"] = "standard";
+    EXPECT_NE(campaign_hash(on), campaign_hash(parse_campaign(off))) << key;
+    j["accuracy"]["overrides"] = {{key, 1}};
+    EXPECT_NE(error_of(j).find("/accuracy/overrides/" + key), std::string::npos) << error_of(j);
   }
-  json j = minimal();
-  j["accuracy"] = {{"preset", "standard"}, {"overrides", {{"sleep", true}}}};
-  const Campaign on = parse_campaign(j);
-  EXPECT_TRUE(on.accuracy.sleep);
-  EXPECT_EQ(preset_to_json(on.accuracy).at("sleep"), true);
-  json off = minimal();
-  off["accuracy"] = "standard";
-  EXPECT_NE(campaign_hash(on), campaign_hash(parse_campaign(off)));
-  j["accuracy"]["overrides"] = {{"sleep", 1}};
-  EXPECT_NE(error_of(j).find("/accuracy/overrides/sleep"), std::string::npos) << error_of(j);
 }
 
 // The rate runs' target count (docs/calibration.md, "Stopping at a target count"): off in every

@@ -113,6 +113,31 @@ TEST(Store, AStoreThatStatesNoRampIsTheStepItWasRunWith) {
   fs::remove_all(now);
 }
 
+// The shipped Table 2 store (data/table2) belongs to the shipped campaign file under today's
+// code: a later session resumes it instead of starting over, and every case file in it reads.
+TEST(Store, TheShippedTable2StoreIsTheShippedCampaignsAndResumable) {
+  const fs::path shipped = ENTRAIN_SOURCE_DIR "/data/table2";
+  if (!fs::exists(shipped / "store.json")) GTEST_SKIP() << "no shipped Table 2 store";
+  const std::string dir = fresh_dir("table2-store");
+  fs::copy(shipped, dir, fs::copy_options::recursive);
+  const Campaign c = load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/jia-wang-table2.json");
+  EXPECT_EQ(c.accuracy.wind_ramp_s, 0.02);
+  const ResultStore s = ResultStore::open_or_create(dir, c);  // throws on another hash
+  std::vector<std::string> problems;
+  const std::set<std::string> done = s.finished(&problems);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "cases")) files += e.path().extension() == ".json";
+  EXPECT_EQ(done.size(), files);
+  std::set<std::string> ids;
+  for (const auto& k : enumerate_cases(c)) ids.insert(k.id);
+  for (const auto& id : done) {
+    EXPECT_TRUE(ids.count(id)) << id;
+    EXPECT_EQ(s.load(id).id, id);
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Execute, RunsEveryCaseOnceAndResumes) {
   const std::string dir = fresh_dir("exec");
   const Campaign c = tiny_campaign();

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Ship the Table 2 campaign: copy the finished cases of a run directory into the shipped store
+# (data/table2), and, once the campaign is complete, fit that store afresh and write the shipped
+# scheme (schemes/entrain-table2.json) and its report (docs/calibration/table2/).
+# Usage: scripts/publish-table2.sh [RUN_DIR]      (default out/table2; "-" = only refit data/table2)
+#        PARTIAL=1 scripts/publish-table2.sh ...   fit an incomplete store into out/table2-partial
+#                                                  (for a look; nothing shipped is written)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+run="${1:-out/table2}"
+build="${BUILD:-build/release}"
+calib="$build/calibrate/entrain-calibrate"
+store=data/table2
+if [ ! -x "$calib" ]; then
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" -j"$(nproc)" --target entrain-calibrate
+fi
+
+if [ "$run" != "-" ]; then
+  [ -f "$run/store.json" ] || { echo "publish-table2: $run holds no result store" >&2; exit 2; }
+  mkdir -p "$store/cases"
+  # The store's record of its campaign file, relative to the checkout.
+  sed 's#"campaign_file": *"[^"]*jia-wang-table2.json"#"campaign_file": "campaigns/jia-wang-table2.json"#' \
+    "$run/store.json" > "$store/store.json"
+  cp "$run/campaign.json" "$store/campaign.json"
+  new=0
+  for f in "$run"/cases/*.json; do
+    [ -e "$f" ] || continue
+    b=$(basename "$f")
+    if ! cmp -s "$f" "$store/cases/$b"; then cp "$f" "$store/cases/$b"; new=$((new + 1)); fi
+  done
+  echo "publish-table2: $new new or changed case files in $store ($(ls "$store/cases" | wc -l) in all)" >&2
+fi
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp -r "$store" "$work/t2"
+if [ -n "${PARTIAL:-}" ]; then
+  "$calib" fit --out "$work/t2" --allow-incomplete
+  rm -rf out/table2-partial && mkdir -p out && cp -r "$work/t2" out/table2-partial
+  echo "publish-table2: partial fit and report in out/table2-partial (not shipped)" >&2
+  exit 0
+fi
+status=$("$calib" status --out "$work/t2" 2>&1 | head -1)
+if ! echo "$status" | awk '{ for (i = 1; i <= NF; i++) if ($i ~ /^[0-9]+\/[0-9]+$/) { split($i, n, "/"); exit !(n[1] == n[2]) } exit 1 }'; then
+  echo "$status" >&2
+  echo "publish-table2: the campaign is not complete; the store is updated, the scheme is not" >&2
+  exit 0
+fi
+"$calib" fit --out "$work/t2"
+cp "$work/t2/scheme.json" schemes/entrain-table2.json
+rm -rf docs/calibration/table2 && mkdir -p docs/calibration
+cp -r "$work/t2/report" docs/calibration/table2
+echo "publish-table2: schemes/entrain-table2.json and docs/calibration/table2/ written" >&2
