@@ -296,10 +296,11 @@ entrain_status entrain_rate(const entrain_scheme* s, int material, double diamet
   if (!(std::isfinite(u_star_t_m_s) && u_star_t_m_s >= 0.0))
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "u_star_t_m_s must be finite and >= 0, found " + fmt(u_star_t_m_s));
   const entrain_material_params& p = s->s.materials[size_t(material)].p;
-  if (p.rate_form == 1 && !(u_star_t_m_s > 0.0))
+  if (p.rate_form != 0 && !(u_star_t_m_s > 0.0))
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
-                  "u_star_t_m_s must be > 0 for the rate form eq13-ratio-power (a factor (u*/u*t)^m), found " +
-                      fmt(u_star_t_m_s));
+                  std::string("u_star_t_m_s must be > 0 for the rate form ") +
+                      (p.rate_form == 1 ? "eq13-ratio-power" : "eq13-threshold-power") +
+                      " (a factor (u*/u*t)^m), found " + fmt(u_star_t_m_s));
   const double r = entrain::detail::rate_per_m2_s(p, u_star_m_s, u_star_t_m_s, diameter_m);
   if (!std::isfinite(r))
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "the rate overflows for u* = " + fmt(u_star_m_s) +

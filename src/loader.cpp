@@ -259,23 +259,29 @@ void parse_cohesion(const json& j, const std::string& ptr, entrain_material_para
 }
 
 // Version 1: Eq. 13 ("law": "shao_2008"). Version 2: a named form, Eq. 13 itself
-// ("shao-2008-eq13") or Eq. 13 times (u*/u*t)^m ("eq13-ratio-power").
+// ("shao-2008-eq13"), Eq. 13 times (u*/u*t)^m ("eq13-ratio-power"), or that times
+// (u*t / sqrt(g d))^q ("eq13-threshold-power").
 void parse_rate(const json& j, const std::string& ptr, int version, entrain_material_params& p,
                 Fits& fits) {
   const char* need_what = version == 1 ? "an object {\"law\", \"xi\"}" : "an object {\"form\", \"xi\", ...}";
   const Section r = section(j, ptr, "rate", need_what, "the rate law");
   p.rate_form = 0;
   p.rate_m = 0.0;
+  p.rate_q = 0.0;
   if (version == 1) {
     check_keys(r.o, r.ptr, {"law", "xi"});
     choice(r.o, r.ptr, "law", {"shao_2008"});
   } else {
-    p.rate_form = choice(r.o, r.ptr, "form", {"shao-2008-eq13", "eq13-ratio-power"});
+    p.rate_form = choice(r.o, r.ptr, "form", {"shao-2008-eq13", "eq13-ratio-power", "eq13-threshold-power"});
     if (p.rate_form == 0) {
       check_keys(r.o, r.ptr, {"form", "xi"});
-    } else {
+    } else if (p.rate_form == 1) {
       check_keys(r.o, r.ptr, {"form", "xi", "m"});
       p.rate_m = fits.get(r.o, r.ptr, "m", ranges::kRateRatioExponent, "the exponent m of (u*/u*t)");
+    } else {
+      check_keys(r.o, r.ptr, {"form", "xi", "m", "q"});
+      p.rate_m = fits.get(r.o, r.ptr, "m", ranges::kRateRatioExponent, "the exponent m of (u*/u*t)");
+      p.rate_q = fits.get(r.o, r.ptr, "q", ranges::kRateThresholdExponent, "the exponent q of (u*t / sqrt(g d))");
     }
   }
   p.xi = fits.get(r.o, r.ptr, "xi", ranges::kXi, "xi");

@@ -65,11 +65,16 @@ inline double rate_per_m2_s(double xi, double u_star, double u_star_t, double d)
 // The material's rate form: Eq. 13 (form 0, the function above, bit for bit) or the version 2
 // form eq13-ratio-power, Eq. 13 times (u*/u*t)^m: zero at and below the threshold, continuous
 // there, and not finite (NaN) for u*t = 0, where the ratio has no meaning.
+// Form 2, eq13-threshold-power, multiplies form 1 by (u*t / sqrt(g d))^q: the threshold in
+// units of the grain's fall speed scale carries how much harder the bed holds its grains
+// (cohesion), which sets how many go once it fails.
 inline double rate_per_m2_s(const entrain_material_params& p, double u_star, double u_star_t,
                             double d) {
   if (p.rate_form == 0) return rate_per_m2_s(p.xi, u_star, u_star_t, d);
   if (!(u_star_t > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-  return rate_per_m2_s(p.xi, u_star, u_star_t, d) * std::pow(u_star / u_star_t, p.rate_m);
+  const double ratio_form = rate_per_m2_s(p.xi, u_star, u_star_t, d) * std::pow(u_star / u_star_t, p.rate_m);
+  if (p.rate_form == 1) return ratio_form;
+  return ratio_form * std::pow(u_star_t / std::sqrt(p.constants.gravity_m_s2 * d), p.rate_q);
 }
 
 }  // namespace entrain::detail

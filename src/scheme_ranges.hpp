@@ -40,6 +40,7 @@ inline constexpr Range kAngleStd_deg = Range::open_closed(0.0, 1e3);
 inline constexpr Range kCohesionEfficiency = Range::closed(0.0, 1e3);
 inline constexpr Range kCohesionExponent = Range::closed(0.1, 4.0);
 inline constexpr Range kRateRatioExponent = Range::closed(-5.0, 10.0);
+inline constexpr Range kRateThresholdExponent = Range::closed(-5.0, 10.0);
 inline constexpr Range kWeibullShape = Range::closed(0.2, 50.0);
 inline constexpr Range kLaunchReferenceHeight_d = Range::closed(0.0, 100.0);
 

@@ -139,7 +139,9 @@ json rate_v2(const fit::MaterialFit& m) {
   if (m.forms.laws.empty()) return {{"form", "shao-2008-eq13"}, {"xi", fitted(m.material, "xi", m.xi)}};
   const fit::FormCandidate& c = m.forms.selected(fit::Law::rate);
   if (c.form == "shao-2008-eq13") return {{"form", c.form}, {"xi", fitted(m.material, "xi", param(c, "xi"))}};
-  return {{"form", c.form}, {"xi", fitted(m.material, "xi", param(c, "xi"))}, {"m", fitted(m.material, "m", param(c, "m"))}};
+  json r{{"form", c.form}, {"xi", fitted(m.material, "xi", param(c, "xi"))}, {"m", fitted(m.material, "m", param(c, "m"))}};
+  if (c.form == "eq13-threshold-power") r["q"] = fitted(m.material, "q", param(c, "q"));
+  return r;
 }
 
 json speed_v2(const fit::MaterialFit& m, const json& v1) {

@@ -30,6 +30,10 @@ double rate_ratio_power(double xi, double m, double u, double ut, double d) {
   return xi * ((u - ut) * (u + ut) / u) * std::pow(u / ut, m) / (d * d * d);
 }
 
+double rate_threshold_power(double xi, double m, double q, double u, double ut, double d, double g) {
+  return rate_ratio_power(xi, m, u, ut, d) * std::pow(ut / std::sqrt(g * d), q);
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -166,11 +170,16 @@ Model threshold_model(const FitOptions& o, bool power) {
   return m;
 }
 
-// ---- rate (Eq. 13 and the ratio power), Poisson counts -----------------------------------------
+// ---- rate (Eq. 13, the ratio power and the threshold power), Poisson counts ------------------
 
 struct RateDatum {
   double count, exposure, u, ut, d;
+  double ut_over_fall;  // u*t / sqrt(g d), the threshold power's regressor
 };
+
+// The three rate forms in order of their parameters: Eq. 13 (xi), times (u*/u*t)^m (xi, m), times
+// (u*t / sqrt(g d))^q as well (xi, m, q).
+enum class RateForm { eq13, ratio_power, threshold_power };
 
 // The threshold the rate law is read with: the selected threshold law's prediction for the
 // bed's (material, d, F_phi), as a host computes it from the scheme.
@@ -178,7 +187,7 @@ using ThresholdOf = std::function<double(const BedRecord&)>;
 
 // Every rate point above the threshold, with its count and exposure (area x window): the rate's
 // uncertainty is sqrt(max(count, 1)) / exposure (dem/experiment/rate_measurement.cpp).
-std::vector<RateDatum> rate_data(const Beds& beds, const ThresholdOf& ut_of) {
+std::vector<RateDatum> rate_data(const Beds& beds, const ThresholdOf& ut_of, double g) {
   std::vector<RateDatum> out;
   for (const BedRecord* b : beds) {
     const double ut = ut_of(*b);
@@ -186,70 +195,103 @@ std::vector<RateDatum> rate_data(const Beds& beds, const ThresholdOf& ut_of) {
       if (!(r.u_star_m_s > ut) || !(r.rate_sigma_per_m2_s > 0.0)) continue;
       const double e = r.rate_per_m2_s > 0.0 ? r.rate_per_m2_s / (r.rate_sigma_per_m2_s * r.rate_sigma_per_m2_s)
                                              : 1.0 / r.rate_sigma_per_m2_s;
-      out.push_back({std::round(r.rate_per_m2_s * e), e, r.u_star_m_s, ut, b->diameter_m});
+      out.push_back({std::round(r.rate_per_m2_s * e), e, r.u_star_m_s, ut, b->diameter_m, ut / std::sqrt(g * b->diameter_m)});
     }
   }
   return out;
 }
 
-double rate_mean_count(const RateDatum& q, double xi, double m) {
-  return q.exposure * rate_ratio_power(xi, m, q.u, q.ut, q.d);
+// Parameters in the forms' order; absent exponents are 0.
+struct RateParams {
+  double xi = 0.0, m = 0.0, q = 0.0;
+};
+
+RateParams rate_params(const Params& p, RateForm f) {
+  return {p[0], f == RateForm::eq13 ? 0.0 : p[1], f == RateForm::threshold_power ? p[2] : 0.0};
 }
 
-// xi maximising the Poisson likelihood at exponent m: sum N / sum E g.
-double rate_xi(const std::vector<RateDatum>& pts, double m) {
+double rate_mean_count(const RateDatum& d, const RateParams& p) {
+  return d.exposure * rate_ratio_power(p.xi, p.m, d.u, d.ut, d.d) * std::pow(d.ut_over_fall, p.q);
+}
+
+// xi maximising the Poisson likelihood at exponents (m, q): sum N / sum E g.
+double rate_xi(const std::vector<RateDatum>& pts, double m, double q) {
   double num = 0.0, den = 0.0;
-  for (const auto& q : pts) {
-    num += q.count;
-    den += rate_mean_count(q, 1.0, m);
+  for (const auto& d : pts) {
+    num += d.count;
+    den += rate_mean_count(d, {1.0, m, q});
   }
   return num / den;
 }
 
-Score rate_loglik(const std::vector<RateDatum>& pts, double xi, double m) {
+Score rate_loglik(const std::vector<RateDatum>& pts, const RateParams& p) {
   Score s;
-  for (const auto& q : pts) {
-    const double mu = rate_mean_count(q, xi, m);
-    s += Score{q.count * std::log(mu) - mu - std::lgamma(q.count + 1.0), 1};
+  for (const auto& d : pts) {
+    const double mu = rate_mean_count(d, p);
+    s += Score{d.count * std::log(mu) - mu - std::lgamma(d.count + 1.0), 1};
   }
   return s;
 }
 
-Model rate_model(bool power, const ThresholdOf& ut_of) {
+// The exponent m maximising the likelihood at q (xi profiled out), on m's scheme range.
+double rate_best_m(const std::vector<RateDatum>& pts, double q) {
+  return minimize_1d([&](double x) { return -rate_loglik(pts, {rate_xi(pts, x, q), x, q}).sum; }, -5.0, 10.0, false, 61);
+}
+
+Model rate_model(RateForm form, const ThresholdOf& ut_of, double g) {
+  static const char* const kNames[] = {"shao-2008-eq13", "eq13-ratio-power", "eq13-threshold-power"};
+  const int k = static_cast<int>(form) + 1;
   Model m;
-  m.form = power ? "eq13-ratio-power" : "shao-2008-eq13";
-  m.names = power ? std::vector<std::string>{"xi", "m"} : std::vector<std::string>{"xi"};
-  m.k = [power](const Beds&) { return power ? 2 : 1; };
-  m.identifiable = [power, ut_of](const Beds& b) {
-    const auto pts = rate_data(b, ut_of);
-    std::vector<double> ratio;
-    for (const auto& q : pts) ratio.push_back(std::round(1e6 * q.u / q.ut));
+  m.form = kNames[k - 1];
+  m.names = std::vector<std::string>{"xi", "m", "q"};
+  m.names.resize(static_cast<std::size_t>(k));
+  m.k = [k](const Beds&) { return k; };
+  m.identifiable = [form, ut_of, g](const Beds& b) {
+    const auto pts = rate_data(b, ut_of, g);
+    std::vector<double> ratio, level;
     double n = 0.0;
-    for (const auto& q : pts) n += q.count;
-    return n > 0.0 && pts.size() >= (power ? 3u : 1u) && (!power || distinct(ratio) >= 2);
+    for (const auto& q : pts) {
+      ratio.push_back(std::round(1e6 * q.u / q.ut));
+      level.push_back(std::round(1e6 * std::log(q.ut_over_fall)));
+      n += q.count;
+    }
+    if (!(n > 0.0) || pts.size() < static_cast<std::size_t>(form == RateForm::eq13 ? 1 : 2 * static_cast<int>(form) + 1))
+      return false;
+    if (form != RateForm::eq13 && distinct(ratio) < 2) return false;
+    return form != RateForm::threshold_power || distinct(level) >= 2;
   };
-  m.fit = [power, ut_of](const Beds& b) {
-    const auto pts = rate_data(b, ut_of);
-    double e = 0.0;
-    if (power) e = minimize_1d([&](double x) { return -rate_loglik(pts, rate_xi(pts, x), x).sum; }, -5.0, 10.0, false, 61);
-    return power ? Params{rate_xi(pts, e), e} : Params{rate_xi(pts, 0.0)};
+  m.fit = [form, ut_of, g](const Beds& b) {
+    const auto pts = rate_data(b, ut_of, g);
+    if (form == RateForm::eq13) return Params{rate_xi(pts, 0.0, 0.0)};
+    if (form == RateForm::ratio_power) {
+      const double e = rate_best_m(pts, 0.0);
+      return Params{rate_xi(pts, e, 0.0), e};
+    }
+    const double q = minimize_1d(
+        [&](double x) {
+          const double e = rate_best_m(pts, x);
+          return -rate_loglik(pts, {rate_xi(pts, e, x), e, x}).sum;
+        },
+        -5.0, 10.0, false, 31);
+    const double e = rate_best_m(pts, q);
+    return Params{rate_xi(pts, e, q), e, q};
   };
-  m.loglik = [power, ut_of](const Params& p, const Beds& b) {
-    return rate_loglik(rate_data(b, ut_of), p[0], power ? p[1] : 0.0);
+  m.loglik = [form, ut_of, g](const Params& p, const Beds& b) {
+    return rate_loglik(rate_data(b, ut_of, g), rate_params(p, form));
   };
-  m.pearson = [power, ut_of](const Params& p, const Beds& b) {
+  m.pearson = [form, ut_of, g](const Params& p, const Beds& b) {
     Score s;
-    for (const auto& q : rate_data(b, ut_of)) {
-      const double mu = rate_mean_count(q, p[0], power ? p[1] : 0.0);
+    for (const auto& q : rate_data(b, ut_of, g)) {
+      const double mu = rate_mean_count(q, rate_params(p, form));
       s += Score{(q.count - mu) * (q.count - mu) / mu, 1};
     }
     return s;
   };
   // Poisson deviance per point.
-  m.loss = [power, ut_of](const Params& p, const Beds& b) {
+  m.loss = [form, ut_of, g](const Params& p, const Beds& b) {
     Score s;
-    for (const auto& q : rate_data(b, ut_of)) {
-      const double mu = rate_mean_count(q, p[0], power ? p[1] : 0.0);
+    for (const auto& q : rate_data(b, ut_of, g)) {
+      const double mu = rate_mean_count(q, rate_params(p, form));
       s += Score{2.0 * ((q.count > 0.0 ? q.count * std::log(q.count / mu) : 0.0) - (q.count - mu)), 1};
     }
     return s;
@@ -634,7 +676,9 @@ FormSelection select_forms(const std::vector<const BedRecord*>& beds, const FitO
   s.laws.push_back(select_law(Law::threshold, {threshold_model(o, false), threshold_model(o, true)},
                               "rms of ln(u*t scheme / u*t DEM) per held-out bed record", beds, o, rule));
   const ThresholdOf ut_of = threshold_of(s.laws[0].candidates[s.laws[0].selected], o);
-  s.laws.push_back(select_law(Law::rate, {rate_model(false, ut_of), rate_model(true, ut_of)},
+  s.laws.push_back(select_law(Law::rate,
+                              {rate_model(RateForm::eq13, ut_of, o.g_m_s2), rate_model(RateForm::ratio_power, ut_of, o.g_m_s2),
+                               rate_model(RateForm::threshold_power, ut_of, o.g_m_s2)},
                               "Poisson deviance per held-out rate point above the selected threshold law", beds, o,
                               rule));
   s.laws.push_back(select_law(Law::takeoff_speed, {speed_model(o, false), speed_model(o, true)},

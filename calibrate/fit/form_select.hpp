@@ -31,5 +31,9 @@ double threshold_cohesion_power(double A_N, double c_phi, double n_phi, double d
 // Eq. 13 times (u*/u*t)^m, zero at and below the threshold.
 double rate_ratio_power(double xi, double m, double u_star_m_s, double u_star_t_m_s,
                         double diameter_m);
+// eq13-ratio-power times (u*t / sqrt(g d))^q: the threshold in units of the grain's fall speed
+// scale carries the bed's hold (cohesion) into the rate.
+double rate_threshold_power(double xi, double m, double q, double u_star_m_s, double u_star_t_m_s,
+                            double diameter_m, double g_m_s2);
 
 }  // namespace entrain::cal::fit

@@ -149,13 +149,15 @@ typedef struct entrain_material_params {
   /* Format version 2 forms (docs/scheme-format.md); a version 1 file gives form 0 / shape 0. */
   int threshold_form;              /* 0: Eq. 12 (jia-wang-eq12); 1: eq12-cohesion-power */
   double threshold_c_phi, threshold_n_phi; /* form 1: u*t^2 = A_N^2 ((rho_p-rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi) */
-  int rate_form;                   /* 0: Eq. 13 (shao-2008-eq13); 1: Eq. 13 times (u* / u*t)^m (eq13-ratio-power) */
+  int rate_form;                   /* 0: Eq. 13 (shao-2008-eq13); 1: Eq. 13 times (u* / u*t)^m (eq13-ratio-power);
+                                      2: form 1 times (u*t / sqrt(g d))^q (eq13-threshold-power) */
   double rate_m;                   /* form 1's exponent m */
   int speed_shape;                 /* 0: lognormal; 1: Weibull with median a + b u* (speed_median_*) and shape k */
   double speed_weibull_k;
   int alpha_shape;                 /* 0: lognormal (alpha_median_rad, alpha_sigma_ln); 1: Weibull */
   double alpha_weibull_scale_rad, alpha_weibull_k;
   double launch_reference_height_d; /* height of the launch point above the bed surface, in d */
+  double rate_q;                   /* rate form 2's exponent q of (u*t / sqrt(g d)) */
 } entrain_material_params;
 
 /* ---- version --------------------------------------------------------------------------- */

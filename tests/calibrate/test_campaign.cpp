@@ -311,7 +311,9 @@ TEST(Campaign, SleepLiftAndShadingAreOffInEveryPresetAndAnOverrideTurnsThemOn) {
     const Campaign on = parse_campaign(j);
     EXPECT_TRUE(on.accuracy.*field) << key;
     for (const auto& [other, other_field] : knobs)
-      if (other != key) EXPECT_FALSE(on.accuracy.*other_field) << key << " turned on " << other;
+      if (other != key) {
+        EXPECT_FALSE(on.accuracy.*other_field) << key << " turned on " << other;
+      }
     EXPECT_EQ(preset_to_json(on.accuracy).at(key), true);
     json off = minimal();
     off["accuracy"] = "standard";

@@ -28,6 +28,7 @@ struct Truth {
   double threshold_scatter_ln = 0.03;
   bool ratio_rate = false;  // eq13-ratio-power, else Eq. 13
   double xi = 5e-3, m = 1.5;
+  double q = 0.0;  // eq13-threshold-power's exponent (with ratio_rate)
   double exposure_m2_s = 2e-6;  // area x window: counts of some hundreds
   bool weibull_speed = false, weibull_alpha = false;
   double speed_a = 0.1, speed_b = 0.25, speed_sigma_ln = 0.25, speed_k = 3.0;
@@ -43,7 +44,7 @@ double true_threshold(const Truth& t, double d, double coh) {
 }
 
 double true_rate(const Truth& t, double u, double ut, double d) {
-  return fit::rate_ratio_power(t.xi, t.ratio_rate ? t.m : 0.0, u, ut, d);
+  return fit::rate_threshold_power(t.xi, t.ratio_rate ? t.m : 0.0, t.q, u, ut, d, kG);
 }
 
 double draw_weibull(gsl_rng* r, double scale, double k) { return gsl_ran_weibull(r, scale, k); }
@@ -163,9 +164,19 @@ TEST(FormSelection, RecoversAndSelectsTheGeneralisedForms) {
   EXPECT_NEAR(param(tc, "n_phi"), 0.6, 0.06);
   EXPECT_TRUE(std::isfinite(tc.heldout_cohesion));  // four cohesion levels: that split runs too
   const auto& rate = law(s, fit::Law::rate);
-  ASSERT_EQ(rate.candidates[rate.selected].form, "eq13-ratio-power") << rate.reason;
+  // eq13-threshold-power contains the true form at q = 0; it may be chosen where its q takes
+  // up the fitted threshold law's small bias across the cohesion levels, and then q is near 0.
+  const std::string rate_form = rate.candidates[rate.selected].form;
+  ASSERT_TRUE(rate_form == "eq13-ratio-power" || rate_form == "eq13-threshold-power") << rate.reason;
+  if (rate_form == "eq13-threshold-power") {
+    EXPECT_NEAR(param(rate.candidates[rate.selected], "q"), 0.0, 0.1);
+  }
+  // The true form's own fit recovers the truth; the selected one has the same m.
+  const auto& ratio = rate.candidates[1];
+  ASSERT_EQ(ratio.form, "eq13-ratio-power");
+  EXPECT_NEAR(param(ratio, "m"), 1.5, 0.2);
+  EXPECT_NEAR(param(ratio, "xi"), 5e-3, 5e-3 * 0.15);
   EXPECT_NEAR(param(rate.candidates[rate.selected], "m"), 1.5, 0.2);
-  EXPECT_NEAR(param(rate.candidates[rate.selected], "xi"), 5e-3, 5e-3 * 0.15);
   const auto& sp = law(s, fit::Law::takeoff_speed);
   ASSERT_EQ(sp.candidates[sp.selected].form, "weibull") << sp.reason;
   EXPECT_NEAR(param(sp.candidates[sp.selected], "shape_k"), 3.0, 0.15);
@@ -180,6 +191,30 @@ TEST(FormSelection, RecoversAndSelectsTheGeneralisedForms) {
     EXPECT_GE(p.estimate.ci.hi, p.estimate.value) << p.name;
   }
   EXPECT_FALSE(s.seed_forms_only());
+}
+
+// Rates that grow with the bed's hold (q = 0.8: a bed four times harder to start loses 3 times
+// as many grains at the same u*/u*t) select eq13-threshold-power and recover q and m.
+TEST(FormSelection, SelectsTheThresholdPowerWhenTheRateGrowsWithTheHold) {
+  Truth t;
+  t.power_threshold = true;
+  t.n_phi = 0.6;
+  t.ratio_rate = true;
+  t.q = 0.8;
+  t.xi = 5e-4;
+  const auto beds = campaign(t, {0.0, 2.0, 10.0, 30.0}, 5, 13);
+  const fit::FormSelection s = select(beds);
+  const auto& rate = law(s, fit::Law::rate);
+  ASSERT_EQ(rate.candidates[rate.selected].form, "eq13-threshold-power") << rate.reason;
+  const auto& c = rate.candidates[rate.selected];
+  EXPECT_NEAR(param(c, "q"), 0.8, 0.1);
+  EXPECT_NEAR(param(c, "m"), 1.5, 0.25);
+  EXPECT_LT(c.heldout_bed, rate.candidates[1].heldout_bed);
+  EXPECT_LT(c.heldout_cohesion, rate.candidates[1].heldout_cohesion);
+  for (const auto& p : c.params) {
+    EXPECT_LE(p.estimate.ci.lo, p.estimate.value) << p.name;
+    EXPECT_GE(p.estimate.ci.hi, p.estimate.value) << p.name;
+  }
 }
 
 // Data from the seed's forms: the seed's forms stay, their fits recover the truth.

@@ -153,6 +153,40 @@ TEST(Forms, RatioPowerRateMatchesHandValues) {
   for (double x : ex) EXPECT_NEAR(x, 4.6875e8 * 1e-10, 1e-12);
 }
 
+// eq13-threshold-power: eq13-ratio-power times (u*t / sqrt(g d))^q; q = 0 is the ratio form bit
+// for bit, and q is read with its range.
+TEST(Forms, ThresholdPowerRateMatchesHandValues) {
+  const std::string ratio = "\"form\": \"eq13-ratio-power\",\n    \"xi\": 0.005,\n    \"m\": 2.0";
+  auto with_q = [&](const std::string& q) {
+    return forms_with(ratio, "\"form\": \"eq13-threshold-power\", \"xi\": 0.005, \"m\": 2.0, \"q\": " + q);
+  };
+  const entrain::Scheme s = entrain::Scheme::load_buffer(with_q("0.5"));
+  const int m = s.material("all-new");
+  entrain_material_params p{};
+  ASSERT_EQ(entrain_scheme_material_params(s.get(), m, &p, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(p.rate_form, 2);
+  EXPECT_EQ(p.rate_q, 0.5);
+  // By hand (Python): 4.6875e8 * (0.4 / sqrt(9.8 * 2e-4))**0.5 = 1408987883.8973548.
+  EXPECT_NEAR(s.rate(m, 2e-4, 0.6, 0.4), 1408987883.8973548, 1408987883.8973548 * 1e-14);
+  EXPECT_EQ(s.rate(m, 2e-4, 0.4, 0.4), 0.0);
+  EXPECT_NEAR(s.expected_count(m, 2e-4, 0.6, 0.4, 1e-4, 1e-3), 1408987883.8973548 * 1e-7, 1e-4);
+  entrain_error e{};
+  double r = 0.0;
+  EXPECT_EQ(entrain_rate(s.get(), m, 2e-4, 0.6, 0.0, &r, &e), ENTRAIN_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(e.message).find("eq13-threshold-power"), std::string::npos) << e.message;
+  const entrain::Scheme zero = entrain::Scheme::load_buffer(with_q("0.0"));
+  const entrain::Scheme one = entrain::Scheme::load_file(kFormsPath);
+  for (double u : {0.41, 0.6, 2.0}) EXPECT_EQ(zero.rate(m, 2e-4, u, 0.4), one.rate(m, 2e-4, u, 0.4)) << u;
+  Loaded bad(with_q("11"));
+  EXPECT_EQ(bad.st, ENTRAIN_ERR_OUT_OF_RANGE);
+  EXPECT_NE(std::string(bad.e.message).find("q"), std::string::npos) << bad.e.message;
+  EXPECT_NE(std::string(bad.e.message).find("10"), std::string::npos) << bad.e.message;
+  EXPECT_EQ(std::string(bad.e.json_pointer), "/materials/all-new/rate/q");
+  Loaded missing(forms_with(ratio, "\"form\": \"eq13-threshold-power\", \"xi\": 0.005, \"m\": 2.0"));
+  EXPECT_NE(missing.st, ENTRAIN_OK);
+  EXPECT_NE(std::string(missing.e.json_pointer).find("/materials/all-new/rate"), std::string::npos) << missing.e.json_pointer;
+}
+
 // A version 2 file naming the seed's forms samples exactly what the version 1 file does.
 TEST(Forms, SeedFormsInVersion2GiveVersion1Bits) {
   const entrain::Scheme v2 = entrain::Scheme::load_file(kFormsPath);
