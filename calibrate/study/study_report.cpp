@@ -85,6 +85,15 @@ StudyDefinition definition_from_json(const json& j) {
       s.preset.insert_height_d = get_d(p, "insert_height_d", w);
       s.preset.h0_d = get_d(p, "h0_d", w);
       s.preset.threshold_rel_tol = get_d(p, "threshold_rel_tol", w);
+      // Written only where they differ from the seed's reading (preset_to_json); absent, they are
+      // the seed's reading, which every study defined before they existed ran with.
+      s.preset.wind_ramp_s = p.contains("wind_ramp_s") ? get_d(p, "wind_ramp_s", w) : 0.0;
+      s.preset.h_bed_porosity = p.contains("h_bed_porosity") ? get_d(p, "h_bed_porosity", w) : -1.0;
+      s.preset.threshold_window_t_ref = p.contains("threshold_window_t_ref") ? get_d(p, "threshold_window_t_ref", w) : 0.0;
+      s.preset.rate_target_takeoffs = p.value("rate_target_takeoffs", std::int64_t{0});
+      s.preset.sleep = p.value("sleep", false);
+      s.preset.lift = p.value("lift", false);
+      s.preset.shading = p.value("shading", false);
       d.configs.push_back(s);
     }
   } catch (const json::exception& e) {
