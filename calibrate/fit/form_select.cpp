@@ -3,11 +3,13 @@
 #include <gsl/gsl_rng.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -16,6 +18,7 @@
 #include "calibrate/fit/stats.hpp"
 #include "common/constants.hpp"
 #include "common/hash.hpp"
+#include "common/range.hpp"
 
 namespace entrain::cal::fit {
 
@@ -37,6 +40,9 @@ double rate_threshold_power(double xi, double m, double q, double u, double ut, 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The scheme format's range of the rate exponents m and q (src/scheme_ranges.hpp): a fit never
+// writes a value the loader refuses.
+constexpr double kExponentLo = -5.0, kExponentHi = 10.0;
 constexpr double kLn2Pi = 1.8378770664093453;  // ln(2 pi)
 using Beds = std::vector<const BedRecord*>;
 using Params = std::vector<double>;
@@ -235,7 +241,83 @@ Score rate_loglik(const std::vector<RateDatum>& pts, const RateParams& p) {
 
 // The exponent m maximising the likelihood at q (xi profiled out), on m's scheme range.
 double rate_best_m(const std::vector<RateDatum>& pts, double q) {
-  return minimize_1d([&](double x) { return -rate_loglik(pts, {rate_xi(pts, x, q), x, q}).sum; }, -5.0, 10.0, false, 61);
+  return minimize_1d([&](double x) { return -rate_loglik(pts, {rate_xi(pts, x, q), x, q}).sum; }, kExponentLo,
+                     kExponentHi, false, 61);
+}
+
+// eq13-threshold-power is a Poisson regression with a log link: ln mu = ln(E Eq13(xi = 1)) +
+// ln xi + m ln(u*/u*t) + q ln(u*t / sqrt(g d)), whose log-likelihood is concave in (ln xi, m, q).
+// Newton's method with step halving finds its maximum in a few steps; nullopt when it does not
+// converge or leaves the scheme's ranges of m and q, and the caller searches on the ranges.
+std::optional<RateParams> rate_threshold_power_newton(const std::vector<RateDatum>& pts) {
+  const std::size_t n = pts.size();
+  std::vector<double> off(n), x1(n), x2(n);
+  double count = 0.0, base = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const RateDatum& d = pts[i];
+    const double b = rate_mean_count(d, {1.0, 0.0, 0.0});
+    if (!(b > 0.0)) return std::nullopt;
+    off[i] = std::log(b);
+    x1[i] = std::log(d.u / d.ut);
+    x2[i] = std::log(d.ut_over_fall);
+    count += d.count;
+    base += b;
+  }
+  if (!(count > 0.0)) return std::nullopt;
+  auto loglik = [&](const std::array<double, 3>& c) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double eta = off[i] + c[0] + c[1] * x1[i] + c[2] * x2[i];
+      s += pts[i].count * eta - std::exp(eta);
+    }
+    return s;
+  };
+  std::array<double, 3> c{std::log(count / base), 0.0, 0.0};
+  double ll = loglik(c);
+  for (int it = 0; it < 100; ++it) {
+    double gr[3] = {0, 0, 0}, h[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v[3] = {1.0, x1[i], x2[i]};
+      const double mu = std::exp(off[i] + c[0] + c[1] * x1[i] + c[2] * x2[i]);
+      for (int a = 0; a < 3; ++a) {
+        gr[a] += (pts[i].count - mu) * v[a];
+        for (int b = 0; b < 3; ++b) h[a][b] += mu * v[a] * v[b];
+      }
+    }
+    // Solve h step = gr (h is the Fisher information, symmetric positive definite when the data
+    // determine the form) by Cramer's rule.
+    auto det3 = [](const double m[3][3]) {
+      return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+             m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    };
+    const double dt = det3(h);
+    if (!(std::fabs(dt) > 0.0) || !std::isfinite(dt)) return std::nullopt;
+    std::array<double, 3> step{};
+    for (int k = 0; k < 3; ++k) {
+      double m[3][3];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) m[a][b] = b == k ? gr[a] : h[a][b];
+      step[static_cast<std::size_t>(k)] = det3(m) / dt;
+    }
+    double f = 1.0, next_ll = 0.0;
+    std::array<double, 3> next{};
+    for (int half = 0; half < 40; ++half, f *= 0.5) {
+      for (std::size_t k = 0; k < 3; ++k) next[k] = c[k] + f * step[k];
+      next_ll = loglik(next);
+      if (next_ll >= ll) break;
+    }
+    if (!(next_ll >= ll)) return std::nullopt;
+    const bool done = std::fabs(next[1] - c[1]) + std::fabs(next[2] - c[2]) < 1e-12 &&
+                      std::fabs(next[0] - c[0]) < 1e-12 * std::max(1.0, std::fabs(c[0]));
+    c = next;
+    ll = next_ll;
+    if (done) {
+      const common::Range range = common::Range::closed(kExponentLo, kExponentHi);
+      if (!range.contains(c[1]) || !range.contains(c[2])) return std::nullopt;
+      return RateParams{std::exp(c[0]), c[1], c[2]};
+    }
+  }
+  return std::nullopt;
 }
 
 Model rate_model(RateForm form, const ThresholdOf& ut_of, double g) {
@@ -267,12 +349,13 @@ Model rate_model(RateForm form, const ThresholdOf& ut_of, double g) {
       const double e = rate_best_m(pts, 0.0);
       return Params{rate_xi(pts, e, 0.0), e};
     }
+    if (const auto p = rate_threshold_power_newton(pts)) return Params{p->xi, p->m, p->q};
     const double q = minimize_1d(
         [&](double x) {
           const double e = rate_best_m(pts, x);
           return -rate_loglik(pts, {rate_xi(pts, e, x), e, x}).sum;
         },
-        -5.0, 10.0, false, 31);
+        kExponentLo, kExponentHi, false, 31);
     const double e = rate_best_m(pts, q);
     return Params{rate_xi(pts, e, q), e, q};
   };
