@@ -475,6 +475,120 @@ inline bool good_diameter(double x) { return std::isfinite(x) && x > 0.0; }
 }  // namespace
 
 
+// The blocks of sample_launch, each one pass over a block of at most kBlock elements. They are
+// always inlined, so that every clone of sample_launch vectorises them with its own width.
+
+// One block's ids, u* and d: a 1-D batch by strided gathers, a 2-D one through the cursor.
+ENTRAIN_INLINE void load_block(const Walk& wk, bool flat, size_t start, size_t n, entrain_view u_star,
+                               entrain_view d, Cursor& in, uint64_t* ids, double* us, double* dd) {
+  if (flat) {
+    const uint64_t ib = wk.id_base + uint64_t(start) * uint64_t(wk.id_s0), is = uint64_t(wk.id_s0);
+    for (size_t j = 0; j < n; ++j) ids[j] = ib + uint64_t(j) * is;
+    gather(u_star.data + ptrdiff_t(start) * u_star.stride0, u_star.stride0, n, us);
+    gather(d.data + ptrdiff_t(start) * d.stride0, d.stride0, n, dd);
+  } else {
+    for (size_t j = 0; j < n; ++j, in.next()) {
+      ids[j] = id_of(wk, in);
+      us[j] = at(u_star, in);
+      dd[j] = at(d, in);
+    }
+  }
+}
+
+// Classic vertical launch at sqrt(2 g d): deterministic, no draws.
+ENTRAIN_INLINE void anderson_haff_block(const LaunchSetup& s, size_t n, const double* us, const double* dd,
+                                        uint64_t* ok, double* bu, double* bv, double* bw) {
+  for (size_t j = 0; j < n; ++j) {
+    ok[j] = !s.check || (in_u_star(us[j]) && in_diameter(dd[j]));
+    bu[j] = 0.0;
+    bv[j] = 0.0;
+    bw[j] = std::sqrt(2.0 * s.gravity_m_s2 * dd[j]);
+  }
+}
+
+// The speed's median and spread per element, and whether its inputs are good. A bad element's
+// parameters are replaced by harmless numbers (its result is NaN after the check).
+ENTRAIN_INLINE void speed_block(const LaunchSetup& s, bool simple, size_t n, const double* us,
+                                const double* dd, uint64_t* ok, double* med, double* sig) {
+  if (simple) {  // the common case, vectorised: median = a + b u*, constant sigma_ln
+    const double a = s.p.speed_median_a_m_s, b = s.p.speed_median_b, sg = s.p.speed_sigma_ln;
+ENTRAIN_SIMD
+    for (size_t j = 0; j < n; ++j) {
+      const bool in_ok = in_u_star(us[j]) && in_diameter(dd[j]);
+      const double m = a + b * (in_ok ? us[j] : 0.0);
+      const bool good = in_ok && m > 0.0 && m <= std::numeric_limits<double>::max();
+      ok[j] = !s.check || good;
+      // Keep the kernel on harmless numbers; a bad element is NaN below.
+      med[j] = s.check && !good ? 1.0 : m;
+      sig[j] = sg;
+    }
+    return;
+  }
+  for (size_t j = 0; j < n; ++j) {
+    const bool in_ok = in_u_star(us[j]) && in_diameter(dd[j]);
+    speed_params(s, in_ok ? us[j] : 0.0, med[j], sig[j]);
+    const bool good = in_ok && med[j] > 0.0 && std::isfinite(med[j]) && std::isfinite(sig[j]);
+    ok[j] = !s.check || good;
+    if (s.check && !good) {
+      med[j] = 1.0;
+      sig[j] = 0.0;
+    }
+  }
+}
+
+// The fast kernel on one block; it checks and counts its own outputs. Small blocks are padded to
+// a multiple of 16 (the widest clone handles 8 or 16 per iteration) so that they run the vector
+// loops, not the scalar remainders; the padding's results are discarded. Below 4 the scalar loop
+// is cheaper.
+ENTRAIN_INLINE size_t fast_block(const LaunchSetup& s, const FastKernel& kernel, bool direct, size_t n,
+                                 uint64_t* ids, double* med, double* sig, uint64_t* ok, FastScratch& t,
+                                 double* bu, double* bv, double* bw) {
+  size_t np = n;
+  if (!direct && n >= 4) {
+    np = (n + 15) & ~size_t(15);
+    for (size_t j = n; j < np; ++j) {
+      ids[j] = 0;
+      med[j] = 1.0;
+      sig[j] = 0.0;
+      ok[j] = 1;  // finite results: never counted
+    }
+  }
+  return kernel(s, np, ids, med, sig, ok, t, bu, bv, bw);
+}
+
+// NaN for every element whose input was bad or whose result is not finite; their count.
+ENTRAIN_INLINE size_t check_block(size_t n, const uint64_t* ok, double* bu, double* bv, double* bw) {
+  size_t nb = 0;
+ENTRAIN_SIMD_SUM_NB
+  for (size_t j = 0; j < n; ++j) {
+    const bool b_ = !(ok[j] && finite3(bu[j], bv[j], bw[j]));
+    bu[j] = b_ ? kNaN : bu[j];
+    bv[j] = b_ ? kNaN : bv[j];
+    bw[j] = b_ ? kNaN : bw[j];
+    nb += b_ ? 1 : 0;
+  }
+  return nb;
+}
+
+// A block computed in the scratch columns, written to the outputs.
+ENTRAIN_INLINE void store_block(bool contiguous, size_t start, size_t n, const double* ou, const double* ov,
+                                const double* ow, Cursor& out, entrain_out u, entrain_out v, entrain_out w) {
+  if (contiguous) {
+    const ptrdiff_t o = ptrdiff_t(start);
+    for (size_t j = 0; j < n; ++j) {
+      u.data[o + ptrdiff_t(j)] = ou[j];
+      v.data[o + ptrdiff_t(j)] = ov[j];
+      w.data[o + ptrdiff_t(j)] = ow[j];
+    }
+  } else {
+    for (size_t j = 0; j < n; ++j, out.next()) {
+      at(u, out) = ou[j];
+      at(v, out) = ov[j];
+      at(w, out) = ow[j];
+    }
+  }
+}
+
 // Cloned: the gather, check and scatter loops vectorise with the kernel's width, and the fast
 // passes are inlined into each clone.
 ENTRAIN_CLONES
@@ -489,22 +603,10 @@ size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, 
   double us[kBlock], dd[kBlock], med[kBlock], sig[kBlock], ou[kBlock], ov[kBlock], ow[kBlock];
   FastScratch t;
   static const FastKernel fast_kernel = fast_kernel_for_cpu();
-  const double a = s.p.speed_median_a_m_s, b = s.p.speed_median_b, sg = s.p.speed_sigma_ln;
   Cursor in(wk.n0), out(wk.n0);
   for (size_t start = 0; start < total; start += kBlock) {
     const size_t n = total - start < kBlock ? total - start : kBlock;
-    if (flat) {
-      const uint64_t ib = wk.id_base + uint64_t(start) * uint64_t(wk.id_s0), is = uint64_t(wk.id_s0);
-      for (size_t j = 0; j < n; ++j) ids[j] = ib + uint64_t(j) * is;
-      gather(u_star.data + ptrdiff_t(start) * u_star.stride0, u_star.stride0, n, us);
-      gather(d.data + ptrdiff_t(start) * d.stride0, d.stride0, n, dd);
-    } else {
-      for (size_t j = 0; j < n; ++j, in.next()) {
-        ids[j] = id_of(wk, in);
-        us[j] = at(u_star, in);
-        dd[j] = at(d, in);
-      }
-    }
+    load_block(wk, flat, start, n, u_star, d, in, ids, us, dd);
     // Large contiguous blocks are written in place; the rest go through ou/ov/ow.
     const bool direct = contiguous && n >= 64;
     double* const bu = direct ? u.data + start : ou;
@@ -512,84 +614,18 @@ size_t sample_launch(const LaunchSetup& s, const Walk& wk, entrain_view u_star, 
     double* const bw = direct ? w.data + start : ow;
     bool self_checked = false;  // the fast kernel checks (and counts) its own outputs
     if (s.model == ENTRAIN_LAUNCH_ANDERSON_HAFF) {
-      // Classic vertical launch at sqrt(2 g d): deterministic, no draws.
-      for (size_t j = 0; j < n; ++j) {
-        ok[j] = !s.check || (in_u_star(us[j]) && in_diameter(dd[j]));
-        bu[j] = 0.0;
-        bv[j] = 0.0;
-        bw[j] = std::sqrt(2.0 * s.gravity_m_s2 * dd[j]);
-      }
+      anderson_haff_block(s, n, us, dd, ok, bu, bv, bw);
     } else {
-      if (simple) {  // the common case, vectorised: median = a + b u*, constant sigma_ln
-ENTRAIN_SIMD
-        for (size_t j = 0; j < n; ++j) {
-          const bool in_ok = in_u_star(us[j]) && in_diameter(dd[j]);
-          const double m = a + b * (in_ok ? us[j] : 0.0);
-          const bool good = in_ok && m > 0.0 && m <= std::numeric_limits<double>::max();
-          ok[j] = !s.check || good;
-          // Keep the kernel on harmless numbers; a bad element is NaN below.
-          med[j] = s.check && !good ? 1.0 : m;
-          sig[j] = sg;
-        }
-      } else {
-        for (size_t j = 0; j < n; ++j) {
-          const bool in_ok = in_u_star(us[j]) && in_diameter(dd[j]);
-          speed_params(s, in_ok ? us[j] : 0.0, med[j], sig[j]);
-          const bool good = in_ok && med[j] > 0.0 && std::isfinite(med[j]) && std::isfinite(sig[j]);
-          ok[j] = !s.check || good;
-          if (s.check && !good) {
-            med[j] = 1.0;
-            sig[j] = 0.0;
-          }
-        }
-      }
+      speed_block(s, simple, n, us, dd, ok, med, sig);
       if (s.transform == ENTRAIN_TRANSFORM_FAST) {
-        // Small blocks are padded to a multiple of 16 (the widest clone handles 8 or 16 per
-        // iteration) so that they run the vector loops, not the scalar remainders; the
-        // padding's results are discarded. Below 4 the scalar loop is cheaper.
-        size_t np = n;
-        if (!direct && n >= 4) {
-          np = (n + 15) & ~size_t(15);
-          for (size_t j = n; j < np; ++j) {
-            ids[j] = 0;
-            med[j] = 1.0;
-            sig[j] = 0.0;
-            ok[j] = 1;  // finite results: never counted
-          }
-        }
-        bad += fast_kernel(s, np, ids, med, sig, ok, t, bu, bv, bw);
+        bad += fast_block(s, fast_kernel, direct, n, ids, med, sig, ok, t, bu, bv, bw);
         self_checked = true;
       } else {
         launch_exact(s, n, ids, med, sig, bu, bv, bw);
       }
     }
-    if (s.check && !self_checked) {
-      size_t nb = 0;
-ENTRAIN_SIMD_SUM_NB
-      for (size_t j = 0; j < n; ++j) {
-        const bool b_ = !(ok[j] && finite3(bu[j], bv[j], bw[j]));
-        bu[j] = b_ ? kNaN : bu[j];
-        bv[j] = b_ ? kNaN : bv[j];
-        bw[j] = b_ ? kNaN : bw[j];
-        nb += b_ ? 1 : 0;
-      }
-      bad += nb;
-    }
-    if (direct) continue;
-    if (contiguous) {
-      const ptrdiff_t o = ptrdiff_t(start);
-      for (size_t j = 0; j < n; ++j) {
-        u.data[o + ptrdiff_t(j)] = ou[j];
-        v.data[o + ptrdiff_t(j)] = ov[j];
-        w.data[o + ptrdiff_t(j)] = ow[j];
-      }
-    } else {
-      for (size_t j = 0; j < n; ++j, out.next()) {
-        at(u, out) = ou[j];
-        at(v, out) = ov[j];
-        at(w, out) = ow[j];
-      }
-    }
+    if (s.check && !self_checked) bad += check_block(n, ok, bu, bv, bw);
+    if (!direct) store_block(contiguous, start, n, ou, ov, ow, out, u, v, w);
   }
   return bad;
 }
