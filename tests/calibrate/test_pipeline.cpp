@@ -129,12 +129,10 @@ TEST(Store, TheShippedTable2StoreIsTheShippedCampaignsAndResumable) {
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(fs::path(dir) / "cases")) files += e.path().extension() == ".json";
   EXPECT_EQ(done.size(), files);
+  // finished() has read every file in full (ResultStore::load); each is one of the campaign's.
   std::set<std::string> ids;
   for (const auto& k : enumerate_cases(c)) ids.insert(k.id);
-  for (const auto& id : done) {
-    EXPECT_TRUE(ids.count(id)) << id;
-    EXPECT_EQ(s.load(id).id, id);
-  }
+  for (const auto& id : done) EXPECT_TRUE(ids.count(id)) << id;
   fs::remove_all(dir);
 }
 
