@@ -174,6 +174,14 @@ TEST(Forms, ThresholdPowerRateMatchesHandValues) {
   double r = 0.0;
   EXPECT_EQ(entrain_rate(s.get(), m, 2e-4, 0.6, 0.0, &r, &e), ENTRAIN_ERR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(e.message).find("eq13-threshold-power"), std::string::npos) << e.message;
+  // The count kernel uses the same law.
+  const double us = 0.6, ut = 0.4, d = 2e-4, area = 1e-4;
+  std::vector<double> c(4), ex(4);
+  entrain_batch b{4, 1, 0, 1, 0};
+  ASSERT_EQ(entrain_sample_counts(s.get(), m, nullptr, 1, 1, &b, {&us, 0, 0}, {&d, 0, 0}, {&ut, 0, 0},
+                                  {&area, 0, 0}, 1e-6, {c.data(), 1, 0}, {ex.data(), 1, 0}, nullptr, nullptr),
+            ENTRAIN_OK);
+  for (double x : ex) EXPECT_NEAR(x, 1408987883.8973548 * 1e-10, 1e-12);
   const entrain::Scheme zero = entrain::Scheme::load_buffer(with_q("0.0"));
   const entrain::Scheme one = entrain::Scheme::load_file(kFormsPath);
   for (double u : {0.41, 0.6, 2.0}) EXPECT_EQ(zero.rate(m, 2e-4, u, 0.4), one.rate(m, 2e-4, u, 0.4)) << u;
