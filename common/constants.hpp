@@ -6,6 +6,9 @@ namespace entrain::common {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadPerDegree = kPi / 180.0;
+// The reference diameter of the threshold form eq12-diameter-power, (d / 1 mm)^p_d
+// (docs/scheme-format.md): the fit and the runtime read it from here.
+constexpr double kThresholdReferenceDiameter_m = 1e-3;
 
 /// Seed Table 1: gravity, air, log law.
 constexpr double kGravity_m_s2 = 9.8;

@@ -225,15 +225,22 @@ void parse_threshold(const json& j, const std::string& ptr, int version, Materia
   m.p.threshold_form = 0;
   m.p.threshold_c_phi = kNaN;
   m.p.threshold_n_phi = kNaN;
+  m.p.threshold_p_d = 0.0;
   if (version == 1) {
     check_keys(t.o, t.ptr, {"law", "A_N"});
     choice(t.o, t.ptr, "law", {"shao_lu_2000"});
   } else {
-    m.p.threshold_form = choice(t.o, t.ptr, "form", {"jia-wang-eq12", "eq12-cohesion-power"});
+    m.p.threshold_form = choice(t.o, t.ptr, "form", {"jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power"});
     if (m.p.threshold_form == 0) {
       check_keys(t.o, t.ptr, {"form", "A_N"});
     } else {
-      check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi"});
+      if (m.p.threshold_form == 1) {
+        check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi"});
+      } else {
+        check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi", "p_d"});
+        m.p.threshold_p_d =
+            fits.get(t.o, t.ptr, "p_d", ranges::kThresholdDiameterExponent, "the diameter exponent p_d of (d / 1 mm)");
+      }
       m.p.threshold_c_phi =
           fits.get(t.o, t.ptr, "c_phi", ranges::kCohesionEfficiency, "the cohesion efficiency c_phi");
       m.p.threshold_n_phi =

@@ -42,15 +42,19 @@ inline double cohesion_gamma_N_m(const entrain_material_params& p, double d, dou
 // Eq. 12, square-root form (the loader converts the squared form), or the version 2 form
 // eq12-cohesion-power: u*t = A_N sqrt(((rho_p - rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi)),
 // F_phi = gamma d and G the grain weight, so that the bracket is dimensionless and c_phi =
-// (pi/6) rho_p / (rho_p - rho_f), n_phi = 1 is Eq. 12 itself.
+// (pi/6) rho_p / (rho_p - rho_f), n_phi = 1 is Eq. 12 itself. Form 2, eq12-diameter-power,
+// multiplies form 1 by (d / 1 mm)^p_d: the DEM's thresholds grow faster with d than Eq. 12's
+// sqrt(d) (docs/physics.md, "Thresholds against data").
 inline double threshold_u_star(const entrain_material_params& p, const entrain_constants& c,
                                double d, double gamma) {
   const double rho_f = c.air_density_kg_m3;
   const double buoyant = (p.particle_density_kg_m3 - rho_f) / rho_f * c.gravity_m_s2 * d;
-  if (p.threshold_form == 1) {
+  if (p.threshold_form != 0) {
     const double f_over_G = gamma * d / grain_weight_N(p.particle_density_kg_m3, d, c.gravity_m_s2);
-    return p.A_N_sqrt *
-           std::sqrt(buoyant * (1.0 + p.threshold_c_phi * std::pow(f_over_G, p.threshold_n_phi)));
+    const double u = p.A_N_sqrt *
+                     std::sqrt(buoyant * (1.0 + p.threshold_c_phi * std::pow(f_over_G, p.threshold_n_phi)));
+    if (p.threshold_form == 1) return u;
+    return u * std::pow(d / common::kThresholdReferenceDiameter_m, p.threshold_p_d);
   }
   return p.A_N_sqrt * std::sqrt(buoyant + gamma / (rho_f * d));
 }

@@ -39,6 +39,7 @@ inline constexpr Range kAngleStd_deg = Range::open_closed(0.0, 1e3);
 // height above the bed surface in grain diameters.
 inline constexpr Range kCohesionEfficiency = Range::closed(0.0, 1e3);
 inline constexpr Range kCohesionExponent = Range::closed(0.1, 4.0);
+inline constexpr Range kThresholdDiameterExponent = Range::closed(-2.0, 3.0);
 inline constexpr Range kRateRatioExponent = Range::closed(-5.0, 10.0);
 inline constexpr Range kRateThresholdExponent = Range::closed(-5.0, 10.0);
 inline constexpr Range kWeibullShape = Range::closed(0.2, 50.0);

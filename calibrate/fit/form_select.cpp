@@ -76,10 +76,15 @@ std::size_t distinct(const std::vector<double>& v) {
   return s.size();
 }
 
-// ---- threshold (Eq. 12 and its generalisation), log-normal scatter about the law --------------
+// ---- threshold (Eq. 12 and its generalisations), log-normal scatter about the law -------------
+
+// The three threshold forms in order of their parameters: Eq. 12 (A_N), the cohesion power
+// (A_N, c_phi, n_phi), and that times (d / 1 mm)^p_d (A_N, c_phi, n_phi, p_d).
+enum class ThresholdForm { eq12, cohesion_power, diameter_power };
 
 struct ThresholdPoint {
   double y, buoyant, cohesion_G, eq12_regressor;
+  double ln_d_rel;  // ln(d / 1 mm), the diameter power's regressor
 };
 
 std::vector<ThresholdPoint> threshold_points(const Beds& beds, const FitOptions& o) {
@@ -87,27 +92,51 @@ std::vector<ThresholdPoint> threshold_points(const Beds& beds, const FitOptions&
   for (const BedRecord* b : beds)
     if (b->threshold_found)
       p.push_back({b->u_star_t_m_s, (b->density_kg_m3 - o.rho_f_kg_m3) / o.rho_f_kg_m3 * o.g_m_s2 * b->diameter_m,
-                   b->cohesion_G, shao_lu_regressor(b->diameter_m, b->density_kg_m3, b->cohesion_G, o.rho_f_kg_m3, o.g_m_s2)});
+                   b->cohesion_G, shao_lu_regressor(b->diameter_m, b->density_kg_m3, b->cohesion_G, o.rho_f_kg_m3, o.g_m_s2),
+                   std::log(b->diameter_m / common::kThresholdReferenceDiameter_m)});
   return p;
 }
 
-// ln of the law's prediction without A_N: ln x of Eq. 12, or 0.5 ln(B (1 + c F^n)).
-double threshold_log_shape(const ThresholdPoint& q, const Params& p, bool power) {
-  return power ? 0.5 * std::log(q.buoyant * (1.0 + p[1] * std::pow(q.cohesion_G, p[2])))
-               : std::log(q.eq12_regressor);
+// ln of the law's prediction without A_N (and without the diameter power): ln x of Eq. 12, or
+// 0.5 ln(B (1 + c F^n)).
+double threshold_log_shape(const ThresholdPoint& q, const Params& p, ThresholdForm f) {
+  return f != ThresholdForm::eq12 ? 0.5 * std::log(q.buoyant * (1.0 + p[1] * std::pow(q.cohesion_G, p[2])))
+                                  : std::log(q.eq12_regressor);
 }
 
-// ln A_N (the mean log residual) and the residual sum of squares at the shape parameters p.
-std::pair<double, double> threshold_ls(const std::vector<ThresholdPoint>& pts, const Params& p, bool power) {
-  double m = 0.0;
-  for (const auto& q : pts) m += std::log(q.y) - threshold_log_shape(q, p, power);
-  m /= static_cast<double>(pts.size());
+// Least squares at the shape parameters p: ln A_N (the mean log residual; with the diameter
+// power, the intercept of the residuals' line in ln(d / 1 mm)), p_d (0 without it) and the
+// residual sum of squares.
+struct ThresholdLs {
+  double ln_A_N, p_d, ss;
+};
+
+ThresholdLs threshold_ls(const std::vector<ThresholdPoint>& pts, const Params& p, ThresholdForm f) {
+  const double n = static_cast<double>(pts.size());
+  double mr = 0.0, mx = 0.0;
+  for (const auto& q : pts) {
+    mr += std::log(q.y) - threshold_log_shape(q, p, f);
+    mx += q.ln_d_rel;
+  }
+  mr /= n;
+  mx /= n;
+  double slope = 0.0;
+  if (f == ThresholdForm::diameter_power) {
+    double sxy = 0.0, sxx = 0.0;
+    for (const auto& q : pts) {
+      const double r = std::log(q.y) - threshold_log_shape(q, p, f);
+      sxy += (q.ln_d_rel - mx) * (r - mr);
+      sxx += (q.ln_d_rel - mx) * (q.ln_d_rel - mx);
+    }
+    slope = sxx > 0.0 ? sxy / sxx : 0.0;
+  }
+  const double intercept = mr - slope * mx;
   double ss = 0.0;
   for (const auto& q : pts) {
-    const double e = std::log(q.y) - m - threshold_log_shape(q, p, power);
+    const double e = std::log(q.y) - intercept - slope * q.ln_d_rel - threshold_log_shape(q, p, f);
     ss += e * e;
   }
-  return {m, ss};
+  return {f == ThresholdForm::diameter_power ? intercept : mr, slope, ss};
 }
 
 bool fits_exponent(const std::vector<ThresholdPoint>& pts) {
@@ -118,56 +147,69 @@ bool fits_exponent(const std::vector<ThresholdPoint>& pts) {
 }
 
 // c_phi minimising the squares at exponent n (c = 0 included).
-double best_c_phi(const std::vector<ThresholdPoint>& pts, double n) {
-  auto ss = [&](double c) { return threshold_ls(pts, {0.0, c, n}, true).second; };
+double best_c_phi(const std::vector<ThresholdPoint>& pts, double n, ThresholdForm f) {
+  auto ss = [&](double c) { return threshold_ls(pts, {0.0, c, n}, f).ss; };
   const double c = minimize_1d(ss, 1e-4, 1e3, true, 48);
   return ss(0.0) < ss(c) ? 0.0 : c;
 }
 
-Params fit_threshold(const Beds& beds, const FitOptions& o, bool power) {
+Params fit_threshold(const Beds& beds, const FitOptions& o, ThresholdForm f) {
   const auto pts = threshold_points(beds, o);
-  if (!power) return {std::exp(threshold_ls(pts, {}, false).first)};
+  if (f == ThresholdForm::eq12) return {std::exp(threshold_ls(pts, {}, f).ln_A_N)};
   double n = 1.0;
   if (fits_exponent(pts))
-    n = minimize_1d([&](double e) { return threshold_ls(pts, {0.0, best_c_phi(pts, e), e}, true).second; },
-                    0.1, 4.0, true, 24);
-  const double c = best_c_phi(pts, n);
-  return {std::exp(threshold_ls(pts, {0.0, c, n}, true).first), c, n};
+    n = minimize_1d([&](double e) { return threshold_ls(pts, {0.0, best_c_phi(pts, e, f), e}, f).ss; }, 0.1, 4.0,
+                    true, 24);
+  const double c = best_c_phi(pts, n, f);
+  const ThresholdLs ls = threshold_ls(pts, {0.0, c, n}, f);
+  if (f == ThresholdForm::cohesion_power) return {std::exp(ls.ln_A_N), c, n};
+  return {std::exp(ls.ln_A_N), c, n, ls.p_d};
 }
 
-double threshold_log_residual(const ThresholdPoint& q, const Params& p, bool power) {
-  return std::log(q.y) - std::log(p[0]) - threshold_log_shape(q, p, power);
+double threshold_log_residual(const ThresholdPoint& q, const Params& p, ThresholdForm f) {
+  const double d_power = f == ThresholdForm::diameter_power ? p[3] * q.ln_d_rel : 0.0;
+  return std::log(q.y) - std::log(p[0]) - d_power - threshold_log_shape(q, p, f);
 }
 
-Model threshold_model(const FitOptions& o, bool power) {
+Model threshold_model(const FitOptions& o, ThresholdForm f) {
+  static const char* const kNames[] = {"jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power"};
   Model m;
-  m.form = power ? "eq12-cohesion-power" : "jia-wang-eq12";
-  m.names = power ? std::vector<std::string>{"A_N", "c_phi", "n_phi"} : std::vector<std::string>{"A_N"};
-  m.k = [o, power](const Beds& b) { return !power ? 2 : (fits_exponent(threshold_points(b, o)) ? 4 : 3); };
-  m.identifiable = [o, power](const Beds& b) {
-    const auto pts = threshold_points(b, o);
-    std::vector<double> f;
-    for (const auto& q : pts) f.push_back(q.cohesion_G);
-    const bool cohesionless = std::find(f.begin(), f.end(), 0.0) != f.end();
-    return pts.size() >= (power ? 3u : 2u) && (!power || (distinct(f) >= 2 && cohesionless));
+  m.form = kNames[static_cast<int>(f)];
+  m.names = std::vector<std::string>{"A_N", "c_phi", "n_phi", "p_d"};
+  m.names.resize(f == ThresholdForm::eq12 ? 1 : (f == ThresholdForm::cohesion_power ? 3 : 4));
+  const int shape = f == ThresholdForm::diameter_power ? 1 : 0;  // p_d
+  m.k = [o, f, shape](const Beds& b) {
+    return f == ThresholdForm::eq12 ? 2 : (fits_exponent(threshold_points(b, o)) ? 4 : 3) + shape;
   };
-  m.fit = [o, power](const Beds& b) { return fit_threshold(b, o, power); };
+  m.identifiable = [o, f](const Beds& b) {
+    const auto pts = threshold_points(b, o);
+    std::vector<double> coh, dia;
+    for (const auto& q : pts) {
+      coh.push_back(q.cohesion_G);
+      dia.push_back(q.ln_d_rel);
+    }
+    const bool cohesionless = std::find(coh.begin(), coh.end(), 0.0) != coh.end();
+    if (f == ThresholdForm::eq12) return pts.size() >= 2u;
+    const bool cohesion_ok = pts.size() >= (f == ThresholdForm::cohesion_power ? 3u : 4u) && distinct(coh) >= 2 && cohesionless;
+    return cohesion_ok && (f != ThresholdForm::diameter_power || distinct(dia) >= 2);
+  };
+  m.fit = [o, f](const Beds& b) { return fit_threshold(b, o, f); };
   // Gaussian scatter of ln u*t about the law, its variance profiled out; in terms of u*t.
-  m.loglik = [o, power](const Params& p, const Beds& b) {
+  m.loglik = [o, f](const Params& p, const Beds& b) {
     const auto pts = threshold_points(b, o);
     double ss = 0.0, jac = 0.0;
     for (const auto& q : pts) {
-      const double e = threshold_log_residual(q, p, power);
+      const double e = threshold_log_residual(q, p, f);
       ss += e * e;
       jac += std::log(q.y);
     }
     const double n = static_cast<double>(pts.size());
     return Score{-0.5 * n * (kLn2Pi + std::log(ss / n) + 1.0) - jac, pts.size()};
   };
-  m.loss = [o, power](const Params& p, const Beds& b) {
+  m.loss = [o, f](const Params& p, const Beds& b) {
     Score s;
     for (const auto& q : threshold_points(b, o)) {
-      const double e = threshold_log_residual(q, p, power);
+      const double e = threshold_log_residual(q, p, f);
       s += Score{e * e, 1};
     }
     return s;
@@ -746,9 +788,11 @@ ThresholdOf threshold_of(const FormCandidate& c, const FitOptions& o) {
     return [p, o](const BedRecord& b) {
       return p[0] * shao_lu_regressor(b.diameter_m, b.density_kg_m3, b.cohesion_G, o.rho_f_kg_m3, o.g_m_s2);
     };
-  return [p, o](const BedRecord& b) {
-    return threshold_cohesion_power(p[0], p[1], p[2], b.diameter_m, b.density_kg_m3, b.cohesion_G, o.rho_f_kg_m3,
-                                    o.g_m_s2);
+  const double p_d = c.form == "eq12-diameter-power" ? p[3] : 0.0;
+  return [p, o, p_d](const BedRecord& b) {
+    const double u = threshold_cohesion_power(p[0], p[1], p[2], b.diameter_m, b.density_kg_m3, b.cohesion_G,
+                                              o.rho_f_kg_m3, o.g_m_s2);
+    return p_d == 0.0 ? u : u * std::pow(b.diameter_m / common::kThresholdReferenceDiameter_m, p_d);
   };
 }
 
@@ -756,7 +800,9 @@ ThresholdOf threshold_of(const FormCandidate& c, const FitOptions& o) {
 
 FormSelection select_forms(const std::vector<const BedRecord*>& beds, const FitOptions& o, const SelectionRule& rule) {
   FormSelection s;
-  s.laws.push_back(select_law(Law::threshold, {threshold_model(o, false), threshold_model(o, true)},
+  s.laws.push_back(select_law(Law::threshold,
+                              {threshold_model(o, ThresholdForm::eq12), threshold_model(o, ThresholdForm::cohesion_power),
+                               threshold_model(o, ThresholdForm::diameter_power)},
                               "rms of ln(u*t scheme / u*t DEM) per held-out bed record", beds, o, rule));
   const ThresholdOf ut_of = threshold_of(s.laws[0].candidates[s.laws[0].selected], o);
   s.laws.push_back(select_law(Law::rate,

@@ -26,6 +26,7 @@ struct Truth {
   bool power_threshold = false;  // eq12-cohesion-power, else Eq. 12
   double A_N = 0.2, c_phi = 1.5, n_phi = 1.0;
   double threshold_scatter_ln = 0.03;
+  double p_d = 0.0;  // eq12-diameter-power's exponent of (d / 1 mm), with power_threshold
   bool ratio_rate = false;  // eq13-ratio-power, else Eq. 13
   double xi = 5e-3, m = 1.5;
   double q = 0.0;  // eq13-threshold-power's exponent (with ratio_rate)
@@ -39,7 +40,8 @@ struct Truth {
 constexpr double kRhoP = 2650.0, kRhoF = 1.225, kG = 9.8;
 
 double true_threshold(const Truth& t, double d, double coh) {
-  if (t.power_threshold) return fit::threshold_cohesion_power(t.A_N, t.c_phi, t.n_phi, d, kRhoP, coh, kRhoF, kG);
+  if (t.power_threshold)
+    return fit::threshold_cohesion_power(t.A_N, t.c_phi, t.n_phi, d, kRhoP, coh, kRhoF, kG) * std::pow(d / 1e-3, t.p_d);
   return t.A_N * fit::shao_lu_regressor(d, kRhoP, coh, kRhoF, kG);
 }
 
@@ -84,13 +86,15 @@ fit::BedRecord record(const Truth& t, double d, double coh, int repeat, gsl_rng*
   return b;
 }
 
-// A campaign: `repeats` beds, each carrying every cohesion level (one physical bed per repeat).
+// A campaign: `repeats` beds per diameter, each carrying every cohesion level (one physical bed
+// per repeat and diameter).
 std::vector<fit::BedRecord> campaign(const Truth& t, const std::vector<double>& cohesions, int repeats,
-                                     unsigned long seed) {
+                                     unsigned long seed, const std::vector<double>& diameters = {2e-4}) {
   auto rng = make_rng(seed);
   std::vector<fit::BedRecord> out;
-  for (int k = 0; k < repeats; ++k)
-    for (double coh : cohesions) out.push_back(record(t, 2e-4, coh, k, rng.get()));
+  for (double d : diameters)
+    for (int k = 0; k < repeats; ++k)
+      for (double coh : cohesions) out.push_back(record(t, d, coh, k, rng.get()));
   return out;
 }
 
@@ -215,6 +219,30 @@ TEST(FormSelection, SelectsTheThresholdPowerWhenTheRateGrowsWithTheHold) {
     EXPECT_LE(p.estimate.ci.lo, p.estimate.value) << p.name;
     EXPECT_GE(p.estimate.ci.hi, p.estimate.value) << p.name;
   }
+}
+
+// Thresholds that grow faster with d than Eq. 12's sqrt(d) (p_d = 0.6, as the DEM's do) select
+// eq12-diameter-power over four diameters and recover p_d; one diameter cannot determine it.
+TEST(FormSelection, SelectsTheDiameterPowerWhenThresholdsGrowFasterWithD) {
+  Truth t;
+  t.power_threshold = true;
+  t.n_phi = 0.6;
+  t.p_d = 0.6;
+  const auto beds = campaign(t, {0.0, 2.0, 10.0, 30.0}, 5, 14, {2e-4, 3e-4, 4e-4, 6e-4});
+  const fit::FormSelection s = select(beds);
+  const auto& thr = law(s, fit::Law::threshold);
+  ASSERT_EQ(thr.candidates[thr.selected].form, "eq12-diameter-power") << thr.reason;
+  const auto& c = thr.candidates[thr.selected];
+  EXPECT_EQ(c.k, 5);
+  EXPECT_NEAR(param(c, "p_d"), 0.6, 0.05);
+  EXPECT_NEAR(param(c, "n_phi"), 0.6, 0.06);
+  EXPECT_NEAR(param(c, "c_phi"), 1.5, 1.5 * 0.15);
+  EXPECT_NEAR(param(c, "A_N"), 0.2, 0.2 * 0.05);
+  EXPECT_LT(c.heldout_diameter, thr.candidates[1].heldout_diameter);
+  const auto one_d = campaign(t, {0.0, 2.0, 10.0, 30.0}, 5, 14);
+  const auto& thr1 = law(select(one_d), fit::Law::threshold);
+  EXPECT_FALSE(thr1.candidates[2].identifiable);
+  EXPECT_NE(thr1.candidates[thr1.selected].form, "eq12-diameter-power");
 }
 
 // Data from the seed's forms: the seed's forms stay, their fits recover the truth.

@@ -110,6 +110,39 @@ TEST(Forms, CohesionPowerThresholdMatchesHandValues) {
   EXPECT_NEAR(s.threshold(m, 2e-4, ENTRAIN_COHESION_GAMMA_N_M, 2.0 * G / 2e-4), 0.620715209457339, 1e-14);
 }
 
+// eq12-diameter-power: eq12-cohesion-power times (d / 1 mm)^p_d; p_d = 0 is the cohesion power
+// bit for bit, and p_d is read with its range.
+TEST(Forms, DiameterPowerThresholdMatchesHandValues) {
+  auto with_p = [](const std::string& p_d) {
+    std::string t = forms_with("\"form\": \"eq12-cohesion-power\"", "\"form\": \"eq12-diameter-power\"");
+    const auto pos = t.find("\"n_phi\": 0.5");
+    t.replace(pos, 12, "\"n_phi\": 0.5, \"p_d\": " + p_d);
+    return t;
+  };
+  const entrain::Scheme s = entrain::Scheme::load_buffer(with_p("0.5"));
+  const int m = s.material("all-new");
+  entrain_material_params p{};
+  ASSERT_EQ(entrain_scheme_material_params(s.get(), m, &p, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(p.threshold_form, 2);
+  EXPECT_EQ(p.threshold_p_d, 0.5);
+  // By hand (Python): the cohesion power's values times (2e-4 / 1e-3)**0.5.
+  EXPECT_NEAR(s.threshold(m, 2e-4), 0.27759228060292607, 1e-14);
+  EXPECT_NEAR(s.threshold(m, 2e-4, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 0.0), 0.1841312575311427, 1e-14);
+  const entrain::Scheme zero = entrain::Scheme::load_buffer(with_p("0.0"));
+  const entrain::Scheme one = entrain::Scheme::load_file(kFormsPath);
+  for (double d : {1e-4, 2e-4, 6e-4})
+    for (double f : {0.0, 2.0, 50.0})
+      EXPECT_EQ(zero.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f),
+                one.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f)) << d << " " << f;
+  Loaded bad(with_p("4"));
+  EXPECT_EQ(bad.st, ENTRAIN_ERR_OUT_OF_RANGE);
+  EXPECT_EQ(std::string(bad.e.json_pointer), "/materials/all-new/threshold/p_d");
+  EXPECT_NE(std::string(bad.e.message).find("3"), std::string::npos) << bad.e.message;
+  Loaded missing(forms_with("\"form\": \"eq12-cohesion-power\"", "\"form\": \"eq12-diameter-power\""));
+  EXPECT_NE(missing.st, ENTRAIN_OK);
+  EXPECT_NE(std::string(missing.e.message).find("p_d"), std::string::npos) << missing.e.message;
+}
+
 // With c_phi = (pi/6) rho_p / (rho_p - rho_f) and n_phi = 1 the generalised form is Eq. 12.
 TEST(Forms, CohesionPowerReducesToEq12) {
   const double c_phi = (entrain::common::kPi / 6.0) * 2650.0 / (2650.0 - 1.225);
