@@ -240,7 +240,8 @@ TEST(FormSelection, SelectsTheDiameterPowerWhenThresholdsGrowFasterWithD) {
   EXPECT_NEAR(param(c, "A_N"), 0.2, 0.2 * 0.05);
   EXPECT_LT(c.heldout_diameter, thr.candidates[1].heldout_diameter);
   const auto one_d = campaign(t, {0.0, 2.0, 10.0, 30.0}, 5, 14);
-  const auto& thr1 = law(select(one_d), fit::Law::threshold);
+  const fit::FormSelection s1 = select(one_d);
+  const auto& thr1 = law(s1, fit::Law::threshold);
   EXPECT_FALSE(thr1.candidates[2].identifiable);
   EXPECT_NE(thr1.candidates[thr1.selected].form, "eq12-diameter-power");
 }
