@@ -51,6 +51,17 @@ struct Loaded {
   }
 };
 
+// The count kernel's means at u* = 0.6, u*t = 0.4 m/s, d = 200 um, 1e-4 m^2, 1e-6 s.
+void expect_count_means(const entrain::Scheme& s, int m, double mean) {
+  const double us = 0.6, ut = 0.4, d = 2e-4, area = 1e-4;
+  std::vector<double> c(4), ex(4);
+  entrain_batch b{4, 1, 0, 1, 0};
+  ASSERT_EQ(entrain_sample_counts(s.get(), m, nullptr, 1, 1, &b, {&us, 0, 0}, {&d, 0, 0}, {&ut, 0, 0},
+                                  {&area, 0, 0}, 1e-6, {c.data(), 1, 0}, {ex.data(), 1, 0}, nullptr, nullptr),
+            ENTRAIN_OK);
+  for (double x : ex) EXPECT_NEAR(x, mean, 1e-12);
+}
+
 TEST(Forms, ReferenceHeightOfAVersion1FileIsOneDiameter) {
   const entrain::Scheme s = entrain::Scheme::load_default();
   for (int m = 0; m < s.material_count(); ++m) EXPECT_EQ(s.launch_reference_height_d(m), 1.0);
@@ -177,13 +188,7 @@ TEST(Forms, RatioPowerRateMatchesHandValues) {
   EXPECT_EQ(entrain_rate(s.get(), m, 2e-4, 0.6, 0.0, &r, &e), ENTRAIN_ERR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(e.message).find("eq13-ratio-power"), std::string::npos) << e.message;
   // The count kernel uses the same law.
-  const double us = 0.6, ut = 0.4, d = 2e-4, area = 1e-4;
-  std::vector<double> c(4), ex(4);
-  entrain_batch b{4, 1, 0, 1, 0};
-  ASSERT_EQ(entrain_sample_counts(s.get(), m, nullptr, 1, 1, &b, {&us, 0, 0}, {&d, 0, 0}, {&ut, 0, 0},
-                                  {&area, 0, 0}, 1e-6, {c.data(), 1, 0}, {ex.data(), 1, 0}, nullptr, nullptr),
-            ENTRAIN_OK);
-  for (double x : ex) EXPECT_NEAR(x, 4.6875e8 * 1e-10, 1e-12);
+  expect_count_means(s, m, 4.6875e8 * 1e-10);
 }
 
 // eq13-threshold-power: eq13-ratio-power times (u*t / sqrt(g d))^q; q = 0 is the ratio form bit
@@ -208,13 +213,7 @@ TEST(Forms, ThresholdPowerRateMatchesHandValues) {
   EXPECT_EQ(entrain_rate(s.get(), m, 2e-4, 0.6, 0.0, &r, &e), ENTRAIN_ERR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(e.message).find("eq13-threshold-power"), std::string::npos) << e.message;
   // The count kernel uses the same law.
-  const double us = 0.6, ut = 0.4, d = 2e-4, area = 1e-4;
-  std::vector<double> c(4), ex(4);
-  entrain_batch b{4, 1, 0, 1, 0};
-  ASSERT_EQ(entrain_sample_counts(s.get(), m, nullptr, 1, 1, &b, {&us, 0, 0}, {&d, 0, 0}, {&ut, 0, 0},
-                                  {&area, 0, 0}, 1e-6, {c.data(), 1, 0}, {ex.data(), 1, 0}, nullptr, nullptr),
-            ENTRAIN_OK);
-  for (double x : ex) EXPECT_NEAR(x, 1408987883.8973548 * 1e-10, 1e-12);
+  expect_count_means(s, m, 1408987883.8973548 * 1e-10);
   const entrain::Scheme zero = entrain::Scheme::load_buffer(with_q("0.0"));
   const entrain::Scheme one = entrain::Scheme::load_file(kFormsPath);
   for (double u : {0.41, 0.6, 2.0}) EXPECT_EQ(zero.rate(m, 2e-4, u, 0.4), one.rate(m, 2e-4, u, 0.4)) << u;
