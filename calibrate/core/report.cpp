@@ -461,7 +461,7 @@ std::string summary_markdown(const ResultStore& store, const ReportData& r, cons
   summary_thresholds(md, r);
   summary_launch(md, r);
   summary_bond_failures(md, r);
-  summary_scheme_vs_dem(md, vs_dem);
+  summary_scheme_vs_dem(md, rate_ceiling(r), vs_dem);
   summary_form_comparison(md, r.sf);
   summary_cost(md, results);
   md << "## Figures\n\n";

@@ -3,9 +3,12 @@
 // error).
 #include "calibrate/core/report_scheme.hpp"
 
+#include <map>
 #include <sstream>
+#include <tuple>
 
 #include "calibrate/core/scheme_writer.hpp"
+#include "calibrate/fit/stats.hpp"
 #include "entrain/entrain.h"
 
 namespace entrain::cal::report_parts {
@@ -89,6 +92,36 @@ SchemeComparison compare_scheme(const ReportData& r, const json& scheme, const s
   return out;
 }
 
+RateCeiling rate_ceiling(const ReportData& r) {
+  std::map<std::tuple<std::string, double, double>, std::vector<const RateRecord*>> by_point;
+  for (const auto& res : r.results)
+    for (const auto& q : res.rates)
+      if (q.steady && q.rate_sigma_per_m2_s > 0.0) by_point[{res.material, res.diameter_m, res.cohesion_G}].push_back(&q);
+  RateCeiling out;
+  for (const auto& [key, rates] : by_point) {
+    std::vector<fit::PoissonCount> counts;
+    std::vector<double> ln_u;
+    for (const auto* q : rates) {
+      counts.push_back(fit::poisson_count(q->rate_per_m2_s, q->rate_sigma_per_m2_s));
+      ln_u.push_back(std::log(q->u_star_m_s));
+    }
+    fit::PoissonLineFit law;
+    try {
+      law = fit::fit_poisson_line(counts, ln_u);
+    } catch (const std::exception&) {
+      ++out.groups_undetermined;
+      continue;
+    }
+    ++out.groups;
+    for (std::size_t i = 0; i < rates.size(); ++i) {
+      ++out.rates;
+      out.rates_within3 += std::fabs(std::exp(law.a + law.b * ln_u[i]) - rates[i]->rate_per_m2_s) <=
+                           3.0 * rates[i]->rate_sigma_per_m2_s;
+    }
+  }
+  return out;
+}
+
 std::string percent(double x) { return std::isfinite(x) ? g(100.0 * x, 3) + "%" : "n/a"; }
 
 void write_scheme_vs_dem_csv(Writer& w, const std::vector<SchemeComparison>& cs) {
@@ -127,12 +160,19 @@ void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs) {
   w.plot("fig_scheme_vs_dem", p + "unset multiplot");
 }
 
-void summary_scheme_vs_dem(std::ostringstream& md, const std::vector<SchemeComparison>& cs) {
+void summary_scheme_vs_dem(std::ostringstream& md, const RateCeiling& ceiling, const std::vector<SchemeComparison>& cs) {
   if (cs.empty()) return;  // no scheme to compare
   md << "## Scheme vs DEM\n\n"
         "Every campaign point against the scheme through libentrain: thresholds as the bed mean with the bed-to-bed "
         "standard deviation, rates per bed with their Poisson sigma, the scheme's rate at the scheme's own threshold "
         "(as a host uses it). Figure `fig_scheme_vs_dem.png`, data `fig_scheme_vs_dem.csv`.\n\n";
+  md << "The ceiling a rate law can reach on this campaign: a power of u* fitted at each (material, d, F_phi) to that "
+        "point's steady rates alone ("
+     << ceiling.groups << " points, " << 2 * ceiling.groups << " parameters) puts " << ceiling.rates_within3 << " of "
+     << ceiling.rates << " steady rates within 3 Poisson sigma ("
+     << percent(ceiling.rates ? double(ceiling.rates_within3) / ceiling.rates : NAN) << ")";
+  if (ceiling.groups_undetermined) md << "; " << ceiling.groups_undetermined << " points have too few rates to fit a power";
+  md << ". A scheme's rates can come no closer to the DEM than its beds come to one another at equal u*.\n\n";
   for (const auto& c : cs) {
     md << "### " << c.label << "\n\n" << "Thresholds within max(scatter, 10%): " << c.thresholds_within << " of "
        << c.thresholds << "; steady rate points within 3 Poisson sigma: " << c.rates_within3 << " of " << c.rates << " ("

@@ -27,6 +27,15 @@ struct SchemeComparison {
   std::size_t thresholds = 0, thresholds_within = 0, rates = 0, rates_within3 = 0, rates_within2 = 0;
 };
 
+/// The most a rate law smooth in u* can reach on the campaign's own scatter: at each (material,
+/// d, F_phi), a power of u* fitted by Poisson likelihood to that point's steady rates alone (two
+/// parameters a point), and how many of those rates it puts within 3 Poisson sigma. Points
+/// whose rates do not determine a power (one u*, no counts) are left out and counted.
+struct RateCeiling {
+  std::size_t groups = 0, groups_undetermined = 0, rates = 0, rates_within3 = 0;
+};
+RateCeiling rate_ceiling(const ReportData& r);
+
 /// A written scheme (an object with its provenance); a report of results that determine no
 /// scheme gets null.
 bool has_scheme(const json& scheme);
@@ -35,7 +44,7 @@ bool has_scheme(const json& scheme);
 std::vector<SchemeComparison> scheme_comparisons(const ReportData& r, const json& scheme);
 void write_scheme_vs_dem_csv(Writer& w, const std::vector<SchemeComparison>& cs);
 void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs);
-void summary_scheme_vs_dem(std::ostringstream& md, const std::vector<SchemeComparison>& cs);
+void summary_scheme_vs_dem(std::ostringstream& md, const RateCeiling& ceiling, const std::vector<SchemeComparison>& cs);
 void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf);
 
 }  // namespace entrain::cal::report_parts

@@ -241,9 +241,8 @@ std::vector<RateDatum> rate_data(const Beds& beds, const ThresholdOf& ut_of, dou
     const double ut = ut_of(*b);
     for (const RatePoint& r : b->rates) {
       if (!(r.u_star_m_s > ut) || !(r.rate_sigma_per_m2_s > 0.0)) continue;
-      const double e = r.rate_per_m2_s > 0.0 ? r.rate_per_m2_s / (r.rate_sigma_per_m2_s * r.rate_sigma_per_m2_s)
-                                             : 1.0 / r.rate_sigma_per_m2_s;
-      out.push_back({std::round(r.rate_per_m2_s * e), e, r.u_star_m_s, ut, b->diameter_m, ut / std::sqrt(g * b->diameter_m)});
+      const PoissonCount c = poisson_count(r.rate_per_m2_s, r.rate_sigma_per_m2_s);
+      out.push_back({c.count, c.exposure, r.u_star_m_s, ut, b->diameter_m, ut / std::sqrt(g * b->diameter_m)});
     }
   }
   return out;

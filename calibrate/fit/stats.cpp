@@ -173,6 +173,67 @@ double fit_through_origin(const std::vector<double>& x, const std::vector<double
   return c;
 }
 
+PoissonCount poisson_count(double rate, double sigma) {
+  if (!(sigma > 0.0) || !std::isfinite(sigma) || !(rate >= 0.0) || !std::isfinite(rate))
+    throw std::invalid_argument("poisson_count: need rate >= 0 and sigma > 0, got rate " + std::to_string(rate) +
+                                ", sigma " + std::to_string(sigma));
+  if (rate == 0.0) return {0.0, 1.0 / sigma};
+  const double exposure = rate / (sigma * sigma);
+  return {std::round(rate * exposure), exposure};
+}
+
+PoissonLineFit fit_poisson_line(const std::vector<PoissonCount>& c, const std::vector<double>& x) {
+  if (c.size() != x.size()) throw std::invalid_argument("fit_poisson_line: counts and x differ in length");
+  double count = 0.0, exposure = 0.0;
+  for (const auto& p : c) {
+    if (!(p.exposure > 0.0) || !std::isfinite(p.exposure) || !(p.count >= 0.0))
+      throw std::invalid_argument("fit_poisson_line: every exposure must be finite and > 0, every count >= 0");
+    count += p.count;
+    exposure += p.exposure;
+  }
+  const auto [mn, mx] = std::minmax_element(x.begin(), x.end());
+  if (x.size() < 2 || !(*mx > *mn)) throw std::invalid_argument("fit_poisson_line: need at least 2 distinct x");
+  if (!(count > 0.0)) throw std::invalid_argument("fit_poisson_line: no counts");
+  auto loglik = [&](double a, double b) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const double eta = a + b * x[i];
+      s += c[i].count * eta - c[i].exposure * std::exp(eta);
+    }
+    return s;
+  };
+  double a = std::log(count / exposure), b = 0.0, ll = loglik(a, b);
+  for (int it = 0; it < 200; ++it) {
+    double ga = 0.0, gb = 0.0, haa = 0.0, hab = 0.0, hbb = 0.0;  // score and Fisher information
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const double mu = c[i].exposure * std::exp(a + b * x[i]);
+      ga += c[i].count - mu;
+      gb += (c[i].count - mu) * x[i];
+      haa += mu;
+      hab += mu * x[i];
+      hbb += mu * x[i] * x[i];
+    }
+    const double det = haa * hbb - hab * hab;
+    if (!(det > 0.0) || !std::isfinite(det)) break;
+    const double da = (hbb * ga - hab * gb) / det, db = (haa * gb - hab * ga) / det;
+    double f = 1.0, na = a, nb = b, nll = ll;
+    for (int half = 0; half < 60; ++half, f *= 0.5) {
+      na = a + f * da;
+      nb = b + f * db;
+      nll = loglik(na, nb);
+      if (nll >= ll) break;
+    }
+    if (!(nll >= ll)) break;
+    const bool done = std::fabs(nb - b) < 1e-12 * std::max(1.0, std::fabs(b)) &&
+                      std::fabs(na - a) < 1e-12 * std::max(1.0, std::fabs(a));
+    a = na;
+    b = nb;
+    ll = nll;
+    if (done) return {a, b};
+  }
+  throw std::runtime_error("fit_poisson_line: Newton's method did not converge");
+}
+
 Interval percentile_interval(std::vector<double> v, double level) {
   gsl_quiet();
   if (v.empty()) throw std::invalid_argument("percentile_interval: empty bootstrap distribution");

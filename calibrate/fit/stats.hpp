@@ -101,6 +101,26 @@ WeibullFit fit_weibull(const std::vector<double>& x, bool with_ks = true);
 // on ratios r = x / median(x); same checks as fit_weibull.
 WeibullFit fit_weibull_unit_median(const std::vector<double>& r, bool with_ks = true);
 
+// A rate measured as count / exposure (area x window), recovered from the rate and its counting
+// sigma: sigma = sqrt(count) / exposure, and a zero count states sigma = 1 / exposure
+// (dem/experiment/rate_measurement.cpp). Throws std::invalid_argument unless sigma > 0 and
+// rate >= 0.
+struct PoissonCount {
+  double count = 0.0;
+  double exposure = 0.0;
+};
+PoissonCount poisson_count(double rate, double sigma);
+
+// Poisson regression with a log link and one regressor: count_i ~ Poisson(exposure_i exp(a + b x_i)),
+// by Newton's method on its concave log-likelihood (step halving). The rate it describes is
+// exp(a + b x). Throws std::invalid_argument for fewer than 2 distinct x, no counts, or a
+// non-finite or non-positive exposure; std::runtime_error when Newton's method does not converge.
+struct PoissonLineFit {
+  double a = 0.0;  // ln of the rate at x = 0
+  double b = 0.0;  // d ln(rate) / dx
+};
+PoissonLineFit fit_poisson_line(const std::vector<PoissonCount>& c, const std::vector<double>& x);
+
 // Akaike and Bayesian information criteria of a maximised log-likelihood with k parameters on n
 // data: AIC = 2k - 2 ln L, BIC = k ln n - 2 ln L.
 double aic(double log_likelihood, int k);

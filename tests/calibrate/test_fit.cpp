@@ -93,6 +93,22 @@ TEST(LineFit, ExactLineAndWeights) {
   EXPECT_NEAR(fit::fit_through_origin({1.0, 2.0}, {2.0, 3.0}, {1.0, 3.0}), 20.0 / 13.0, 1e-12);
 }
 
+TEST(PoissonLine, RecoversTheCountsAndTheClosedFormOnTwoLevels) {
+  // A rate and its counting sigma give back count and exposure: sigma = sqrt(count) / exposure.
+  const fit::PoissonCount c = fit::poisson_count(100.0, 10.0);
+  EXPECT_DOUBLE_EQ(c.exposure, 1.0);
+  EXPECT_DOUBLE_EQ(c.count, 100.0);
+  EXPECT_DOUBLE_EQ(fit::poisson_count(0.0, 0.5).exposure, 2.0);  // a zero count states 1 / exposure
+  EXPECT_THROW(fit::poisson_count(1.0, 0.0), std::invalid_argument);
+  // On two levels of x the maximum-likelihood rate at each level is its counts over its exposure:
+  // 8 / 2 at x = 0 and 20 / 2 at x = 1, so a = ln 4 and b = ln(10 / 4).
+  const auto f = fit::fit_poisson_line({{3.0, 1.0}, {5.0, 1.0}, {20.0, 2.0}}, {0.0, 0.0, 1.0});
+  EXPECT_NEAR(f.a, std::log(4.0), 1e-10);
+  EXPECT_NEAR(f.b, std::log(2.5), 1e-10);
+  EXPECT_THROW(fit::fit_poisson_line({{3.0, 1.0}, {5.0, 1.0}}, {1.0, 1.0}), std::invalid_argument);
+  EXPECT_THROW(fit::fit_poisson_line({{0.0, 1.0}, {0.0, 1.0}}, {0.0, 1.0}), std::invalid_argument);
+}
+
 TEST(PercentileInterval, QuantilesOfKnownData) {
   std::vector<double> v;
   for (int i = 0; i <= 100; ++i) v.push_back(i);

@@ -1,6 +1,7 @@
 // Store, execution, scheme writer and report, driven by the TEST-ONLY synthetic runner.
 #include "calibrate/core/execute.hpp"
 #include "calibrate/core/report.hpp"
+#include "calibrate/core/report_scheme.hpp"
 #include "calibrate/core/scheme_writer.hpp"
 #include "calibrate/core/store.hpp"
 #include "calibrate/fit/launch_fit.hpp"
@@ -360,6 +361,40 @@ TEST(Report, WritesCsvFiguresAndSummary) {
     EXPECT_TRUE(fs::exists(fs::path(dir) / "report" / "fig6_rate_vs_ustar.png"));
   }
   fs::remove_all(dir);
+}
+
+// The report's rate ceiling fits a power of u* at each campaign point alone: rates on an exact
+// power law are within 3 sigma, an outlier is not, a point with one u* cannot be fitted, and
+// rates that are not steady are left out.
+TEST(Report, RateCeilingFitsAPowerOfUStarAtEachPoint) {
+  auto rate = [](double u, double n, double exposure, bool steady) {
+    RateRecord q;
+    q.u_star_m_s = u;
+    q.rate_per_m2_s = n;
+    q.rate_sigma_per_m2_s = std::sqrt(n * exposure) / exposure;
+    q.steady = steady;
+    return q;
+  };
+  auto power = [](double u) { return 1e6 * std::pow(u / 0.3, 4.0); };
+  std::vector<CaseResult> results(3);
+  for (auto& r : results) {
+    r.material = "sand";
+    r.diameter_m = 200e-6;
+  }
+  for (double u : {0.4, 0.5, 0.6, 0.7}) results[0].rates.push_back(rate(u, power(u), 1e-3, true));
+  results[0].rates.push_back(rate(0.55, 2.0 * power(0.55), 2e-5, true));  // 2x off, sigma 5%
+  results[0].rates.push_back(rate(0.45, 10.0 * power(0.45), 1e-3, false)); // not steady: left out
+  results[1].cohesion_G = 2.0;  // one u* only: no power to fit
+  results[1].rates.push_back(rate(1.0, 1e8, 1e-3, true));
+  results[2].cohesion_G = 2.0;
+  results[2].rates.push_back(rate(1.0, 1.1e8, 1e-3, true));
+  const Campaign c;
+  const fit::SchemeFit sf;
+  const report_parts::RateCeiling ceiling = report_parts::rate_ceiling(report_parts::report_data(c, results, sf));
+  EXPECT_EQ(ceiling.groups, 1u);
+  EXPECT_EQ(ceiling.groups_undetermined, 1u);
+  EXPECT_EQ(ceiling.rates, 5u);
+  EXPECT_EQ(ceiling.rates_within3, 4u);
 }
 
 // A threshold study determines no scheme: its report still has the thresholds beside the
