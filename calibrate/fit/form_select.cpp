@@ -97,46 +97,71 @@ std::vector<ThresholdPoint> threshold_points(const Beds& beds, const FitOptions&
   return p;
 }
 
-// ln of the law's prediction without A_N (and without the diameter power): ln x of Eq. 12, or
-// 0.5 ln(B (1 + c F^n)).
-double threshold_log_shape(const ThresholdPoint& q, const Params& p, ThresholdForm f) {
-  return f != ThresholdForm::eq12 ? 0.5 * std::log(q.buoyant * (1.0 + p[1] * std::pow(q.cohesion_G, p[2])))
-                                  : std::log(q.eq12_regressor);
+// The cohesion forms' least squares reduced to sums over the campaign's cohesion levels: with
+// z = ln u*t - 0.5 ln B and s_k = 0.5 ln(1 + c_phi F_k^n_phi) at level k, the residual of a point
+// is z - s_k - ln A_N (- p_d ln(d / 1 mm)), so at each trial (c_phi, n_phi) the squares need only
+// each level's count and its sums of z and x = ln(d / 1 mm), about their means. The shape
+// searches evaluate the squares thousands of times a fit; this makes each evaluation cost a
+// few transcendentals per level instead of per point.
+struct ThresholdSums {
+  struct Level {
+    double cohesion_G, n, z, x;  // count and sums of z - mean z and x - mean x
+  };
+  std::vector<Level> levels;
+  double n = 0.0, z_mean = 0.0, x_mean = 0.0, zz = 0.0, xx = 0.0, xz = 0.0;  // centred sums
+  bool with_diameter = false;
+};
+
+ThresholdSums threshold_sums(const std::vector<ThresholdPoint>& pts, ThresholdForm f) {
+  ThresholdSums t;
+  t.with_diameter = f == ThresholdForm::diameter_power;
+  t.n = static_cast<double>(pts.size());
+  std::vector<double> z(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    z[i] = std::log(pts[i].y) - 0.5 * std::log(pts[i].buoyant);
+    t.z_mean += z[i] / t.n;
+    t.x_mean += pts[i].ln_d_rel / t.n;
+  }
+  std::map<double, std::size_t> level_of;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double zc = z[i] - t.z_mean, xc = pts[i].ln_d_rel - t.x_mean;
+    const auto [it, fresh] = level_of.emplace(pts[i].cohesion_G, t.levels.size());
+    if (fresh) t.levels.push_back({pts[i].cohesion_G, 0.0, 0.0, 0.0});
+    ThresholdSums::Level& l = t.levels[it->second];
+    l.n += 1.0;
+    l.z += zc;
+    l.x += xc;
+    t.zz += zc * zc;
+    t.xx += xc * xc;
+    t.xz += xc * zc;
+  }
+  return t;
 }
 
-// Least squares at the shape parameters p: ln A_N (the mean log residual; with the diameter
-// power, the intercept of the residuals' line in ln(d / 1 mm)), p_d (0 without it) and the
-// residual sum of squares.
+// Least squares at the shape parameters (c_phi, n_phi): ln A_N (the mean log residual; with the
+// diameter power, the intercept of the residuals' line in ln(d / 1 mm)), p_d (0 without it) and
+// the residual sum of squares.
 struct ThresholdLs {
   double ln_A_N, p_d, ss;
 };
 
-ThresholdLs threshold_ls(const std::vector<ThresholdPoint>& pts, const Params& p, ThresholdForm f) {
-  const double n = static_cast<double>(pts.size());
-  double mr = 0.0, mx = 0.0;
-  for (const auto& q : pts) {
-    mr += std::log(q.y) - threshold_log_shape(q, p, f);
-    mx += q.ln_d_rel;
+ThresholdLs threshold_ls(const ThresholdSums& t, double c_phi, double n_phi) {
+  double s_mean = 0.0;
+  std::vector<double> s(t.levels.size());
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    s[k] = 0.5 * std::log(1.0 + c_phi * std::pow(t.levels[k].cohesion_G, n_phi));
+    s_mean += t.levels[k].n * s[k] / t.n;
   }
-  mr /= n;
-  mx /= n;
-  double slope = 0.0;
-  if (f == ThresholdForm::diameter_power) {
-    double sxy = 0.0, sxx = 0.0;
-    for (const auto& q : pts) {
-      const double r = std::log(q.y) - threshold_log_shape(q, p, f);
-      sxy += (q.ln_d_rel - mx) * (r - mr);
-      sxx += (q.ln_d_rel - mx) * (q.ln_d_rel - mx);
-    }
-    slope = sxx > 0.0 ? sxy / sxx : 0.0;
+  // Centred residuals r - mean r = zc - (s_k - mean s): their squares and products with xc.
+  double rr = t.zz, xr = t.xz;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const double sc = s[k] - s_mean;
+    rr += -2.0 * sc * t.levels[k].z + t.levels[k].n * sc * sc;
+    xr -= sc * t.levels[k].x;
   }
-  const double intercept = mr - slope * mx;
-  double ss = 0.0;
-  for (const auto& q : pts) {
-    const double e = std::log(q.y) - intercept - slope * q.ln_d_rel - threshold_log_shape(q, p, f);
-    ss += e * e;
-  }
-  return {f == ThresholdForm::diameter_power ? intercept : mr, slope, ss};
+  const double slope = t.with_diameter && t.xx > 0.0 ? xr / t.xx : 0.0;
+  const double mean_residual = t.z_mean - s_mean;
+  return {mean_residual - slope * t.x_mean, slope, std::max(0.0, rr - slope * xr)};
 }
 
 bool fits_exponent(const std::vector<ThresholdPoint>& pts) {
@@ -147,23 +172,34 @@ bool fits_exponent(const std::vector<ThresholdPoint>& pts) {
 }
 
 // c_phi minimising the squares at exponent n (c = 0 included).
-double best_c_phi(const std::vector<ThresholdPoint>& pts, double n, ThresholdForm f) {
-  auto ss = [&](double c) { return threshold_ls(pts, {0.0, c, n}, f).ss; };
+double best_c_phi(const ThresholdSums& t, double n) {
+  auto ss = [&](double c) { return threshold_ls(t, c, n).ss; };
   const double c = minimize_1d(ss, 1e-4, 1e3, true, 48);
   return ss(0.0) < ss(c) ? 0.0 : c;
 }
 
 Params fit_threshold(const Beds& beds, const FitOptions& o, ThresholdForm f) {
   const auto pts = threshold_points(beds, o);
-  if (f == ThresholdForm::eq12) return {std::exp(threshold_ls(pts, {}, f).ln_A_N)};
+  if (f == ThresholdForm::eq12) {
+    double ln_A_N = 0.0;
+    for (const auto& q : pts) ln_A_N += std::log(q.y) - std::log(q.eq12_regressor);
+    return {std::exp(ln_A_N / static_cast<double>(pts.size()))};
+  }
+  const ThresholdSums t = threshold_sums(pts, f);
   double n = 1.0;
   if (fits_exponent(pts))
-    n = minimize_1d([&](double e) { return threshold_ls(pts, {0.0, best_c_phi(pts, e, f), e}, f).ss; }, 0.1, 4.0,
-                    true, 24);
-  const double c = best_c_phi(pts, n, f);
-  const ThresholdLs ls = threshold_ls(pts, {0.0, c, n}, f);
+    n = minimize_1d([&](double e) { return threshold_ls(t, best_c_phi(t, e), e).ss; }, 0.1, 4.0, true, 24);
+  const double c = best_c_phi(t, n);
+  const ThresholdLs ls = threshold_ls(t, c, n);
   if (f == ThresholdForm::cohesion_power) return {std::exp(ls.ln_A_N), c, n};
   return {std::exp(ls.ln_A_N), c, n, ls.p_d};
+}
+
+// ln of the law's prediction without A_N and the diameter power: ln x of Eq. 12, or
+// 0.5 ln(B (1 + c F^n)).
+double threshold_log_shape(const ThresholdPoint& q, const Params& p, ThresholdForm f) {
+  return f != ThresholdForm::eq12 ? 0.5 * std::log(q.buoyant * (1.0 + p[1] * std::pow(q.cohesion_G, p[2])))
+                                  : std::log(q.eq12_regressor);
 }
 
 double threshold_log_residual(const ThresholdPoint& q, const Params& p, ThresholdForm f) {
