@@ -569,13 +569,31 @@ Model speed_model(const FitOptions& o, bool weibull) {
 
 // ---- take-off angle alpha: lognormal or Weibull, all take-offs with alpha > 0 pooled ----------
 
+std::size_t takeoff_count(const Beds& beds) {
+  std::size_t n = 0;
+  for (const BedRecord* b : beds)
+    for (const RatePoint& r : b->rates) n += r.takeoffs.size();
+  return n;
+}
+
 std::vector<double> alphas(const Beds& beds) {
   std::vector<double> a;
+  a.reserve(takeoff_count(beds));
   for (const BedRecord* b : beds)
     for (const RatePoint& r : b->rates)
       for (const Takeoff& t : r.takeoffs)
         if (t.alpha_rad > 0.0) a.push_back(t.alpha_rad);
   return a;
+}
+
+// At least n take-offs with alpha > 0 (without collecting them).
+bool has_alphas(const Beds& beds, std::size_t n) {
+  std::size_t k = 0;
+  for (const BedRecord* b : beds)
+    for (const RatePoint& r : b->rates)
+      for (const Takeoff& t : r.takeoffs)
+        if (t.alpha_rad > 0.0 && ++k >= n) return true;
+  return false;
 }
 
 Score alpha_loglik(const Params& p, const Beds& b, bool weibull) {
@@ -598,7 +616,7 @@ Model alpha_model(bool weibull) {
   m.form = weibull ? "weibull" : "lognormal";
   m.names = weibull ? std::vector<std::string>{"scale_rad", "shape_k"} : std::vector<std::string>{"median_rad", "sigma_ln"};
   m.k = [](const Beds&) { return 2; };
-  m.identifiable = [](const Beds& b) { return alphas(b).size() >= 2; };
+  m.identifiable = [](const Beds& b) { return has_alphas(b, 2); };
   m.fit = [weibull](const Beds& b) {
     const auto a = alphas(b);
     if (weibull) {

@@ -82,63 +82,112 @@ void fit_rate(const std::vector<const BedRecord*>& beds, Point& p, Detail* detai
   }
 }
 
-// The take-offs of the beds: speeds per (d, cohesion, u* level) group, and all angles.
+// Count, sum and sum of squares of a sample: the moments the lognormal and normal maximum
+// likelihood estimates need (of ln x for the lognormal, of x for the normal).
+struct Moments {
+  double n = 0.0, sum = 0.0, sum_sq = 0.0;
+  void add(double v) {
+    n += 1.0;
+    sum += v;
+    sum_sq += v * v;
+  }
+  void add(const Moments& o) {
+    n += o.n;
+    sum += o.sum;
+    sum_sq += o.sum_sq;
+  }
+  double mean() const { return sum / n; }
+  double variance_mle() const { return std::max(0.0, sum_sq / n - mean() * mean()); }  // divisor n
+};
+
+// One bed's take-offs as moments: ln speed per rate point (speeds > 0), ln alpha (alpha > 0)
+// and beta. A bootstrap replicate resamples whole beds, so its take-off fits add these up
+// instead of visiting every take-off again.
+struct BedTakeoffs {
+  std::vector<Moments> ln_speed;  // by rate point
+  Moments ln_alpha, beta;
+  std::size_t alpha_excluded = 0;
+  bool any = false;
+};
+using TakeoffsOf = std::map<const BedRecord*, BedTakeoffs>;
+
+BedTakeoffs bed_takeoffs(const BedRecord& b) {
+  BedTakeoffs t;
+  t.ln_speed.resize(b.rates.size());
+  for (std::size_t j = 0; j < b.rates.size(); ++j)
+    for (const Takeoff& k : b.rates[j].takeoffs) {
+      t.any = true;
+      if (k.speed_m_s > 0.0) t.ln_speed[j].add(std::log(k.speed_m_s));
+      if (k.alpha_rad > 0.0)
+        t.ln_alpha.add(std::log(k.alpha_rad));
+      else
+        ++t.alpha_excluded;
+      t.beta.add(k.beta_rad);
+    }
+  return t;
+}
+
+// The lognormal fit of a sample given as the moments of its logarithms (no KS: ks = {0, -1}).
+LognormalFit lognormal_of(const Moments& ln_x) {
+  LognormalFit f;
+  f.n = static_cast<std::size_t>(ln_x.n);
+  f.median = std::exp(ln_x.mean());
+  f.sigma_ln = std::sqrt(ln_x.variance_mle());
+  f.mean = f.median * std::exp(0.5 * f.sigma_ln * f.sigma_ln);
+  f.std = f.mean * std::sqrt(std::expm1(f.sigma_ln * f.sigma_ln));
+  f.ks = {0.0, -1.0};
+  return f;
+}
+
+// The beds' take-offs pooled: speeds per (d, cohesion, u* level) group, and all angles.
 struct TakeoffSample {
   struct Group {
-    std::vector<double> v;
-    double u_sum = 0.0;
+    Moments ln_v;
+    double u_sum = 0.0;  // u* summed over the group's speeds
   };
   std::map<std::tuple<double, double, std::size_t>, Group> groups;
-  std::vector<double> alpha, beta;
+  Moments ln_alpha, beta;
   std::size_t alpha_excluded = 0, beds_with = 0;
 };
 
-TakeoffSample collect_takeoffs(const std::vector<const BedRecord*>& beds) {
+TakeoffSample pool_takeoffs(const std::vector<const BedRecord*>& beds, const TakeoffsOf& of) {
   TakeoffSample s;
   for (const BedRecord* b : beds) {
-    bool any = false;
+    const BedTakeoffs& t = of.at(b);
     for (std::size_t j = 0; j < b->rates.size(); ++j) {
-      const RatePoint& r = b->rates[j];
-      if (r.takeoffs.empty()) continue;
-      any = true;
+      if (b->rates[j].takeoffs.empty()) continue;
       TakeoffSample::Group& a = s.groups[{b->diameter_m, b->cohesion_G, j}];
-      for (const Takeoff& t : r.takeoffs) {
-        if (t.speed_m_s > 0.0) {
-          a.v.push_back(t.speed_m_s);
-          a.u_sum += r.u_star_m_s;
-        }
-        if (t.alpha_rad > 0.0)
-          s.alpha.push_back(t.alpha_rad);
-        else
-          ++s.alpha_excluded;
-        s.beta.push_back(t.beta_rad);
-      }
+      a.ln_v.add(t.ln_speed[j]);
+      a.u_sum += t.ln_speed[j].n * b->rates[j].u_star_m_s;
     }
-    s.beds_with += any ? 1 : 0;
+    s.ln_alpha.add(t.ln_alpha);
+    s.beta.add(t.beta);
+    s.alpha_excluded += t.alpha_excluded;
+    s.beds_with += t.any ? 1 : 0;
   }
   return s;
 }
 
 // Take-off speed: lognormal per group, then lines through the groups' medians and means, and
-// the spread about the median line. Returns the standardised log-speeds (for the KS test).
-std::vector<double> fit_speed(const std::vector<const BedRecord*>& beds, const TakeoffSample& s,
-                              const FitOptions& o, Point& p, Detail* detail) {
+// the spread about the median line, each take-off at its own u*:
+// sum (ln v - ln med)^2 = sum ln^2 v - 2 ln med sum ln v + n ln^2 med per rate point.
+void fit_speed(const std::vector<const BedRecord*>& beds, const TakeoffsOf& of, const TakeoffSample& s,
+               const FitOptions& o, Point& p, Detail* detail) {
   std::vector<double> gu, gmed, gmean, gstd, gn;
-  double ss_ln = 0.0;
-  std::size_t n_ln = 0;
+  double ss_ln = 0.0, n_ln = 0.0;
+  const double min_n = static_cast<double>(std::max<std::size_t>(o.min_group_takeoffs, 2));
   for (const auto& [key, a] : s.groups) {
-    if (a.v.size() < o.min_group_takeoffs) continue;
-    const LognormalFit f = fit_lognormal(a.v, detail != nullptr);
-    const double u = a.u_sum / static_cast<double>(a.v.size());
+    if (a.ln_v.n < min_n) continue;
+    const LognormalFit f = lognormal_of(a.ln_v);
+    const double u = a.u_sum / a.ln_v.n;
     gu.push_back(u);
     gmed.push_back(f.median);
     gmean.push_back(f.mean);
     gstd.push_back(f.std);
-    gn.push_back(static_cast<double>(f.n));
-    ss_ln += f.sigma_ln * f.sigma_ln * static_cast<double>(f.n);
-    n_ln += f.n;
-    if (detail)
-      detail->groups.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), u, f});
+    gn.push_back(a.ln_v.n);
+    ss_ln += f.sigma_ln * f.sigma_ln * a.ln_v.n;
+    n_ln += a.ln_v.n;
+    if (detail) detail->groups.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), u, f});
   }
   const auto [umin, umax] = std::minmax_element(gu.begin(), gu.end());
   if (gu.size() >= 2 && *umax > *umin) {
@@ -151,65 +200,93 @@ std::vector<double> fit_speed(const std::vector<const BedRecord*>& beds, const T
     p.mean_b = la.b;
     p.cv = fit_through_origin(gmean, gstd, gn);
   }
-  // Spread: the log-width about the fitted median line, each take-off at its own u*, so that
-  // pooling beds whose u* differ (u* relative to each bed's threshold) does not widen it.
-  std::vector<double> z;
   if (std::isfinite(p.med_a)) {
-    for (const BedRecord* b : beds)
-      for (const RatePoint& r : b->rates) {
-        const double med = p.med_a + p.med_b * r.u_star_m_s;
-        if (!(med > 0.0)) continue;
-        for (const Takeoff& t : r.takeoffs)
-          if (t.speed_m_s > 0.0) z.push_back(std::log(t.speed_m_s) - std::log(med));
+    double ss = 0.0, n = 0.0;
+    for (const BedRecord* b : beds) {
+      const BedTakeoffs& t = of.at(b);
+      for (std::size_t j = 0; j < b->rates.size(); ++j) {
+        const double med = p.med_a + p.med_b * b->rates[j].u_star_m_s;
+        const Moments& m = t.ln_speed[j];
+        if (!(med > 0.0) || m.n == 0.0) continue;
+        const double l = std::log(med);
+        ss += m.sum_sq - 2.0 * l * m.sum + m.n * l * l;
+        n += m.n;
       }
-    double ss = 0.0;
-    for (double v : z) ss += v * v;
-    if (!z.empty()) p.sigma_ln = std::sqrt(ss / static_cast<double>(z.size()));
-  } else if (n_ln > 0) {
-    p.sigma_ln = std::sqrt(ss_ln / static_cast<double>(n_ln));
+    }
+    if (n > 0.0) p.sigma_ln = std::sqrt(std::max(0.0, ss) / n);
+  } else if (n_ln > 0.0) {
+    p.sigma_ln = std::sqrt(ss_ln / n_ln);
   }
-  return z;
 }
 
 // Take-off angles: alpha lognormal, beta normal (Sec. 3.3).
-void fit_angles(const TakeoffSample& s, Point& p, Detail* detail) {
-  if (s.alpha.size() >= 2) {
-    const LognormalFit fa = fit_lognormal(s.alpha, detail != nullptr);
-    p.alpha_med = fa.median;
-    p.alpha_sig = fa.sigma_ln;
-    if (detail) detail->alpha_ks_p = fa.ks.p_value;
+void fit_angles(const TakeoffSample& s, Point& p) {
+  if (s.ln_alpha.n >= 2.0) {
+    p.alpha_med = std::exp(s.ln_alpha.mean());
+    p.alpha_sig = std::sqrt(s.ln_alpha.variance_mle());
   }
-  if (s.beta.size() >= 2) {
-    const NormalFit fb = fit_normal(s.beta, detail != nullptr);
-    p.beta_mean = fb.mean;
-    p.beta_std = fb.std;
-    if (detail) detail->beta_ks_p = fb.ks.p_value;
+  if (s.beta.n >= 2.0) {
+    p.beta_mean = s.beta.mean();
+    p.beta_std = std::sqrt(s.beta.variance_mle());
   }
 }
 
-void fill_takeoff_detail(const TakeoffSample& s, std::vector<double> z, const Point& p, Detail& detail) {
+// The counts behind the estimates and their goodness of fit: each speed group's KS against its
+// lognormal, the whole speed rule's standardised log-speeds against N(0, 1), alpha against its
+// lognormal and beta against its normal. Only the point fit needs these samples.
+void fill_takeoff_detail(const std::vector<const BedRecord*>& beds, const TakeoffSample& s, const Point& p,
+                         Detail& detail) {
+  std::map<std::tuple<double, double, std::size_t>, std::vector<double>> speeds;
+  std::vector<double> z, alpha, beta;
+  for (const BedRecord* b : beds)
+    for (std::size_t j = 0; j < b->rates.size(); ++j) {
+      const double med = p.med_a + p.med_b * b->rates[j].u_star_m_s;
+      for (const Takeoff& t : b->rates[j].takeoffs) {
+        if (t.speed_m_s > 0.0) {
+          speeds[{b->diameter_m, b->cohesion_G, j}].push_back(t.speed_m_s);
+          if (med > 0.0) z.push_back(std::log(t.speed_m_s) - std::log(med));
+        }
+        if (t.alpha_rad > 0.0) alpha.push_back(t.alpha_rad);
+        beta.push_back(t.beta_rad);
+      }
+    }
+  for (SpeedGroup& g : detail.groups) {
+    const double med = g.fit.median, sig = g.fit.sigma_ln;
+    g.fit.ks = sig > 0.0 ? ks_test(speeds[{g.diameter_m, g.cohesion_G, g.level}],
+                                   [med, sig](double v) { return lognormal_cdf(v, med, sig); })
+                         : KsResult{1.0, 0.0};
+  }
   std::size_t ns = 0;
-  for (const auto& [key, a] : s.groups) ns += a.v.size();
+  for (const auto& [key, a] : s.groups) ns += static_cast<std::size_t>(a.ln_v.n);
   detail.speed_samples = ns;
-  detail.alpha_samples = s.alpha.size();
-  detail.beta_samples = s.beta.size();
+  detail.alpha_samples = static_cast<std::size_t>(s.ln_alpha.n);
+  detail.beta_samples = static_cast<std::size_t>(s.beta.n);
   detail.alpha_excluded = s.alpha_excluded;
   detail.beds_with_takeoffs = s.beds_with;
-  // Goodness of the whole speed rule: standardised log-speeds against N(0, 1).
-  if (!z.empty() && p.sigma_ln > 0.0) {
+  if (std::isfinite(p.med_a) && !z.empty() && p.sigma_ln > 0.0) {
     for (double& v : z) v /= p.sigma_ln;
     detail.speed_ks_p = ks_test(z, [](double v) { return normal_cdf(v, 0.0, 1.0); }).p_value;
   }
+  // A sample without spread fails its test outright (p = 0).
+  if (std::isfinite(p.alpha_med)) {
+    const double med = p.alpha_med, sig = p.alpha_sig;
+    detail.alpha_ks_p =
+        sig > 0.0 ? ks_test(alpha, [med, sig](double v) { return lognormal_cdf(v, med, sig); }).p_value : 0.0;
+  }
+  if (std::isfinite(p.beta_mean)) {
+    const double m = p.beta_mean, sd = p.beta_std;
+    detail.beta_ks_p = sd > 0.0 ? ks_test(beta, [m, sd](double v) { return normal_cdf(v, m, sd); }).p_value : 0.0;
+  }
 }
 
-Point fit_point(const std::vector<const BedRecord*>& beds, const FitOptions& o, Detail* detail) {
+Point fit_point(const std::vector<const BedRecord*>& beds, const TakeoffsOf& of, const FitOptions& o, Detail* detail) {
   Point p;
   fit_threshold(beds, o, p, detail);
   fit_rate(beds, p, detail);
-  const TakeoffSample s = collect_takeoffs(beds);
-  std::vector<double> z = fit_speed(beds, s, o, p, detail);
-  fit_angles(s, p, detail);
-  if (detail) fill_takeoff_detail(s, std::move(z), p, *detail);
+  const TakeoffSample s = pool_takeoffs(beds, of);
+  fit_speed(beds, of, s, o, p, detail);
+  fit_angles(s, p);
+  if (detail) fill_takeoff_detail(beds, s, p, *detail);
   return p;
 }
 
@@ -269,7 +346,7 @@ namespace {
 // Refits of o.bootstrap_replicates resamples of whole physical beds (records sharing a bed_key, in
 // sorted order); a degenerate refit is a Point of NaNs and counts in `failed`. Sets
 // `units_out` to the number of physical beds.
-std::vector<Point> bootstrap(const std::vector<const BedRecord*>& beds, const FitOptions& o, gsl_rng* rng,
+std::vector<Point> bootstrap(const std::vector<const BedRecord*>& beds, const TakeoffsOf& of, const FitOptions& o, gsl_rng* rng,
                              std::size_t& units_out, int& failed) {
   std::map<std::string, std::vector<const BedRecord*>> by_bed;
   for (std::size_t i = 0; i < beds.size(); ++i)
@@ -286,7 +363,7 @@ std::vector<Point> bootstrap(const std::vector<const BedRecord*>& beds, const Fi
       pick.insert(pick.end(), u->begin(), u->end());
     }
     try {
-      boot.push_back(fit_point(pick, o, nullptr));
+      boot.push_back(fit_point(pick, of, o, nullptr));
     } catch (const std::invalid_argument&) {
       ++failed;  // e.g. a replicate holding a single u* level
       boot.push_back(Point{});
@@ -353,11 +430,13 @@ SchemeFit fit_scheme(const std::vector<BedRecord>& beds_in, const FitOptions& o)
   std::unique_ptr<gsl_rng, void (*)(gsl_rng*)> rng(gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free);
   if (!rng) throw std::runtime_error("fit_scheme: cannot allocate the random generator");
   for (const auto& [name, beds] : by_material) {
+    TakeoffsOf takeoffs;
+    for (const BedRecord* b : beds) takeoffs.emplace(b, bed_takeoffs(*b));
     Detail d;
-    const Point p = fit_point(beds, o, &d);
+    const Point p = fit_point(beds, takeoffs, o, &d);
     gsl_rng_set(rng.get(), static_cast<unsigned long>((o.bootstrap_seed ^ common::fnv1a64(name)) & 0xffffffffull));
     std::size_t units = 0;
-    const std::vector<Point> boot = bootstrap(beds, o, rng.get(), units, out.bootstrap_failed);
+    const std::vector<Point> boot = bootstrap(beds, takeoffs, o, rng.get(), units, out.bootstrap_failed);
     out.materials.push_back(material_fit(name, beds, p, d, boot, units, o.level));
     if (o.select_forms) out.materials.back().forms = select_forms(beds, o);
   }

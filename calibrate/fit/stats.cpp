@@ -368,8 +368,10 @@ WeibullFit weibull_fit_of(const std::vector<double>& x, const std::vector<double
   f.n = x.size();
   f.shape_k = weibull_shape(lx, score, [&](double k) { return -weibull_log_likelihood(x, scale_at(k), k); });
   f.scale = scale_at(f.shape_k);
-  f.log_likelihood = weibull_log_likelihood(x, f.scale, f.shape_k);
-  if (with_ks) weibull_ks(x, f);
+  if (with_ks) {  // the estimates alone (bootstrap replicates) need neither
+    f.log_likelihood = weibull_log_likelihood(x, f.scale, f.shape_k);
+    weibull_ks(x, f);
+  }
   return f;
 }
 

@@ -90,7 +90,7 @@ double weibull_cdf(double x, double scale, double shape_k);
 struct WeibullFit {
   double scale = 0.0;
   double shape_k = 0.0;
-  double log_likelihood = 0.0;
+  double log_likelihood = 0.0;  // with_ks only (0 otherwise)
   std::size_t n = 0;
   KsResult ks;  // against the fitted Weibull (parameters estimated: conservative)
 };
