@@ -5,6 +5,16 @@ add_test(NAME example.c COMMAND saltation_step_c --steps 5)
 add_test(NAME example.c_snow_with_file
          COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/schemes/jia-wang-table3.json
                  --material snow --steps 3 --u-star 0.3)
+# The DEM-calibrated Table 2 scheme, sand and snow, once it is shipped (its campaign runs across
+# sessions: data/table2/README.md).
+if(EXISTS ${PROJECT_SOURCE_DIR}/schemes/entrain-table2.json)
+  add_test(NAME example.c_table2_sand
+           COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/schemes/entrain-table2.json --steps 3)
+  add_test(NAME example.c_table2_snow
+           COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/schemes/entrain-table2.json
+                   --material snow --steps 3 --u-star 0.3)
+  set_tests_properties(example.c_table2_sand example.c_table2_snow PROPERTIES LABELS "runtime;example")
+endif()
 add_test(NAME example.c_bad_scheme COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/tests/runtime/corpus/11-version-3.json)
 set_tests_properties(example.c_bad_scheme PROPERTIES WILL_FAIL TRUE)
 

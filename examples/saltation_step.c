@@ -1,11 +1,13 @@
 /* entrain example (C): a few saltation steps over a periodic grid of surface cells with a u*
- * field. Each step draws the number of grains entrained per cell (Poisson, seed Eq. 13), their
- * launch vectors (Table 3 distributions) and flies each grain ballistically (no drag) to its
+ * field. Each step draws the number of grains entrained per cell (Poisson about the scheme's rate
+ * law: seed Eq. 13 in the default), their launch vectors (the scheme's distributions: Table 3 in
+ * the default) and flies each grain ballistically (no drag) to its
  * landing cell; the same counts are then launched with the two classic schemes for comparison.
  *
  *   saltation_step_c [--scheme FILE] [--material NAME] [--steps N] [--seed S] [--u-star U]
  *
- * Without --scheme it uses the default scheme compiled into libentrain (the seed's Table 3). */
+ * Without --scheme it uses the default scheme compiled into libentrain (the seed's Table 3);
+ * --scheme schemes/entrain-table2.json uses the DEM-calibrated Table 2 scheme (README). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -105,12 +107,12 @@ int main(int argc, char** argv) {
   double ut = 0.0;
   if (entrain_threshold(scheme, material, kDiameter, ENTRAIN_COHESION_SCHEME_DEFAULT, 0.0, NULL, &ut, &e))
     return fail("threshold", &e);
-  printf("entrain %s, scheme '%s', material %s, d = %.0f um, u*t = %.4f m/s (Eq. 12)\n",
+  printf("entrain %s, scheme '%s', material %s, d = %.0f um, u*t = %.4f m/s (the scheme's threshold law)\n",
          entrain_version_string(), entrain_scheme_name(scheme), material_name, kDiameter * 1e6, ut);
   printf("grid %d x %d cells of %.2f m, u* = %.3f m/s +- 30 %%, dt = %.1e s, %d steps, seed %u\n",
          NX, NY, kDx, u0, kDt, steps, seed);
 
-  const char* model_name[3] = {"scheme (Table 3)", "Anderson-Haff sqrt(2gd)", "3.3 u*"};
+  const char* model_name[3] = {"the scheme", "Anderson-Haff sqrt(2gd)", "3.3 u*"};
   stats total[3];
   memset(total, 0, sizeof total);
   memset(landed, 0, sizeof landed);

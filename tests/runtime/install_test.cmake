@@ -50,6 +50,16 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/runtime/consumer -B ${WORK_DIR}/cons
     -DCONSUMER_SANITIZE=${SANITIZE})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 run(${WORK_DIR}/consumer/consumer_c --steps 2)
+# The DEM-calibrated Table 2 scheme, once shipped, installs beside the default and loads through
+# the installed API for both materials.
+if(EXISTS ${SOURCE_DIR}/schemes/entrain-table2.json)
+  set(table2 ${prefix}/share/entrain/schemes/entrain-table2.json)
+  if(NOT EXISTS ${table2})
+    message(FATAL_ERROR "not installed: share/entrain/schemes/entrain-table2.json")
+  endif()
+  run(${WORK_DIR}/consumer/consumer_c --scheme ${table2} --steps 1)
+  run(${WORK_DIR}/consumer/consumer_c --scheme ${table2} --material snow --steps 1 --u-star 0.3)
+endif()
 run(${WORK_DIR}/consumer/consumer_cpp --threads 2)
 if(NOT run_out MATCHES "bit-identical")
   message(FATAL_ERROR "consumer_cpp: ${run_out}")
