@@ -11,7 +11,9 @@ points within 3 Poisson sigma:
   - global forms, one per material, read with each point's mean DEM threshold (a perfect
     threshold law): Eq. 13 times powers (the scheme's eq13-threshold-power and one more
     exponent), and "jump" forms, N d^2 / sqrt(g/d) = exp(P(ln T, ln d)) (u*/u*t)^Q(ln T, ln d),
-    with T = u*t / sqrt(g d) and P, Q polynomials of rising degree.
+    with T = u*t / sqrt(g d) and P, Q polynomials of rising degree; and two-regime forms, one
+    power law for the cohesionless points and, for the bonded ones, P and Q polynomials in
+    L = ln(T / T0(d)), T0 the cohesionless T at the same diameter (the hold the bond adds).
 Exploration only: nothing here is written into a scheme.
 """
 import collections
@@ -57,8 +59,20 @@ def load(store):
     return points, {k: sum(v) / len(v) for k, v in thresholds.items()}
 
 
-def features(form, d, u, ut):
+def features(form, d, u, ut, t0=None, cohesionless=False):
     lt, lr, ld = math.log(ut / math.sqrt(G * d)), math.log(u / ut), math.log(d / 1e-3)
+    if form.startswith("two regimes"):
+        c = 1.0 if cohesionless else 0.0
+        b, el = 1.0 - c, lt - math.log(t0)
+        cohesionless_part = [c, c * ld, c * lr, c * lr * ld]
+        return cohesionless_part + {
+            "two regimes, bonded P quadratic and Q linear in L": [b, b * el, b * el * el, b * lr, b * lr * el],
+            "two regimes, bonded P and Q quadratic in L, linear in ln d": [b, b * el, b * el * el, b * ld, b * lr,
+                                                                           b * lr * el, b * lr * el * el],
+            "two regimes, bonded P cubic, Q quadratic in L, both linear in ln d": [
+                b, b * el, b * el ** 2, b * el ** 3, b * ld, b * ld * el, b * lr, b * lr * el, b * lr * el ** 2,
+                b * lr * ld],
+        }[form]
     return {
         "eq13-threshold-power": [1, lt, lr],
         "eq13-threshold-power, m linear in ln T": [1, lt, lr, lr * lt],
@@ -105,16 +119,25 @@ def main():
             n_pts += len(g)
             params += 2
         print(f"{material}: a power of u* at each point alone ({params} parameters): {hits} of {n_pts} within 3 sigma")
+        t0 = {(k[1]): v / math.sqrt(G * k[1] * 1e-6) for k, v in ut_mean.items() if k[0] == material and k[2] == 0}
         for form in ("eq13-threshold-power", "eq13-threshold-power, m linear in ln T", "jump, P and Q linear in ln T",
                      "jump, P and Q quadratic in ln T", "jump, quadratic in ln T, linear in ln d",
-                     "jump, quadratic in ln T, bilinear in ln d", "jump, cubic in ln T, bilinear in ln d"):
+                     "jump, quadratic in ln T, bilinear in ln d", "jump, cubic in ln T, bilinear in ln d",
+                     "two regimes, bonded P quadratic and Q linear in L",
+                     "two regimes, bonded P and Q quadratic in L, linear in ln d",
+                     "two regimes, bonded P cubic, Q quadratic in L, both linear in ln d"):
+            if form.startswith("two regimes") and any(p[0][1] not in t0 for p in pts):
+                continue  # a diameter without its cohesionless threshold
+
+            def row(p):
+                return features(form, p[1], p[2], ut_mean[p[0]], t0.get(p[0][1]), p[0][2] == 0)
+
             use = [p for p in pts if p[2] > ut_mean[p[0]]]
-            rows = [features(form, p[1], p[2], ut_mean[p[0]]) for p in use]
             y = [math.log(p[3]) - offset(form, p[1], p[2], ut_mean[p[0]]) for p in use]
-            c = wls(rows, y, [(p[3] / p[4]) ** 2 for p in use])
+            c = wls([row(p) for p in use], y, [(p[3] / p[4]) ** 2 for p in use])
             pred = [0.0 if p[2] <= ut_mean[p[0]] else
-                    math.exp(sum(a * b for a, b in zip(c, features(form, p[1], p[2], ut_mean[p[0]]))) +
-                             offset(form, p[1], p[2], ut_mean[p[0]])) for p in pts]
+                    math.exp(sum(a * b for a, b in zip(c, row(p))) + offset(form, p[1], p[2], ut_mean[p[0]]))
+                    for p in pts]
             print(f"{material}: {form} ({len(c)} parameters): "
                   f"{within(pred, [p[3] for p in pts], [p[4] for p in pts])} of {len(pts)} within 3 sigma")
 
