@@ -166,13 +166,14 @@ void summary_scheme_vs_dem(std::ostringstream& md, const RateCeiling& ceiling, c
         "Every campaign point against the scheme through libentrain: thresholds as the bed mean with the bed-to-bed "
         "standard deviation, rates per bed with their Poisson sigma, the scheme's rate at the scheme's own threshold "
         "(as a host uses it). Figure `fig_scheme_vs_dem.png`, data `fig_scheme_vs_dem.csv`.\n\n";
-  md << "The ceiling a rate law can reach on this campaign: a power of u* fitted at each (material, d, F_phi) to that "
-        "point's steady rates alone ("
-     << ceiling.groups << " points, " << 2 * ceiling.groups << " parameters) puts " << ceiling.rates_within3 << " of "
+  md << "The rate ceiling: a power of u* fitted at each (material, d, F_phi) to its own steady rates alone ("
+     << ceiling.groups << " of them, " << 2 * ceiling.groups << " parameters) puts " << ceiling.rates_within3 << " of "
      << ceiling.rates << " steady rates within 3 Poisson sigma ("
      << percent(ceiling.rates ? double(ceiling.rates_within3) / ceiling.rates : NAN) << ")";
-  if (ceiling.groups_undetermined) md << "; " << ceiling.groups_undetermined << " points have too few rates to fit a power";
-  md << ". A scheme's rates can come no closer to the DEM than its beds come to one another at equal u*.\n\n";
+  if (ceiling.groups_undetermined)
+    md << "; " << ceiling.groups_undetermined << " (material, d, F_phi) have too few rates to fit a power";
+  md << ". The rates it misses scatter between beds at equal u* beyond their counting statistics, or follow no "
+        "power of u*: no rate law that is a power of u* at each (material, d, F_phi) comes closer.\n\n";
   for (const auto& c : cs) {
     md << "### " << c.label << "\n\n" << "Thresholds within max(scatter, 10%): " << c.thresholds_within << " of "
        << c.thresholds << "; steady rate points within 3 Poisson sigma: " << c.rates_within3 << " of " << c.rates << " ("
