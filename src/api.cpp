@@ -295,13 +295,15 @@ entrain_status entrain_rate(const entrain_scheme* s, int material, double diamet
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "u_star_m_s must be finite and >= 0, found " + fmt(u_star_m_s));
   if (!(std::isfinite(u_star_t_m_s) && u_star_t_m_s >= 0.0))
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "u_star_t_m_s must be finite and >= 0, found " + fmt(u_star_t_m_s));
-  const entrain_material_params& p = s->s.materials[size_t(material)].p;
+  const entrain::detail::Material& m = s->s.materials[size_t(material)];
+  const entrain_material_params& p = m.p;
+  static const char* const kRateForms[] = {"shao-2008-eq13", "eq13-ratio-power", "eq13-threshold-power",
+                                           "power-table"};
   if (p.rate_form != 0 && !(u_star_t_m_s > 0.0))
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
-                  std::string("u_star_t_m_s must be > 0 for the rate form ") +
-                      (p.rate_form == 1 ? "eq13-ratio-power" : "eq13-threshold-power") +
-                      " (a factor (u*/u*t)^m), found " + fmt(u_star_t_m_s));
-  const double r = entrain::detail::rate_per_m2_s(p, u_star_m_s, u_star_t_m_s, diameter_m);
+                  std::string("u_star_t_m_s must be > 0 for the rate form ") + kRateForms[p.rate_form] +
+                      " (a power of u*/u*t), found " + fmt(u_star_t_m_s));
+  const double r = entrain::detail::rate_per_m2_s(p, &m.rate_table, u_star_m_s, u_star_t_m_s, diameter_m);
   if (!std::isfinite(r))
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT, "the rate overflows for u* = " + fmt(u_star_m_s) +
                                                          " m/s and d = " + fmt(diameter_m) + " m");
@@ -363,6 +365,7 @@ entrain_status entrain_sample_counts(const entrain_scheme* s, int material,
     cs.inv_weight = 1.0 / o.super_particle_weight;
     cs.own_threshold = u_star_t_m_s.data == nullptr;
     cs.p = s->s.materials[size_t(material)].p;
+    cs.rate_table = &s->s.materials[size_t(material)].rate_table;
     cs.c = o.constants ? *o.constants : cs.p.constants;
     const entrain::detail::Walk w{batch->n0, batch->n1, batch->id_base, batch->id_stride0,
                                   batch->id_stride1};

@@ -2,6 +2,7 @@
 // validates every field and converts each accepted parameterization to the internal form.
 // Fields are read with the shared helpers of common/json_fields.hpp; their FieldError becomes
 // a Failure carrying the runtime's status code (include/entrain/status.def) and the pointer.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -265,12 +266,55 @@ void parse_cohesion(const json& j, const std::string& ptr, entrain_material_para
   }
 }
 
+// The power table's nodes (rate form 3, src/physics.hpp): each {d_m, threshold_over_sqrt_gd,
+// rate_at_threshold_per_m2_s, exponent}, in any order, no two at the same (d, T); stored by
+// diameter, then by T, with lambda = ln(N_t d^2 sqrt(d/g)).
+void parse_rate_table(const Section& r, Material& m, Fits& fits) {
+  const json& nodes = need(r.o, r.ptr, "nodes", "an array of 1 to " + std::to_string(ranges::kMaxRateTableNodes) +
+                                                    " nodes {d_m, threshold_over_sqrt_gd, rate_at_threshold_per_m2_s, exponent}");
+  const std::string np = child_pointer(r.ptr, "nodes");
+  if (!nodes.is_array() || nodes.empty() || nodes.size() > ranges::kMaxRateTableNodes)
+    fail(nodes.is_array() ? ENTRAIN_ERR_OUT_OF_RANGE : ENTRAIN_ERR_WRONG_TYPE, np,
+         "expected an array of 1 to " + std::to_string(ranges::kMaxRateTableNodes) + " nodes, found " +
+             (nodes.is_array() ? std::to_string(nodes.size()) + " nodes" : std::string(json_type_name(nodes))));
+  const double g = m.p.constants.gravity_m_s2;
+  struct Node {
+    double d, ln_T, lambda, exponent;
+    std::string ptr;
+  };
+  std::vector<Node> all;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const std::string ip = np + "/" + std::to_string(i);
+    expect_object(nodes[i], ip, "a rate table node");
+    check_keys(nodes[i], ip, {"d_m", "threshold_over_sqrt_gd", "rate_at_threshold_per_m2_s", "exponent"});
+    const double d = number(nodes[i], ip, "d_m", common::ranges::kDiameter_m, "the node's diameter (m)");
+    const double T = number(nodes[i], ip, "threshold_over_sqrt_gd", ranges::kRateTableThreshold,
+                            "the node's threshold u*t / sqrt(g d)");
+    const double n_t = fits.get(nodes[i], ip, "rate_at_threshold_per_m2_s", ranges::kRateAtThreshold_per_m2_s,
+                                "the node's rate at the threshold (m^-2 s^-1)");
+    const double b = fits.get(nodes[i], ip, "exponent", ranges::kRateTableExponent, "the node's power of u*/u*t");
+    all.push_back({d, std::log(T), std::log(n_t) + 2.0 * std::log(d) + 0.5 * std::log(d / g), b, ip});
+  }
+  std::stable_sort(all.begin(), all.end(), [](const Node& a, const Node& b) {
+    return a.d < b.d || (a.d == b.d && a.ln_T < b.ln_T);
+  });
+  RateTable& t = m.rate_table;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (i > 0 && all[i].d == all[i - 1].d && all[i].ln_T == all[i - 1].ln_T)
+      fail(ENTRAIN_ERR_OUT_OF_RANGE, all[i].ptr,
+           "two nodes at the same diameter and threshold (" + all[i - 1].ptr + " and this one)");
+    if (t.diameters.empty() || all[i].d != all[i - 1].d) t.diameters.push_back({std::log(all[i].d), {}});
+    t.diameters.back().levels.push_back({all[i].ln_T, all[i].lambda, all[i].exponent});
+  }
+}
+
 // Version 1: Eq. 13 ("law": "shao_2008"). Version 2: a named form, Eq. 13 itself
-// ("shao-2008-eq13"), Eq. 13 times (u*/u*t)^m ("eq13-ratio-power"), or that times
-// (u*t / sqrt(g d))^q ("eq13-threshold-power").
-void parse_rate(const json& j, const std::string& ptr, int version, entrain_material_params& p,
-                Fits& fits) {
-  const char* need_what = version == 1 ? "an object {\"law\", \"xi\"}" : "an object {\"form\", \"xi\", ...}";
+// ("shao-2008-eq13"), Eq. 13 times (u*/u*t)^m ("eq13-ratio-power"), that times
+// (u*t / sqrt(g d))^q ("eq13-threshold-power"), or a table of the rate at a campaign's nodes
+// ("power-table"; xi, m and q are then NaN).
+void parse_rate(const json& j, const std::string& ptr, int version, Material& m, Fits& fits) {
+  entrain_material_params& p = m.p;
+  const char* need_what = version == 1 ? "an object {\"law\", \"xi\"}" : "an object {\"form\", ...}";
   const Section r = section(j, ptr, "rate", need_what, "the rate law");
   p.rate_form = 0;
   p.rate_m = 0.0;
@@ -279,7 +323,14 @@ void parse_rate(const json& j, const std::string& ptr, int version, entrain_mate
     check_keys(r.o, r.ptr, {"law", "xi"});
     choice(r.o, r.ptr, "law", {"shao_2008"});
   } else {
-    p.rate_form = choice(r.o, r.ptr, "form", {"shao-2008-eq13", "eq13-ratio-power", "eq13-threshold-power"});
+    p.rate_form = choice(r.o, r.ptr, "form",
+                         {"shao-2008-eq13", "eq13-ratio-power", "eq13-threshold-power", "power-table"});
+    if (p.rate_form == 3) {
+      check_keys(r.o, r.ptr, {"form", "nodes"});
+      parse_rate_table(r, m, fits);
+      p.xi = p.rate_m = p.rate_q = kNaN;
+      return;
+    }
     if (p.rate_form == 0) {
       check_keys(r.o, r.ptr, {"form", "xi"});
     } else if (p.rate_form == 1) {
@@ -444,7 +495,7 @@ Material parse_material(const std::string& name, const json& j, const std::strin
   parse_constants(j, ptr, m.p);
   parse_threshold(j, ptr, version, m, fits);
   parse_cohesion(j, ptr, m.p);
-  parse_rate(j, ptr, version, m.p, fits);
+  parse_rate(j, ptr, version, m, fits);
   parse_takeoff_speed(j, ptr, version, m.p, fits);
   parse_takeoff_angle(j, ptr, version, m.p, fits);
   parse_lateral_angle(j, ptr, m.p, fits);

@@ -678,7 +678,7 @@ size_t sample_counts(const CountSetup& s, const Walk& wk, entrain_view u_star, e
     } else {
       ut = at(u_star_t, c);
     }
-    const double lambda = rate_per_m2_s(s.p, us, ut, dd) * A * s.dt_s * s.inv_weight;
+    const double lambda = rate_per_m2_s(s.p, s.rate_table, us, ut, dd) * A * s.dt_s * s.inv_weight;
     bool ok = true;
     if (s.check)
       ok = good_u_star(us) && good_diameter(dd) && std::isfinite(A) && A >= 0.0 &&

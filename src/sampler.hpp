@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "entrain/entrain.h"
+#include "src/physics.hpp"
 
 namespace entrain::detail {
 
@@ -29,6 +30,7 @@ struct CountSetup {
   bool own_threshold;      // threshold from Eq. 12 (default cohesion) instead of the u*t view
   entrain_constants c;
   entrain_material_params p;
+  const RateTable* rate_table = nullptr;  // the material's, for rate form 3
 };
 
 // Element views and ids of one call.

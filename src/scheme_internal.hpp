@@ -6,12 +6,14 @@
 #include <vector>
 
 #include "entrain/entrain.h"
+#include "src/physics.hpp"
 
 namespace entrain::detail {
 
 struct Material {
   std::string name;
   entrain_material_params p{};
+  RateTable rate_table;  // rate form 3's nodes (empty otherwise)
   std::map<std::string, entrain_fit_info> fits;  // key: pointer relative to the material
 };
 

@@ -3,6 +3,8 @@
 // the same rules. Not installed.
 #pragma once
 
+#include <cstddef>
+
 #include "common/field_ranges.hpp"
 #include "common/range.hpp"
 
@@ -42,6 +44,13 @@ inline constexpr Range kCohesionExponent = Range::closed(0.1, 4.0);
 inline constexpr Range kThresholdDiameterExponent = Range::closed(-2.0, 3.0);
 inline constexpr Range kRateRatioExponent = Range::closed(-5.0, 10.0);
 inline constexpr Range kRateThresholdExponent = Range::closed(-5.0, 10.0);
+// The power table's nodes (rate form power-table): the node's dimensionless threshold
+// u*t / sqrt(g d), its rate at the threshold and its power of u*/u*t (the ratio power's range),
+// and how many nodes a material may have.
+inline constexpr Range kRateTableThreshold = Range::open_closed(0.0, 1e6);
+inline constexpr Range kRateAtThreshold_per_m2_s = Range::open_closed(0.0, 1e20);
+inline constexpr Range kRateTableExponent = kRateRatioExponent;
+inline constexpr std::size_t kMaxRateTableNodes = 4096;
 inline constexpr Range kWeibullShape = Range::closed(0.2, 50.0);
 inline constexpr Range kLaunchReferenceHeight_d = Range::closed(0.0, 100.0);
 

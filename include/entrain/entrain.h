@@ -150,7 +150,8 @@ typedef struct entrain_material_params {
   int threshold_form;              /* 0: Eq. 12 (jia-wang-eq12); 1: eq12-cohesion-power; 2: eq12-diameter-power */
   double threshold_c_phi, threshold_n_phi; /* form 1: u*t^2 = A_N^2 ((rho_p-rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi) */
   int rate_form;                   /* 0: Eq. 13 (shao-2008-eq13); 1: Eq. 13 times (u* / u*t)^m (eq13-ratio-power);
-                                      2: form 1 times (u*t / sqrt(g d))^q (eq13-threshold-power) */
+                                      2: form 1 times (u*t / sqrt(g d))^q (eq13-threshold-power);
+                                      3: a table of nodes (power-table: the nodes are in the file; xi, m, q NaN) */
   double rate_m;                   /* form 1's exponent m */
   int speed_shape;                 /* 0: lognormal; 1: Weibull with median a + b u* (speed_median_*) and shape k */
   double speed_weibull_k;

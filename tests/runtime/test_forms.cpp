@@ -228,6 +228,86 @@ TEST(Forms, ThresholdPowerRateMatchesHandValues) {
 }
 
 // A version 2 file naming the seed's forms samples exactly what the version 1 file does.
+// The power table: two diameters with two levels each. At a node it is the node's own power law;
+// between nodes lambda = ln(N_t d^2 sqrt(d/g)) and b are linear in ln T, then in ln d; beyond
+// them the end pair extrapolates. Hand values from the nodes below (g = 9.8).
+std::string power_table(const std::string& nodes) {
+  const std::string ratio = "\"form\": \"eq13-ratio-power\",\n    \"xi\": 0.005,\n    \"m\": 2.0";
+  return forms_with(ratio, "\"form\": \"power-table\", \"nodes\": [" + nodes + "]");
+}
+const std::string kTableNodes =
+    "{\"d_m\": 4e-4, \"threshold_over_sqrt_gd\": 20, \"rate_at_threshold_per_m2_s\": 4e7, \"exponent\": 2.0},"
+    "{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 4.0},"
+    "{\"d_m\": 4e-4, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 5e5, \"exponent\": 4.5},"
+    "{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 20, "
+    "\"rate_at_threshold_per_m2_s\": {\"value\": 1e8, \"ci95\": [9e7, 1.1e8], \"n\": 15}, \"exponent\": 1.5}";
+
+TEST(Forms, PowerTableRateMatchesHandValues) {
+  const entrain::Scheme s = entrain::Scheme::load_buffer(power_table(kTableNodes));
+  const int m = s.material("all-new");
+  entrain_material_params p{};
+  ASSERT_EQ(entrain_scheme_material_params(s.get(), m, &p, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(p.rate_form, 3);
+  EXPECT_TRUE(std::isnan(p.xi));
+  auto ut = [](double d, double T) { return T * std::sqrt(9.8 * d); };
+  auto near = [](double a, double b) { EXPECT_NEAR(a, b, 1e-12 * b) << a << " vs " << b; };
+  // At a node (nodes given in any order): 1e6 * 1.5^4.
+  near(s.rate(m, 2e-4, 1.5 * ut(2e-4, 5), ut(2e-4, 5)), 1e6 * std::pow(1.5, 4.0));
+  near(s.rate(m, 4e-4, 1.5 * ut(4e-4, 20), ut(4e-4, 20)), 4e7 * std::pow(1.5, 2.0));
+  // Between the levels at 200 um, T = 10 (halfway in ln T): N_t = 1e7, b = 2.75.
+  near(s.rate(m, 2e-4, 2.0 * ut(2e-4, 10), ut(2e-4, 10)), 1e7 * std::pow(2.0, 2.75));
+  // Between the diameters at T = 5, d = sqrt(2e-4 * 4e-4) (halfway in ln d): the d-scaling of
+  // lambda cancels, N_t = sqrt(1e6 * 5e5), b = 4.25.
+  const double dm = std::sqrt(2e-4 * 4e-4);
+  near(s.rate(m, dm, 1.25 * ut(dm, 5), ut(dm, 5)), std::sqrt(5e11) * std::pow(1.25, 4.25));
+  // Beyond the levels, T = 40 at 200 um (1.5 times the span in ln T): N_t = 1e9, b = 0.25.
+  near(s.rate(m, 2e-4, 1.6 * ut(2e-4, 40), ut(2e-4, 40)), 1e9 * std::pow(1.6, 0.25));
+  EXPECT_EQ(s.rate(m, 2e-4, ut(2e-4, 5), ut(2e-4, 5)), 0.0);  // zero at the threshold
+  entrain_error e{};
+  double r = 0.0;
+  EXPECT_EQ(entrain_rate(s.get(), m, 2e-4, 0.6, 0.0, &r, &e), ENTRAIN_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(e.message).find("power-table"), std::string::npos) << e.message;
+  // The count kernel uses the same law: at u* = 0.6, u*t = 0.4, d = 200 um (T = 9.035).
+  expect_count_means(s, m, s.rate(m, 2e-4, 0.6, 0.4) * 1e-10);
+  // A node's fitted value keeps its interval, under its pointer.
+  entrain_fit_info fi{};
+  ASSERT_EQ(entrain_scheme_fit_info(s.get(), m, "/rate/nodes/3/rate_at_threshold_per_m2_s", &fi, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(fi.ci95_hi, 1.1e8);
+  EXPECT_EQ(fi.n, 15);
+  // One node is a power law everywhere.
+  const entrain::Scheme one = entrain::Scheme::load_buffer(power_table(
+      "{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 4.0}"));
+  near(one.rate(m, 3e-4, 0.9, 0.6), 1e6 * std::pow(1.5, 4.0) * std::pow(2e-4 / 3e-4, 2.5));
+}
+
+TEST(Forms, PowerTableRefusesBadNodes) {
+  const std::string node = "{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 4.0}";
+  struct Case {
+    std::string nodes, pointer, says;
+    entrain_status st;
+  };
+  const Case cases[] = {
+      {"", "/materials/all-new/rate/nodes", "1 to 4096", ENTRAIN_ERR_OUT_OF_RANGE},
+      {node + "," + node, "/materials/all-new/rate/nodes/1", "same diameter and threshold", ENTRAIN_ERR_OUT_OF_RANGE},
+      {"{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 11}",
+       "/materials/all-new/rate/nodes/0/exponent", "10", ENTRAIN_ERR_OUT_OF_RANGE},
+      {"{\"d_m\": 0.5, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 4}",
+       "/materials/all-new/rate/nodes/0/d_m", "diameter", ENTRAIN_ERR_OUT_OF_RANGE},
+      {"{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 0, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 4}",
+       "/materials/all-new/rate/nodes/0/threshold_over_sqrt_gd", "threshold", ENTRAIN_ERR_OUT_OF_RANGE},
+      {"{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 5, \"exponent\": 4}",
+       "/materials/all-new/rate/nodes/0/rate_at_threshold_per_m2_s", "rate at the threshold", ENTRAIN_ERR_MISSING_FIELD},
+      {"{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 4, \"xi\": 1}",
+       "/materials/all-new/rate/nodes/0/xi", "", ENTRAIN_ERR_UNKNOWN_FIELD},
+  };
+  for (const Case& c : cases) {
+    Loaded bad(power_table(c.nodes));
+    EXPECT_EQ(bad.st, c.st) << c.nodes << ": " << bad.e.message;
+    EXPECT_EQ(std::string(bad.e.json_pointer), c.pointer) << bad.e.message;
+    EXPECT_NE(std::string(bad.e.message).find(c.says), std::string::npos) << bad.e.message;
+  }
+}
+
 TEST(Forms, SeedFormsInVersion2GiveVersion1Bits) {
   const entrain::Scheme v2 = entrain::Scheme::load_file(kFormsPath);
   std::string v1 = slurp(kFormsPath);
