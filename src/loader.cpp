@@ -2,7 +2,6 @@
 // validates every field and converts each accepted parameterization to the internal form.
 // Fields are read with the shared helpers of common/json_fields.hpp; their FieldError becomes
 // a Failure carrying the runtime's status code (include/entrain/status.def) and the pointer.
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -266,9 +265,8 @@ void parse_cohesion(const json& j, const std::string& ptr, entrain_material_para
   }
 }
 
-// The power table's nodes (rate form 3, src/physics.hpp): each {d_m, threshold_over_sqrt_gd,
-// rate_at_threshold_per_m2_s, exponent}, in any order, no two at the same (d, T); stored by
-// diameter, then by T, with lambda = ln(N_t d^2 sqrt(d/g)).
+// The power table's nodes (rate form 3, common/rate_table.hpp): each {d_m, threshold_over_sqrt_gd,
+// rate_at_threshold_per_m2_s, exponent}, in any order, no two at the same (d, T).
 void parse_rate_table(const Section& r, Material& m, Fits& fits) {
   const json& nodes = need(r.o, r.ptr, "nodes", "an array of 1 to " + std::to_string(ranges::kMaxRateTableNodes) +
                                                     " nodes {d_m, threshold_over_sqrt_gd, rate_at_threshold_per_m2_s, exponent}");
@@ -277,35 +275,26 @@ void parse_rate_table(const Section& r, Material& m, Fits& fits) {
     fail(nodes.is_array() ? ENTRAIN_ERR_OUT_OF_RANGE : ENTRAIN_ERR_WRONG_TYPE, np,
          "expected an array of 1 to " + std::to_string(ranges::kMaxRateTableNodes) + " nodes, found " +
              (nodes.is_array() ? std::to_string(nodes.size()) + " nodes" : std::string(json_type_name(nodes))));
-  const double g = m.p.constants.gravity_m_s2;
-  struct Node {
-    double d, ln_T, lambda, exponent;
-    std::string ptr;
-  };
-  std::vector<Node> all;
+  std::vector<common::RateNode> all;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const std::string ip = np + "/" + std::to_string(i);
     expect_object(nodes[i], ip, "a rate table node");
     check_keys(nodes[i], ip, {"d_m", "threshold_over_sqrt_gd", "rate_at_threshold_per_m2_s", "exponent"});
-    const double d = number(nodes[i], ip, "d_m", common::ranges::kDiameter_m, "the node's diameter (m)");
-    const double T = number(nodes[i], ip, "threshold_over_sqrt_gd", ranges::kRateTableThreshold,
-                            "the node's threshold u*t / sqrt(g d)");
-    const double n_t = fits.get(nodes[i], ip, "rate_at_threshold_per_m2_s", ranges::kRateAtThreshold_per_m2_s,
-                                "the node's rate at the threshold (m^-2 s^-1)");
-    const double b = fits.get(nodes[i], ip, "exponent", ranges::kRateTableExponent, "the node's power of u*/u*t");
-    all.push_back({d, std::log(T), std::log(n_t) + 2.0 * std::log(d) + 0.5 * std::log(d / g), b, ip});
+    common::RateNode n{};
+    n.d_m = number(nodes[i], ip, "d_m", common::ranges::kDiameter_m, "the node's diameter (m)");
+    n.threshold_over_sqrt_gd = number(nodes[i], ip, "threshold_over_sqrt_gd", ranges::kRateTableThreshold,
+                                      "the node's threshold u*t / sqrt(g d)");
+    n.rate_at_threshold_per_m2_s = fits.get(nodes[i], ip, "rate_at_threshold_per_m2_s",
+                                            ranges::kRateAtThreshold_per_m2_s,
+                                            "the node's rate at the threshold (m^-2 s^-1)");
+    n.exponent = fits.get(nodes[i], ip, "exponent", ranges::kRateTableExponent, "the node's power of u*/u*t");
+    all.push_back(n);
   }
-  std::stable_sort(all.begin(), all.end(), [](const Node& a, const Node& b) {
-    return a.d < b.d || (a.d == b.d && a.ln_T < b.ln_T);
-  });
-  RateTable& t = m.rate_table;
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    if (i > 0 && all[i].d == all[i - 1].d && all[i].ln_T == all[i - 1].ln_T)
-      fail(ENTRAIN_ERR_OUT_OF_RANGE, all[i].ptr,
-           "two nodes at the same diameter and threshold (" + all[i - 1].ptr + " and this one)");
-    if (t.diameters.empty() || all[i].d != all[i - 1].d) t.diameters.push_back({std::log(all[i].d), {}});
-    t.diameters.back().levels.push_back({all[i].ln_T, all[i].lambda, all[i].exponent});
-  }
+  std::size_t dup = 0;
+  m.rate_table = common::rate_table(all, m.p.constants.gravity_m_s2, &dup);
+  if (m.rate_table.diameters.empty())
+    fail(ENTRAIN_ERR_OUT_OF_RANGE, np + "/" + std::to_string(dup),
+         "two nodes at the same diameter and threshold (this one and an earlier one)");
 }
 
 // Version 1: Eq. 13 ("law": "shao_2008"). Version 2: a named form, Eq. 13 itself

@@ -2,11 +2,10 @@
 #pragma once
 
 #include <cmath>
-#include <cstddef>
 #include <limits>
-#include <vector>
 
 #include "common/constants.hpp"
+#include "common/rate_table.hpp"
 #include "entrain/entrain.h"
 
 namespace entrain::detail {
@@ -68,57 +67,9 @@ inline double rate_per_m2_s(double xi, double u_star, double u_star_t, double d)
   return xi * ((u_star - u_star_t) * (u_star + u_star_t) / u_star) / (d * d * d);
 }
 
-// Rate form 3, power-table: the rate at each node of a campaign (a diameter d and a dimensionless
-// threshold T = u*t / sqrt(g d), one per cohesion level), N_e = N_t (u*/u*t)^b above the
-// threshold, with N_t the node's rate at the threshold and b its power. Between and beyond the
-// nodes lambda = ln(N_t d^2 sqrt(d/g)) (the rate in grains per d^2 per sqrt(d/g)) and b are
-// linear in ln T along each diameter's nodes, then linear in ln d between diameters; outside
-// the nodes the end pair extrapolates, and a single node is constant.
-struct RateTable {
-  struct Level {
-    double ln_T, lambda, exponent;
-  };
-  struct Diameter {
-    double ln_d;
-    std::vector<Level> levels;  // ln_T strictly increasing
-  };
-  std::vector<Diameter> diameters;  // ln_d strictly increasing
-};
-
-// The pair of entries that brackets x (the end pair outside them) and x's fraction between
-// them; one entry gives (0, 0, 0).
-template <class Key>
-inline void bracket(std::size_t n, const Key& key, double x, std::size_t& i0, std::size_t& i1, double& f) {
-  i0 = i1 = 0;
-  f = 0.0;
-  if (n < 2) return;
-  i1 = 1;
-  while (i1 + 1 < n && key(i1) < x) ++i1;
-  i0 = i1 - 1;
-  f = (x - key(i0)) / (key(i1) - key(i0));
-}
-
-inline double rate_power_table(const RateTable& t, double g, double u_star, double u_star_t, double d) {
-  if (!(u_star > u_star_t)) return 0.0;
-  if (!(u_star_t > 0.0) || t.diameters.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const double ln_T = std::log(u_star_t / std::sqrt(g * d));
-  auto along = [ln_T](const RateTable::Diameter& dd, double& lambda, double& b) {
-    std::size_t i0, i1;
-    double f;
-    bracket(dd.levels.size(), [&](std::size_t i) { return dd.levels[i].ln_T; }, ln_T, i0, i1, f);
-    const RateTable::Level &a = dd.levels[i0], &c = dd.levels[i1];
-    lambda = a.lambda + f * (c.lambda - a.lambda);
-    b = a.exponent + f * (c.exponent - a.exponent);
-  };
-  std::size_t j0, j1;
-  double f;
-  bracket(t.diameters.size(), [&](std::size_t j) { return t.diameters[j].ln_d; }, std::log(d), j0, j1, f);
-  double l0, b0, l1, b1;
-  along(t.diameters[j0], l0, b0);
-  along(t.diameters[j1], l1, b1);
-  const double lambda = l0 + f * (l1 - l0), b = b0 + f * (b1 - b0);
-  return std::exp(lambda) / (d * d * std::sqrt(d / g)) * std::pow(u_star / u_star_t, b);
-}
+// Rate form 3, power-table (common/rate_table.hpp): the rate at each node of a campaign.
+using common::RateTable;
+using common::rate_power_table;
 
 // The material's rate form: Eq. 13 (form 0, the function above, bit for bit) or the version 2
 // form eq13-ratio-power, Eq. 13 times (u*/u*t)^m: zero at and below the threshold, continuous
