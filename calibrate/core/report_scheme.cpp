@@ -198,6 +198,32 @@ std::string law_name(fit::Law l) {
   return "";
 }
 
+// The power table's nodes: where each sits (d, F_phi, T = u*t / sqrt(g d) of the selected
+// threshold law), its rate at the threshold and its power of u*/u*t, with their intervals.
+void summary_rate_table(std::ostringstream& md, const fit::FormCandidate& c) {
+  auto value = [&](const std::string& name) -> const fit::Estimate* {
+    for (const auto& p : c.params)
+      if (p.name == name) return &p.estimate;
+    return nullptr;
+  };
+  auto with_ci = [](const fit::Estimate& e) {
+    return std::isfinite(e.ci.lo) ? g(e.value) + " [" + g(e.ci.lo) + ", " + g(e.ci.hi) + "]" : g(e.value);
+  };
+  md << "power-table nodes:\n\n| d (um) | F_phi (G) | u*t / sqrt(g d) | N_t (m^-2 s^-1) [95%] | power of u*/u*t [95%] |\n"
+        "|---|---|---|---|---|\n";
+  for (std::size_t i = 0;; ++i) {
+    const std::string at = "nodes/" + std::to_string(i) + "/";
+    const fit::Estimate* d = value(at + "d_m");
+    if (!d) break;
+    const fit::Estimate &n_t = *value(at + "rate_at_threshold_per_m2_s"), &b = *value(at + "exponent");
+    md << "| " << g(d->value * 1e6) << " | " << g(value(at + "cohesion_G")->value) << " | "
+       << g(value(at + "threshold_over_sqrt_gd")->value) << " | "
+       << (std::isfinite(n_t.value) ? with_ci(n_t) : "not determined") << " | "
+       << (std::isfinite(b.value) ? with_ci(b) : "not determined") << " |\n";
+  }
+  md << "\n";
+}
+
 void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf) {
   md << "## Form comparison\n\n"
         "Each candidate fitted by maximum likelihood to the campaign; held-out error leaving one physical bed out "
@@ -213,7 +239,10 @@ void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf) {
       for (std::size_t j = 0; j < ls.candidates.size(); ++j) {
         const fit::FormCandidate& c = ls.candidates[j];
         std::string ps;
-        for (const auto& p : c.params) ps += (ps.empty() ? "" : ", ") + p.name + " = " + g(p.estimate.value);
+        if (c.form == "power-table")
+          ps = std::to_string(c.k / 2) + " nodes (below)";
+        else
+          for (const auto& p : c.params) ps += (ps.empty() ? "" : ", ") + p.name + " = " + g(p.estimate.value);
         md << "| " << c.form << " | " << (c.identifiable ? ps : "not determined") << " | " << c.k << " | " << c.n << " | "
            << g(c.log_likelihood, 6) << " | " << g(c.aic, 6) << " | " << g(c.bic, 6) << " | " << g(c.dispersion, 3) << " | "
            << g(c.heldout_bed) << " | "
@@ -221,6 +250,8 @@ void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf) {
            << (j == ls.selected ? "selected" : "") << " |\n";
       }
       md << "\n";
+      for (const fit::FormCandidate& c : ls.candidates)
+        if (c.form == "power-table" && c.identifiable) summary_rate_table(md, c);
     }
 }
 

@@ -1,5 +1,6 @@
 #include "calibrate/core/scheme_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -140,10 +141,30 @@ json threshold_v2(const fit::MaterialFit& m) {
   return t;
 }
 
+// The power table's determined nodes (fit: rate_table_model): where each sits, its rate at the
+// threshold and its power, with their intervals (the count n of a node's points is not kept).
+json rate_table_v2(const std::string& material, const fit::FormCandidate& c) {
+  json nodes = json::array();
+  for (std::size_t i = 0;; ++i) {
+    const std::string at = "nodes/" + std::to_string(i) + "/";
+    if (std::none_of(c.params.begin(), c.params.end(), [&](const fit::FormParameter& p) { return p.name.rfind(at, 0) == 0; }))
+      break;
+    fit::Estimate n_t = param(c, at + "rate_at_threshold_per_m2_s"), b = param(c, at + "exponent");
+    if (!std::isfinite(n_t.value) || !std::isfinite(b.value)) continue;
+    n_t.samples = b.samples = 0;
+    nodes.push_back({{"d_m", param(c, at + "d_m").value},
+                     {"threshold_over_sqrt_gd", param(c, at + "threshold_over_sqrt_gd").value},
+                     {"rate_at_threshold_per_m2_s", fitted(material, "a rate table node's rate at the threshold", n_t)},
+                     {"exponent", fitted(material, "a rate table node's power", b)}});
+  }
+  return {{"form", c.form}, {"nodes", nodes}};
+}
+
 json rate_v2(const fit::MaterialFit& m) {
   if (m.forms.laws.empty()) return {{"form", "shao-2008-eq13"}, {"xi", fitted(m.material, "xi", m.xi)}};
   const fit::FormCandidate& c = m.forms.selected(fit::Law::rate);
   if (c.form == "shao-2008-eq13") return {{"form", c.form}, {"xi", fitted(m.material, "xi", param(c, "xi"))}};
+  if (c.form == "power-table") return rate_table_v2(m.material, c);
   json r{{"form", c.form}, {"xi", fitted(m.material, "xi", param(c, "xi"))}, {"m", fitted(m.material, "m", param(c, "m"))}};
   if (c.form == "eq13-threshold-power") r["q"] = fitted(m.material, "q", param(c, "q"));
   return r;

@@ -18,6 +18,7 @@
 #include "calibrate/fit/stats.hpp"
 #include "common/constants.hpp"
 #include "common/hash.hpp"
+#include "common/rate_table.hpp"
 #include "common/range.hpp"
 
 namespace entrain::cal::fit {
@@ -640,6 +641,111 @@ Model alpha_model(bool weibull) {
   return m;
 }
 
+// ---- rate: the power table (common/rate_table.hpp), a power law at each (d, F_phi) -------------
+
+// The table's nodes: every (diameter, cohesion) of the campaign, in order, each with one of its
+// bed records (the selected threshold law's prediction there is the node's threshold).
+struct TableNodes {
+  std::vector<std::pair<double, double>> keys;
+  std::vector<const BedRecord*> example;
+};
+
+TableNodes table_nodes(const Beds& beds) {
+  std::map<std::pair<double, double>, const BedRecord*> m;
+  for (const BedRecord* b : beds) m.emplace(std::make_pair(b->diameter_m, b->cohesion_G), b);
+  TableNodes t;
+  for (const auto& [k, b] : m) {
+    t.keys.push_back(k);
+    t.example.push_back(b);
+  }
+  return t;
+}
+
+// Per node five values: d_m, cohesion_G and T = u*t / sqrt(g d) (where the node sits), then the
+// fitted rate at the threshold N_t and power b, NaN where the beds do not determine them.
+constexpr std::size_t kNodeValues = 5;
+
+// Each node's N_t and b by Poisson likelihood of its rate points above the threshold:
+// ln mu = ln E + ln N_t + b ln(u*/u*t) (stats: fit_poisson_line). A node whose points do not
+// determine a power, or whose power leaves the scheme's range, stays NaN.
+Params fit_rate_table(const Beds& beds, const TableNodes& nodes, const ThresholdOf& ut_of, double g) {
+  Params p;
+  for (std::size_t i = 0; i < nodes.keys.size(); ++i) {
+    const auto [d, coh] = nodes.keys[i];
+    Beds at;
+    for (const BedRecord* b : beds)
+      if (b->diameter_m == d && b->cohesion_G == coh) at.push_back(b);
+    std::vector<PoissonCount> counts;
+    std::vector<double> x;
+    for (const RateDatum& q : rate_data(at, ut_of, g)) {
+      counts.push_back({q.count, q.exposure});
+      x.push_back(std::log(q.u / q.ut));
+    }
+    double n_t = kNaN, b = kNaN;
+    try {
+      const PoissonLineFit f = fit_poisson_line(counts, x);
+      if (common::Range::closed(kExponentLo, kExponentHi).contains(f.b)) {
+        n_t = std::exp(f.a);
+        b = f.b;
+      }
+    } catch (const std::exception&) {
+      // fewer than two u* above the threshold, or no counts: the node is not determined
+    }
+    p.insert(p.end(), {d, coh, ut_of(*nodes.example[i]) / std::sqrt(g * d), n_t, b});
+  }
+  return p;
+}
+
+std::size_t determined_nodes(const Params& p) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + kNodeValues <= p.size(); i += kNodeValues) n += std::isfinite(p[i + 3]) ? 1 : 0;
+  return n;
+}
+
+common::RateTable table_of(const Params& p, double g) {
+  std::vector<common::RateNode> nodes;
+  for (std::size_t i = 0; i + kNodeValues <= p.size(); i += kNodeValues)
+    if (std::isfinite(p[i + 3])) nodes.push_back({p[i], p[i + 2], p[i + 3], p[i + 4]});
+  return common::rate_table(nodes, g);
+}
+
+Model rate_table_model(const Beds& all, const ThresholdOf& ut_of, double g) {
+  const TableNodes nodes = table_nodes(all);
+  Model m;
+  m.form = "power-table";
+  for (std::size_t i = 0; i < nodes.keys.size(); ++i)
+    for (const char* v : {"d_m", "cohesion_G", "threshold_over_sqrt_gd", "rate_at_threshold_per_m2_s", "exponent"})
+      m.names.push_back("nodes/" + std::to_string(i) + "/" + v);
+  m.fit = [nodes, ut_of, g](const Beds& b) { return fit_rate_table(b, nodes, ut_of, g); };
+  m.k = [fit = m.fit](const Beds& b) { return static_cast<int>(2 * determined_nodes(fit(b))); };
+  m.identifiable = [fit = m.fit](const Beds& b) { return determined_nodes(fit(b)) > 0; };
+  // The mean count of every rate point above the threshold under the table `p`.
+  auto means = [ut_of, g](const Params& p, const Beds& b, const std::function<void(const RateDatum&, double)>& use) {
+    const common::RateTable t = table_of(p, g);
+    for (const RateDatum& q : rate_data(b, ut_of, g)) use(q, q.exposure * common::rate_power_table(t, g, q.u, q.ut, q.d));
+  };
+  m.loglik = [means](const Params& p, const Beds& b) {
+    Score s;
+    means(p, b, [&](const RateDatum& q, double mu) {
+      s += Score{q.count * std::log(mu) - mu - std::lgamma(q.count + 1.0), 1};
+    });
+    return s;
+  };
+  m.pearson = [means](const Params& p, const Beds& b) {
+    Score s;
+    means(p, b, [&](const RateDatum& q, double mu) { s += Score{(q.count - mu) * (q.count - mu) / mu, 1}; });
+    return s;
+  };
+  m.loss = [means](const Params& p, const Beds& b) {
+    Score s;
+    means(p, b, [&](const RateDatum& q, double mu) {
+      s += Score{2.0 * ((q.count > 0.0 ? q.count * std::log(q.count / mu) : 0.0) - (q.count - mu)), 1};
+    });
+    return s;
+  };
+  return m;
+}
+
 // ---- held-out splits, bootstrap, selection ------------------------------------------------------
 
 using SplitKey = std::function<std::string(const BedRecord&, std::size_t)>;
@@ -753,7 +859,8 @@ void bootstrap_intervals(const Model& m, const Beds& beds, const FitOptions& o, 
     }
     if (!m.identifiable(pick)) continue;
     const Params p = m.fit(pick);
-    for (std::size_t i = 0; i < cols.size(); ++i) cols[i].push_back(p[i]);
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      if (std::isfinite(p[i])) cols[i].push_back(p[i]);  // a table node the replicate misses
   }
   for (std::size_t i = 0; i < cols.size(); ++i) {
     Estimate& e = c.params[i].estimate;
@@ -860,7 +967,8 @@ FormSelection select_forms(const std::vector<const BedRecord*>& beds, const FitO
   const ThresholdOf ut_of = threshold_of(s.laws[0].candidates[s.laws[0].selected], o);
   s.laws.push_back(select_law(Law::rate,
                               {rate_model(RateForm::eq13, ut_of, o.g_m_s2), rate_model(RateForm::ratio_power, ut_of, o.g_m_s2),
-                               rate_model(RateForm::threshold_power, ut_of, o.g_m_s2)},
+                               rate_model(RateForm::threshold_power, ut_of, o.g_m_s2),
+                               rate_table_model(beds, ut_of, o.g_m_s2)},
                               "Poisson deviance per held-out rate point above the selected threshold law", beds, o,
                               rule));
   s.laws.push_back(select_law(Law::takeoff_speed, {speed_model(o, false), speed_model(o, true)},

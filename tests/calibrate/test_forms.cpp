@@ -3,6 +3,7 @@
 // and the held-out selection picks the form the data came from.
 #include "calibrate/fit/form_select.hpp"
 #include "calibrate/fit/stats.hpp"
+#include "common/rate_table.hpp"
 #include "tests/calibrate/gsl_rng.hpp"
 
 #include <gsl/gsl_randist.h>
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +33,9 @@ struct Truth {
   double xi = 5e-3, m = 1.5;
   double q = 0.0;  // eq13-threshold-power's exponent (with ratio_rate)
   double exposure_m2_s = 2e-6;  // area x window: counts of some hundreds
+  // A rate with its own law at every cohesion level (N_t at 200 um, power b), no global form:
+  // N_e = N_t (200 um / d)^2.5 (u*/u*t)^b; used when not empty.
+  std::map<double, std::pair<double, double>> level_law;
   bool weibull_speed = false, weibull_alpha = false;
   double speed_a = 0.1, speed_b = 0.25, speed_sigma_ln = 0.25, speed_k = 3.0;
   double alpha_median = 0.2, alpha_sigma_ln = 0.7, alpha_scale = 0.3, alpha_k = 1.6;
@@ -45,7 +50,11 @@ double true_threshold(const Truth& t, double d, double coh) {
   return t.A_N * fit::shao_lu_regressor(d, kRhoP, coh, kRhoF, kG);
 }
 
-double true_rate(const Truth& t, double u, double ut, double d) {
+double true_rate(const Truth& t, double u, double ut, double d, double coh) {
+  if (!t.level_law.empty()) {
+    const auto [n_t, b] = t.level_law.at(coh);
+    return u > ut ? n_t * std::pow(2e-4 / d, 2.5) * std::pow(u / ut, b) : 0.0;
+  }
   return fit::rate_threshold_power(t.xi, t.ratio_rate ? t.m : 0.0, t.q, u, ut, d, kG);
 }
 
@@ -67,7 +76,7 @@ fit::BedRecord record(const Truth& t, double d, double coh, int repeat, gsl_rng*
   for (double level : {1.3, 1.7, 2.2}) {
     fit::RatePoint p;
     p.u_star_m_s = level * ut;
-    const double n = double(gsl_ran_poisson(r, t.exposure_m2_s * true_rate(t, p.u_star_m_s, ut, d)));
+    const double n = double(gsl_ran_poisson(r, t.exposure_m2_s * true_rate(t, p.u_star_m_s, ut, d, coh)));
     p.rate_per_m2_s = n / t.exposure_m2_s;
     p.rate_sigma_per_m2_s = std::sqrt(std::max(n, 1.0)) / t.exposure_m2_s;
     const double med = t.speed_a + t.speed_b * p.u_star_m_s;
@@ -218,6 +227,52 @@ TEST(FormSelection, SelectsTheThresholdPowerWhenTheRateGrowsWithTheHold) {
   for (const auto& p : c.params) {
     EXPECT_LE(p.estimate.ci.lo, p.estimate.value) << p.name;
     EXPECT_GE(p.estimate.ci.hi, p.estimate.value) << p.name;
+  }
+}
+
+// Rates whose power of u*/u*t and rate at the threshold change from level to level as the
+// DEM's do (4.5 without a bond, 1.6-1.8 at 2-10 G, 0.9 at 30 G) follow no global form: the
+// power table is selected, its nodes recover each level's law, and the fitted table reproduces
+// the truth at the nodes.
+TEST(FormSelection, SelectsThePowerTableWhereEachLevelHasItsOwnLaw) {
+  Truth t;
+  t.power_threshold = true;
+  t.n_phi = 0.6;
+  t.exposure_m2_s = 1e-4;  // counts of tens to thousands, as the DEM's
+  t.level_law = {{0.0, {2e6, 4.5}}, {2.0, {5e7, 1.6}}, {10.0, {3e8, 1.8}}, {30.0, {1e9, 0.9}}};
+  const auto beds = campaign(t, {0.0, 2.0, 10.0, 30.0}, 5, 15, {2e-4, 4e-4});
+  const fit::FormSelection s = select(beds);
+  const auto& rate = law(s, fit::Law::rate);
+  ASSERT_EQ(rate.candidates[rate.selected].form, "power-table") << rate.reason;
+  const auto& c = rate.candidates[rate.selected];
+  EXPECT_EQ(c.k, 16);  // 2 diameters x 4 levels, two parameters each
+  EXPECT_LT(c.heldout_bed, rate.candidates[2].heldout_bed);
+  std::vector<entrain::common::RateNode> nodes;
+  for (int i = 0; i < 8; ++i) {
+    const std::string at = "nodes/" + std::to_string(i) + "/";
+    const double d = param(c, at + "d_m"), coh = param(c, at + "cohesion_G");
+    const double b = param(c, at + "exponent");
+    EXPECT_NEAR(b, t.level_law.at(coh).second, 0.3) << d << " m, " << coh << " G";
+    nodes.push_back({d, param(c, at + "threshold_over_sqrt_gd"), param(c, at + "rate_at_threshold_per_m2_s"), b});
+    for (const auto& p : c.params)
+      if (p.name == at + "exponent" || p.name == at + "rate_at_threshold_per_m2_s") {
+        EXPECT_LE(p.estimate.ci.lo, p.estimate.value) << p.name;
+        EXPECT_GE(p.estimate.ci.hi, p.estimate.value) << p.name;
+      }
+  }
+  // At 1.7 times each node's threshold the table gives the truth there to within 15% (the
+  // node's threshold is the fitted law's, a few percent from the truth's).
+  const entrain::common::RateTable table = entrain::common::rate_table(nodes, kG);
+  for (const auto& n : nodes) {
+    const double ut = n.threshold_over_sqrt_gd * std::sqrt(kG * n.d_m);
+    double coh = 0.0;
+    for (int i = 0; i < 8; ++i)
+      if (param(c, "nodes/" + std::to_string(i) + "/d_m") == n.d_m &&
+          param(c, "nodes/" + std::to_string(i) + "/threshold_over_sqrt_gd") == n.threshold_over_sqrt_gd)
+        coh = param(c, "nodes/" + std::to_string(i) + "/cohesion_G");
+    const double truth = true_rate(t, 1.7 * ut, true_threshold(t, n.d_m, coh), n.d_m, coh);
+    EXPECT_NEAR(entrain::common::rate_power_table(table, kG, 1.7 * ut, ut, n.d_m), truth, 0.15 * truth)
+        << n.d_m << " m, " << coh << " G";
   }
 }
 
