@@ -226,18 +226,26 @@ void parse_threshold(const json& j, const std::string& ptr, int version, Materia
   m.p.threshold_c_phi = kNaN;
   m.p.threshold_n_phi = kNaN;
   m.p.threshold_p_d = 0.0;
+  m.p.threshold_p_d0 = 0.0;
   if (version == 1) {
     check_keys(t.o, t.ptr, {"law", "A_N"});
     choice(t.o, t.ptr, "law", {"shao_lu_2000"});
   } else {
-    m.p.threshold_form = choice(t.o, t.ptr, "form", {"jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power"});
+    m.p.threshold_form = choice(t.o, t.ptr, "form",
+                                {"jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power", "eq12-diameter-powers"});
     if (m.p.threshold_form == 0) {
       check_keys(t.o, t.ptr, {"form", "A_N"});
     } else {
       if (m.p.threshold_form == 1) {
         check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi"});
       } else {
-        check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi", "p_d"});
+        if (m.p.threshold_form == 2) {
+          check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi", "p_d"});
+        } else {
+          check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi", "p_d", "p_d0"});
+          m.p.threshold_p_d0 = fits.get(t.o, t.ptr, "p_d0", ranges::kThresholdDiameterExponent,
+                                        "the cohesionless term's own diameter exponent p_d0 of (d / 1 mm)^(2 p_d0)");
+        }
         m.p.threshold_p_d =
             fits.get(t.o, t.ptr, "p_d", ranges::kThresholdDiameterExponent, "the diameter exponent p_d of (d / 1 mm)");
       }

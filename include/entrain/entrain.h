@@ -147,7 +147,8 @@ typedef struct entrain_material_params {
   double alpha_median_rad, alpha_sigma_ln;
   double beta_mean_rad, beta_std_rad;
   /* Format version 2 forms (docs/scheme-format.md); a version 1 file gives form 0 / shape 0. */
-  int threshold_form;              /* 0: Eq. 12 (jia-wang-eq12); 1: eq12-cohesion-power; 2: eq12-diameter-power */
+  int threshold_form;              /* 0: Eq. 12 (jia-wang-eq12); 1: eq12-cohesion-power; 2: eq12-diameter-power;
+                                      3: eq12-diameter-powers */
   double threshold_c_phi, threshold_n_phi; /* form 1: u*t^2 = A_N^2 ((rho_p-rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi) */
   int rate_form;                   /* 0: Eq. 13 (shao-2008-eq13); 1: Eq. 13 times (u* / u*t)^m (eq13-ratio-power);
                                       2: form 1 times (u*t / sqrt(g d))^q (eq13-threshold-power);
@@ -159,7 +160,8 @@ typedef struct entrain_material_params {
   double alpha_weibull_scale_rad, alpha_weibull_k;
   double launch_reference_height_d; /* height of the launch point above the bed surface, in d */
   double rate_q;                   /* rate form 2's exponent q of (u*t / sqrt(g d)) */
-  double threshold_p_d;            /* threshold form 2: form 1 times (d / 1 mm)^p_d */
+  double threshold_p_d;            /* threshold forms 2, 3: form 1 times (d / 1 mm)^p_d */
+  double threshold_p_d0;           /* threshold form 3: form 2 with the root's cohesionless 1 replaced by (d / 1 mm)^(2 p_d0) */
 } entrain_material_params;
 
 /* ---- version --------------------------------------------------------------------------- */

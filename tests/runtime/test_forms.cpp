@@ -154,6 +154,42 @@ TEST(Forms, DiameterPowerThresholdMatchesHandValues) {
   EXPECT_NE(std::string(missing.e.message).find("p_d"), std::string::npos) << missing.e.message;
 }
 
+// eq12-diameter-powers: the diameter power with the cohesionless 1 in the root replaced by
+// (d / 1 mm)^(2 p_d0); p_d0 = 0 is eq12-diameter-power bit for bit.
+TEST(Forms, DiameterPowersThresholdMatchesHandValues) {
+  auto with_p = [](const std::string& form, const std::string& extra) {
+    std::string t = forms_with("\"form\": \"eq12-cohesion-power\"", "\"form\": \"" + form + "\"");
+    const auto pos = t.find("\"n_phi\": 0.5");
+    t.replace(pos, 12, "\"n_phi\": 0.5, \"p_d\": 0.5" + extra);
+    return t;
+  };
+  const entrain::Scheme s = entrain::Scheme::load_buffer(with_p("eq12-diameter-powers", ", \"p_d0\": 0.25"));
+  const int m = s.material("all-new");
+  entrain_material_params p{};
+  ASSERT_EQ(entrain_scheme_material_params(s.get(), m, &p, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(p.threshold_form, 3);
+  EXPECT_EQ(p.threshold_p_d0, 0.25);
+  // By hand (Python): 0.2 sqrt(B (0.2**0.5 + 0.9 F**0.5)) 0.2**0.5, B = (2650 - 1.225) / 1.225 9.8 2e-4,
+  // at the scheme's default F = 2 G and at F = 0.
+  EXPECT_NEAR(s.threshold(m, 2e-4), 0.2414862876034885, 1e-14);
+  EXPECT_NEAR(s.threshold(m, 2e-4, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 0.0), 0.12313599331706848, 1e-14);
+  const entrain::Scheme zero = entrain::Scheme::load_buffer(with_p("eq12-diameter-powers", ", \"p_d0\": 0.0"));
+  const entrain::Scheme two = entrain::Scheme::load_buffer(with_p("eq12-diameter-power", ""));
+  for (double d : {1e-4, 2e-4, 6e-4})
+    for (double f : {0.0, 2.0, 50.0})
+      EXPECT_EQ(zero.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f),
+                two.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f)) << d << " " << f;
+  Loaded bad(with_p("eq12-diameter-powers", ", \"p_d0\": 3.5"));
+  EXPECT_EQ(bad.st, ENTRAIN_ERR_OUT_OF_RANGE);
+  EXPECT_EQ(std::string(bad.e.json_pointer), "/materials/all-new/threshold/p_d0");
+  EXPECT_NE(std::string(bad.e.message).find("[-2, 3]"), std::string::npos) << bad.e.message;
+  Loaded missing(with_p("eq12-diameter-powers", ""));
+  EXPECT_EQ(missing.st, ENTRAIN_ERR_MISSING_FIELD);
+  EXPECT_NE(std::string(missing.e.message).find("p_d0"), std::string::npos) << missing.e.message;
+  Loaded stray(with_p("eq12-diameter-power", ", \"p_d0\": 0.1"));
+  EXPECT_EQ(stray.st, ENTRAIN_ERR_UNKNOWN_FIELD);
+}
+
 // With c_phi = (pi/6) rho_p / (rho_p - rho_f) and n_phi = 1 the generalised form is Eq. 12.
 TEST(Forms, CohesionPowerReducesToEq12) {
   const double c_phi = (entrain::common::kPi / 6.0) * 2650.0 / (2650.0 - 1.225);
