@@ -129,15 +129,17 @@ json threshold_v2(const fit::MaterialFit& m) {
   json an = fitted(m.material, "A_N", param(c, "A_N"));
   an["form"] = "sqrt";
   if (c.form == "jia-wang-eq12") return {{"form", c.form}, {"A_N", an}};
-  const bool diameter_power = c.form == "eq12-diameter-power";
+  const bool diameter_power = c.form == "eq12-diameter-power" || c.form == "eq12-diameter-powers";
+  const bool diameter_powers = c.form == "eq12-diameter-powers";
   // A campaign with one non-zero cohesion level fixes n_phi at 1 (Eq. 12's exponent): k is then
   // one less.
-  const bool n_fitted = c.k == (diameter_power ? 5 : 4);
+  const bool n_fitted = c.k == (diameter_powers ? 6 : (diameter_power ? 5 : 4));
   json t{{"form", c.form},
          {"A_N", an},
          {"c_phi", fitted(m.material, "c_phi", param(c, "c_phi"))},
          {"n_phi", n_fitted ? fitted(m.material, "n_phi", param(c, "n_phi")) : json(param(c, "n_phi").value)}};
   if (diameter_power) t["p_d"] = fitted(m.material, "p_d", param(c, "p_d"));
+  if (diameter_powers) t["p_d0"] = fitted(m.material, "p_d0", param(c, "p_d0"));
   return t;
 }
 

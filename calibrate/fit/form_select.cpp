@@ -1,5 +1,6 @@
 #include "calibrate/fit/form_select.hpp"
 
+#include <gsl/gsl_multimin.h>
 #include <gsl/gsl_rng.h>
 
 #include <algorithm>
@@ -79,9 +80,10 @@ std::size_t distinct(const std::vector<double>& v) {
 
 // ---- threshold (Eq. 12 and its generalisations), log-normal scatter about the law -------------
 
-// The three threshold forms in order of their parameters: Eq. 12 (A_N), the cohesion power
-// (A_N, c_phi, n_phi), and that times (d / 1 mm)^p_d (A_N, c_phi, n_phi, p_d).
-enum class ThresholdForm { eq12, cohesion_power, diameter_power };
+// The four threshold forms in order of their parameters: Eq. 12 (A_N), the cohesion power
+// (A_N, c_phi, n_phi), that times (d / 1 mm)^p_d (A_N, c_phi, n_phi, p_d), and that with the
+// root's cohesionless 1 replaced by (d / 1 mm)^(2 p_d0) (A_N, c_phi, n_phi, p_d, p_d0).
+enum class ThresholdForm { eq12, cohesion_power, diameter_power, diameter_powers };
 
 struct ThresholdPoint {
   double y, buoyant, cohesion_G, eq12_regressor;
@@ -98,15 +100,16 @@ std::vector<ThresholdPoint> threshold_points(const Beds& beds, const FitOptions&
   return p;
 }
 
-// The cohesion forms' least squares reduced to sums over the campaign's cohesion levels: with
-// z = ln u*t - 0.5 ln B and s_k = 0.5 ln(1 + c_phi F_k^n_phi) at level k, the residual of a point
-// is z - s_k - ln A_N (- p_d ln(d / 1 mm)), so at each trial (c_phi, n_phi) the squares need only
-// each level's count and its sums of z and x = ln(d / 1 mm), about their means. The shape
-// searches evaluate the squares thousands of times a fit; this makes each evaluation cost a
-// few transcendentals per level instead of per point.
+// The cohesion forms' least squares reduced to sums over the campaign's (cohesion, diameter)
+// points: with z = ln u*t - 0.5 ln B, x = ln(d / 1 mm) and s_k = 0.5 ln(exp(2 p_d0 x_k) +
+// c_phi F_k^n_phi) at point k (p_d0 = 0 but for eq12-diameter-powers), the residual of a bed
+// record is z - s_k - ln A_N (- p_d x), so at each trial shape the squares need only each
+// point's count and its sums of z and x about their means. The shape searches evaluate the
+// squares thousands of times a fit; this makes each evaluation cost a few transcendentals per
+// point of the campaign instead of per bed record.
 struct ThresholdSums {
   struct Level {
-    double cohesion_G, n, z, x;  // count and sums of z - mean z and x - mean x
+    double cohesion_G, ln_d_rel, n, z, x;  // count and sums of z - mean z and x - mean x
   };
   std::vector<Level> levels;
   double n = 0.0, z_mean = 0.0, x_mean = 0.0, zz = 0.0, xx = 0.0, xz = 0.0;  // centred sums
@@ -115,7 +118,7 @@ struct ThresholdSums {
 
 ThresholdSums threshold_sums(const std::vector<ThresholdPoint>& pts, ThresholdForm f) {
   ThresholdSums t;
-  t.with_diameter = f == ThresholdForm::diameter_power;
+  t.with_diameter = f == ThresholdForm::diameter_power || f == ThresholdForm::diameter_powers;
   t.n = static_cast<double>(pts.size());
   std::vector<double> z(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -123,11 +126,11 @@ ThresholdSums threshold_sums(const std::vector<ThresholdPoint>& pts, ThresholdFo
     t.z_mean += z[i] / t.n;
     t.x_mean += pts[i].ln_d_rel / t.n;
   }
-  std::map<double, std::size_t> level_of;
+  std::map<std::pair<double, double>, std::size_t> level_of;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const double zc = z[i] - t.z_mean, xc = pts[i].ln_d_rel - t.x_mean;
-    const auto [it, fresh] = level_of.emplace(pts[i].cohesion_G, t.levels.size());
-    if (fresh) t.levels.push_back({pts[i].cohesion_G, 0.0, 0.0, 0.0});
+    const auto [it, fresh] = level_of.emplace(std::make_pair(pts[i].cohesion_G, pts[i].ln_d_rel), t.levels.size());
+    if (fresh) t.levels.push_back({pts[i].cohesion_G, pts[i].ln_d_rel, 0.0, 0.0, 0.0});
     ThresholdSums::Level& l = t.levels[it->second];
     l.n += 1.0;
     l.z += zc;
@@ -139,18 +142,19 @@ ThresholdSums threshold_sums(const std::vector<ThresholdPoint>& pts, ThresholdFo
   return t;
 }
 
-// Least squares at the shape parameters (c_phi, n_phi): ln A_N (the mean log residual; with the
+// Least squares at the shape parameters (c_phi, n_phi, p_d0): ln A_N (the mean log residual; with the
 // diameter power, the intercept of the residuals' line in ln(d / 1 mm)), p_d (0 without it) and
 // the residual sum of squares.
 struct ThresholdLs {
   double ln_A_N, p_d, ss;
 };
 
-ThresholdLs threshold_ls(const ThresholdSums& t, double c_phi, double n_phi) {
+ThresholdLs threshold_ls(const ThresholdSums& t, double c_phi, double n_phi, double p_d0 = 0.0) {
   double s_mean = 0.0;
   std::vector<double> s(t.levels.size());
   for (std::size_t k = 0; k < s.size(); ++k) {
-    s[k] = 0.5 * std::log(1.0 + c_phi * std::pow(t.levels[k].cohesion_G, n_phi));
+    const double cohesionless = p_d0 == 0.0 ? 1.0 : std::exp(2.0 * p_d0 * t.levels[k].ln_d_rel);
+    s[k] = 0.5 * std::log(cohesionless + c_phi * std::pow(t.levels[k].cohesion_G, n_phi));
     s_mean += t.levels[k].n * s[k] / t.n;
   }
   // Centred residuals r - mean r = zc - (s_k - mean s): their squares and products with xc.
@@ -179,6 +183,50 @@ double best_c_phi(const ThresholdSums& t, double n) {
   return ss(0.0) < ss(c) ? 0.0 : c;
 }
 
+// eq12-diameter-powers' shape (c_phi, n_phi, p_d0) by Nelder-Mead from eq12-diameter-power's
+// optimum (p_d0 = 0), on ln c_phi (c_phi > 0), n_phi (held at `n` when the campaign cannot fit
+// it) and p_d0, each clamped to the scheme's range; A_N and p_d by least squares at each trial.
+std::array<double, 3> diameter_powers_shape(const ThresholdSums& t, double c, double n, bool fit_n) {
+  auto clamp = [](const gsl_vector* x, bool with_n, double n_fixed) {
+    std::array<double, 3> v{std::exp(std::clamp(gsl_vector_get(x, 0), std::log(1e-6), std::log(1e3))),
+                            with_n ? std::clamp(gsl_vector_get(x, 2), 0.1, 4.0) : n_fixed,
+                            std::clamp(gsl_vector_get(x, 1), -2.0, 3.0)};
+    return v;  // c_phi, n_phi, p_d0
+  };
+  struct Ctx {
+    const ThresholdSums* t;
+    bool fit_n;
+    double n;
+    decltype(clamp)* cl;
+  } ctx{&t, fit_n, n, &clamp};
+  gsl_multimin_function fn;
+  fn.n = fit_n ? 3 : 2;
+  fn.params = &ctx;
+  fn.f = [](const gsl_vector* x, void* p) {
+    const Ctx& k = *static_cast<const Ctx*>(p);
+    const auto v = (*k.cl)(x, k.fit_n, k.n);
+    return threshold_ls(*k.t, v[0], v[1], v[2]).ss;
+  };
+  std::unique_ptr<gsl_vector, void (*)(gsl_vector*)> x(gsl_vector_alloc(fn.n), gsl_vector_free),
+      step(gsl_vector_alloc(fn.n), gsl_vector_free);
+  gsl_vector_set(x.get(), 0, std::log(std::max(c, 1e-4)));
+  gsl_vector_set(x.get(), 1, 0.0);
+  gsl_vector_set(step.get(), 0, 0.5);
+  gsl_vector_set(step.get(), 1, 0.1);
+  if (fit_n) {
+    gsl_vector_set(x.get(), 2, n);
+    gsl_vector_set(step.get(), 2, 0.1);
+  }
+  std::unique_ptr<gsl_multimin_fminimizer, void (*)(gsl_multimin_fminimizer*)> m(
+      gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, fn.n), gsl_multimin_fminimizer_free);
+  gsl_multimin_fminimizer_set(m.get(), &fn, x.get(), step.get());
+  for (int it = 0; it < 5000; ++it) {
+    if (gsl_multimin_fminimizer_iterate(m.get()) != GSL_SUCCESS) break;
+    if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(m.get()), 1e-10) == GSL_SUCCESS) break;
+  }
+  return clamp(gsl_multimin_fminimizer_x(m.get()), fit_n, n);
+}
+
 Params fit_threshold(const Beds& beds, const FitOptions& o, ThresholdForm f) {
   const auto pts = threshold_points(beds, o);
   if (f == ThresholdForm::eq12) {
@@ -187,48 +235,64 @@ Params fit_threshold(const Beds& beds, const FitOptions& o, ThresholdForm f) {
     return {std::exp(ln_A_N / static_cast<double>(pts.size()))};
   }
   const ThresholdSums t = threshold_sums(pts, f);
+  const bool fit_n = fits_exponent(pts);
   double n = 1.0;
-  if (fits_exponent(pts))
-    n = minimize_1d([&](double e) { return threshold_ls(t, best_c_phi(t, e), e).ss; }, 0.1, 4.0, true, 24);
-  const double c = best_c_phi(t, n);
-  const ThresholdLs ls = threshold_ls(t, c, n);
+  if (fit_n) n = minimize_1d([&](double e) { return threshold_ls(t, best_c_phi(t, e), e).ss; }, 0.1, 4.0, true, 24);
+  double c = best_c_phi(t, n), p_d0 = 0.0;
+  if (f == ThresholdForm::diameter_powers) {
+    const auto v = diameter_powers_shape(t, c, n, fit_n);
+    if (threshold_ls(t, v[0], v[1], v[2]).ss < threshold_ls(t, c, n).ss) {
+      c = v[0];
+      n = v[1];
+      p_d0 = v[2];
+    }
+  }
+  const ThresholdLs ls = threshold_ls(t, c, n, p_d0);
   if (f == ThresholdForm::cohesion_power) return {std::exp(ls.ln_A_N), c, n};
-  return {std::exp(ls.ln_A_N), c, n, ls.p_d};
+  if (f == ThresholdForm::diameter_power) return {std::exp(ls.ln_A_N), c, n, ls.p_d};
+  return {std::exp(ls.ln_A_N), c, n, ls.p_d, p_d0};
 }
 
 // ln of the law's prediction without A_N and the diameter power: ln x of Eq. 12, or
-// 0.5 ln(B (1 + c F^n)).
+// 0.5 ln(B ((d / 1 mm)^(2 p_d0) + c F^n)) (p_d0 = 0 but for eq12-diameter-powers).
 double threshold_log_shape(const ThresholdPoint& q, const Params& p, ThresholdForm f) {
-  return f != ThresholdForm::eq12 ? 0.5 * std::log(q.buoyant * (1.0 + p[1] * std::pow(q.cohesion_G, p[2])))
-                                  : std::log(q.eq12_regressor);
+  if (f == ThresholdForm::eq12) return std::log(q.eq12_regressor);
+  const double cohesionless = f == ThresholdForm::diameter_powers ? std::exp(2.0 * p[4] * q.ln_d_rel) : 1.0;
+  return 0.5 * std::log(q.buoyant * (cohesionless + p[1] * std::pow(q.cohesion_G, p[2])));
 }
 
 double threshold_log_residual(const ThresholdPoint& q, const Params& p, ThresholdForm f) {
-  const double d_power = f == ThresholdForm::diameter_power ? p[3] * q.ln_d_rel : 0.0;
-  return std::log(q.y) - std::log(p[0]) - d_power - threshold_log_shape(q, p, f);
+  const bool d_power = f == ThresholdForm::diameter_power || f == ThresholdForm::diameter_powers;
+  return std::log(q.y) - std::log(p[0]) - (d_power ? p[3] * q.ln_d_rel : 0.0) - threshold_log_shape(q, p, f);
 }
 
 Model threshold_model(const FitOptions& o, ThresholdForm f) {
-  static const char* const kNames[] = {"jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power"};
+  static const char* const kNames[] = {"jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power",
+                                       "eq12-diameter-powers"};
   Model m;
   m.form = kNames[static_cast<int>(f)];
-  m.names = std::vector<std::string>{"A_N", "c_phi", "n_phi", "p_d"};
-  m.names.resize(f == ThresholdForm::eq12 ? 1 : (f == ThresholdForm::cohesion_power ? 3 : 4));
-  const int shape = f == ThresholdForm::diameter_power ? 1 : 0;  // p_d
+  m.names = std::vector<std::string>{"A_N", "c_phi", "n_phi", "p_d", "p_d0"};
+  m.names.resize(f == ThresholdForm::eq12 ? 1 : static_cast<std::size_t>(static_cast<int>(f) + 2));
+  const int shape = f == ThresholdForm::diameter_power ? 1 : (f == ThresholdForm::diameter_powers ? 2 : 0);  // p_d, p_d0
   m.k = [o, f, shape](const Beds& b) {
     return f == ThresholdForm::eq12 ? 2 : (fits_exponent(threshold_points(b, o)) ? 4 : 3) + shape;
   };
   m.identifiable = [o, f](const Beds& b) {
     const auto pts = threshold_points(b, o);
-    std::vector<double> coh, dia;
+    std::vector<double> coh, dia, dia_free, dia_bonded;
     for (const auto& q : pts) {
       coh.push_back(q.cohesion_G);
       dia.push_back(q.ln_d_rel);
+      (q.cohesion_G > 0.0 ? dia_bonded : dia_free).push_back(q.ln_d_rel);
     }
     const bool cohesionless = std::find(coh.begin(), coh.end(), 0.0) != coh.end();
     if (f == ThresholdForm::eq12) return pts.size() >= 2u;
-    const bool cohesion_ok = pts.size() >= (f == ThresholdForm::cohesion_power ? 3u : 4u) && distinct(coh) >= 2 && cohesionless;
-    return cohesion_ok && (f != ThresholdForm::diameter_power || distinct(dia) >= 2);
+    const std::size_t need = f == ThresholdForm::cohesion_power ? 3u : (f == ThresholdForm::diameter_power ? 4u : 5u);
+    const bool cohesion_ok = pts.size() >= need && distinct(coh) >= 2 && cohesionless;
+    if (f == ThresholdForm::cohesion_power) return cohesion_ok;
+    if (f == ThresholdForm::diameter_power) return cohesion_ok && distinct(dia) >= 2;
+    // p_d0 is the difference between the cohesionless and the bonded growth with d.
+    return cohesion_ok && distinct(dia_free) >= 2 && distinct(dia_bonded) >= 2;
   };
   m.fit = [o, f](const Beds& b) { return fit_threshold(b, o, f); };
   // Gaussian scatter of ln u*t about the law, its variance profiled out; in terms of u*t.
@@ -948,11 +1012,18 @@ ThresholdOf threshold_of(const FormCandidate& c, const FitOptions& o) {
     return [p, o](const BedRecord& b) {
       return p[0] * shao_lu_regressor(b.diameter_m, b.density_kg_m3, b.cohesion_G, o.rho_f_kg_m3, o.g_m_s2);
     };
-  const double p_d = c.form == "eq12-diameter-power" ? p[3] : 0.0;
-  return [p, o, p_d](const BedRecord& b) {
+  const double p_d = c.form == "eq12-diameter-power" || c.form == "eq12-diameter-powers" ? p[3] : 0.0;
+  const double p_d0 = c.form == "eq12-diameter-powers" ? p[4] : 0.0;
+  return [p, o, p_d, p_d0](const BedRecord& b) {
+    const double rel_d = b.diameter_m / common::kThresholdReferenceDiameter_m;
+    if (p_d0 != 0.0) {
+      const double buoyant = (b.density_kg_m3 - o.rho_f_kg_m3) / o.rho_f_kg_m3 * o.g_m_s2 * b.diameter_m;
+      return p[0] * std::sqrt(buoyant * (std::pow(rel_d, 2.0 * p_d0) + p[1] * std::pow(b.cohesion_G, p[2]))) *
+             std::pow(rel_d, p_d);
+    }
     const double u = threshold_cohesion_power(p[0], p[1], p[2], b.diameter_m, b.density_kg_m3, b.cohesion_G,
                                               o.rho_f_kg_m3, o.g_m_s2);
-    return p_d == 0.0 ? u : u * std::pow(b.diameter_m / common::kThresholdReferenceDiameter_m, p_d);
+    return p_d == 0.0 ? u : u * std::pow(rel_d, p_d);
   };
 }
 
@@ -962,7 +1033,8 @@ FormSelection select_forms(const std::vector<const BedRecord*>& beds, const FitO
   FormSelection s;
   s.laws.push_back(select_law(Law::threshold,
                               {threshold_model(o, ThresholdForm::eq12), threshold_model(o, ThresholdForm::cohesion_power),
-                               threshold_model(o, ThresholdForm::diameter_power)},
+                               threshold_model(o, ThresholdForm::diameter_power),
+                               threshold_model(o, ThresholdForm::diameter_powers)},
                               "rms of ln(u*t scheme / u*t DEM) per held-out bed record", beds, o, rule));
   const ThresholdOf ut_of = threshold_of(s.laws[0].candidates[s.laws[0].selected], o);
   s.laws.push_back(select_law(Law::rate,

@@ -29,6 +29,7 @@ struct Truth {
   double A_N = 0.2, c_phi = 1.5, n_phi = 1.0;
   double threshold_scatter_ln = 0.03;
   double p_d = 0.0;  // eq12-diameter-power's exponent of (d / 1 mm), with power_threshold
+  double p_d0 = 0.0;  // eq12-diameter-powers' own exponent of the cohesionless term
   bool ratio_rate = false;  // eq13-ratio-power, else Eq. 13
   double xi = 5e-3, m = 1.5;
   double q = 0.0;  // eq13-threshold-power's exponent (with ratio_rate)
@@ -45,8 +46,11 @@ struct Truth {
 constexpr double kRhoP = 2650.0, kRhoF = 1.225, kG = 9.8;
 
 double true_threshold(const Truth& t, double d, double coh) {
-  if (t.power_threshold)
-    return fit::threshold_cohesion_power(t.A_N, t.c_phi, t.n_phi, d, kRhoP, coh, kRhoF, kG) * std::pow(d / 1e-3, t.p_d);
+  if (t.power_threshold) {
+    const double buoyant = (kRhoP - kRhoF) / kRhoF * kG * d;
+    return t.A_N * std::sqrt(buoyant * (std::pow(d / 1e-3, 2.0 * t.p_d0) + t.c_phi * std::pow(coh, t.n_phi))) *
+           std::pow(d / 1e-3, t.p_d);
+  }
   return t.A_N * fit::shao_lu_regressor(d, kRhoP, coh, kRhoF, kG);
 }
 
@@ -299,6 +303,31 @@ TEST(FormSelection, SelectsTheDiameterPowerWhenThresholdsGrowFasterWithD) {
   const auto& thr1 = law(s1, fit::Law::threshold);
   EXPECT_FALSE(thr1.candidates[2].identifiable);
   EXPECT_NE(thr1.candidates[thr1.selected].form, "eq12-diameter-power");
+}
+
+// Cohesionless thresholds that grow faster with d than bonded ones (p_d0 = 0.35 on top of
+// p_d = 0.35, as the DEM's: d^1.2 against d^0.85) select eq12-diameter-powers and recover both.
+TEST(FormSelection, SelectsTheDiameterPowersWhenTheCohesionlessGrowFaster) {
+  Truth t;
+  t.power_threshold = true;
+  t.n_phi = 1.2;
+  t.c_phi = 1.4;
+  t.p_d = 0.35;
+  t.p_d0 = 0.35;
+  const auto beds = campaign(t, {0.0, 2.0, 10.0, 50.0}, 5, 16, {2e-4, 3e-4, 4e-4, 6e-4});
+  const fit::FormSelection s = select(beds);
+  const auto& thr = law(s, fit::Law::threshold);
+  ASSERT_EQ(thr.candidates[thr.selected].form, "eq12-diameter-powers") << thr.reason;
+  const auto& c = thr.candidates[thr.selected];
+  EXPECT_EQ(c.k, 6);
+  EXPECT_NEAR(param(c, "p_d0"), 0.35, 0.06);
+  EXPECT_NEAR(param(c, "p_d"), 0.35, 0.06);
+  EXPECT_NEAR(param(c, "n_phi"), 1.2, 0.15);
+  EXPECT_LT(c.heldout_diameter, thr.candidates[2].heldout_diameter);
+  for (const auto& p : c.params) {
+    EXPECT_LE(p.estimate.ci.lo, p.estimate.value) << p.name;
+    EXPECT_GE(p.estimate.ci.hi, p.estimate.value) << p.name;
+  }
 }
 
 // Data from the seed's forms: the seed's forms stay, their fits recover the truth.
