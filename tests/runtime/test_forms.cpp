@@ -106,6 +106,15 @@ TEST(Forms, Version2FileLoadsEveryForm) {
   ASSERT_EQ(entrain_scheme_material_params(l.s, l.material("weibull-mean"), &p, nullptr), ENTRAIN_OK);
   EXPECT_NEAR(p.speed_median_a_m_s, 0.1 * 0.9394372786996512, 1e-16);
   EXPECT_NEAR(p.speed_median_b, 0.25 * 0.9394372786996512, 1e-16);
+  // The later forms, in a file of their own (also a fuzzing seed).
+  Loaded t(slurp(ENTRAIN_TEST_DATA_DIR "/forms-v2-table.json"));
+  ASSERT_EQ(t.st, ENTRAIN_OK) << t.e.message << " at " << t.e.json_pointer;
+  ASSERT_EQ(entrain_scheme_material_params(t.s, t.material("table-and-powers"), &p, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(p.threshold_form, 3);
+  EXPECT_EQ(p.threshold_p_d0, 0.35);
+  EXPECT_EQ(p.rate_form, 3);
+  ASSERT_EQ(entrain_scheme_fit_info(t.s, t.material("table-and-powers"), "/rate/nodes/0/exponent", &fi, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(fi.ci95_hi, 6.86);
 }
 
 // eq12-cohesion-power: u*t = A_N sqrt(((rho_p - rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi)).
