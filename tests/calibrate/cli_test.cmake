@@ -52,8 +52,8 @@ if(NOT EXISTS ${WORK}/single/report/summary.md OR NOT EXISTS ${WORK}/single/repo
 endif()
 string(JSON nsand LENGTH "${CAMPAIGN}" materials)
 materials_of(${WORK}/single single_m)
-string(JSON xi GET "${single_m}" sand rate xi value)
-message(STATUS "single: sand xi = ${xi}")
+string(JSON rate GET "${single_m}" sand rate)
+message(STATUS "single: sand rate law ${rate}")
 
 # 2. two shards, then merge
 run_ok(shard0 ${SYNTH} run ${WORK}/campaign.json --shard 0/2 --out ${WORK}/s0 --threads 1)
