@@ -1,5 +1,6 @@
 #include "calibrate/fit/form_select.hpp"
 
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_multimin.h>
 #include <gsl/gsl_rng.h>
 
@@ -187,6 +188,7 @@ double best_c_phi(const ThresholdSums& t, double n) {
 // optimum (p_d0 = 0), on ln c_phi (c_phi > 0), n_phi (held at `n` when the campaign cannot fit
 // it) and p_d0, each clamped to the scheme's range; A_N and p_d by least squares at each trial.
 std::array<double, 3> diameter_powers_shape(const ThresholdSums& t, double c, double n, bool fit_n) {
+  gsl_quiet();
   auto clamp = [](const gsl_vector* x, bool with_n, double n_fixed) {
     std::array<double, 3> v{std::exp(std::clamp(gsl_vector_get(x, 0), std::log(1e-6), std::log(1e3))),
                             with_n ? std::clamp(gsl_vector_get(x, 2), 0.1, 4.0) : n_fixed,
@@ -209,6 +211,9 @@ std::array<double, 3> diameter_powers_shape(const ThresholdSums& t, double c, do
   };
   std::unique_ptr<gsl_vector, void (*)(gsl_vector*)> x(gsl_vector_alloc(fn.n), gsl_vector_free),
       step(gsl_vector_alloc(fn.n), gsl_vector_free);
+  std::unique_ptr<gsl_multimin_fminimizer, void (*)(gsl_multimin_fminimizer*)> m(
+      gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, fn.n), gsl_multimin_fminimizer_free);
+  if (!m || !x || !step) throw std::runtime_error("eq12-diameter-powers: cannot allocate the simplex search");
   gsl_vector_set(x.get(), 0, std::log(std::max(c, 1e-4)));
   gsl_vector_set(x.get(), 1, 0.0);
   gsl_vector_set(step.get(), 0, 0.5);
@@ -217,9 +222,8 @@ std::array<double, 3> diameter_powers_shape(const ThresholdSums& t, double c, do
     gsl_vector_set(x.get(), 2, n);
     gsl_vector_set(step.get(), 2, 0.1);
   }
-  std::unique_ptr<gsl_multimin_fminimizer, void (*)(gsl_multimin_fminimizer*)> m(
-      gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, fn.n), gsl_multimin_fminimizer_free);
-  gsl_multimin_fminimizer_set(m.get(), &fn, x.get(), step.get());
+  if (gsl_multimin_fminimizer_set(m.get(), &fn, x.get(), step.get()) != GSL_SUCCESS)
+    throw std::runtime_error("eq12-diameter-powers: cannot start the simplex search");
   for (int it = 0; it < 5000; ++it) {
     if (gsl_multimin_fminimizer_iterate(m.get()) != GSL_SUCCESS) break;
     if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(m.get()), 1e-10) == GSL_SUCCESS) break;

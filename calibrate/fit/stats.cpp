@@ -14,9 +14,7 @@
 #include <string>
 
 namespace entrain::cal::fit {
-namespace {
 
-// GSL's default handler calls abort(); library code must report instead.
 void gsl_quiet() {
   static const bool once = [] {
     gsl_set_error_handler_off();
@@ -24,6 +22,8 @@ void gsl_quiet() {
   }();
   (void)once;
 }
+
+namespace {
 
 void check_weights(const std::vector<double>& x, const std::vector<double>& y,
                    const std::vector<double>& w, const char* who) {

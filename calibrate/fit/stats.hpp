@@ -10,6 +10,10 @@
 
 namespace entrain::cal::fit {
 
+// GSL's default error handler calls abort(); library code must report instead. Every use of GSL
+// here calls this first (it switches the handler off once).
+void gsl_quiet();
+
 // Goodness of fit of a sample against a fully specified CDF.
 struct KsResult {
   double D = 0.0;       // sup |F_n - F|
