@@ -64,13 +64,14 @@ void entrain_launch(benchmark::State& state, int transform) {
 // in the shapes (same location line, beta and constants), at batches of 4096.
 const char* kFormsScheme = R"({"format": "entrain-scheme", "version": 2, "name": "bench-forms",
   "provenance": {"producer": "bench_launch", "date": "2000-01-01"}, "materials": {)";
-std::string forms_material(const char* name, bool weibull_speed, bool weibull_alpha) {
+std::string forms_material(const char* name, bool weibull_speed, bool weibull_alpha,
+                           const std::string& rate = R"({"form": "shao-2008-eq13", "xi": 0.01})") {
   std::string m = std::string("\"") + name + R"(": {
     "constants": {"particle_density_kg_m3": 2650.0, "air_density_kg_m3": 1.225, "gravity_m_s2": 9.8,
                   "air_kinematic_viscosity_m2_s": 1.5e-5},
     "threshold": {"form": "jia-wang-eq12", "A_N": {"form": "sqrt", "value": 0.111}},
     "cohesion": {"rule": "F_phi_over_d", "default_F_phi_over_weight": 0.0},
-    "rate": {"form": "shao-2008-eq13", "xi": 0.01},
+    "rate": )" + rate + R"(,
     "takeoff_speed": {"distribution": ")";
   m += weibull_speed ? R"(weibull", "location": {"statistic": "median", "a_m_s": 0.1, "b": 0.25},
                          "spread": {"rule": "constant_shape", "shape_k": 3.5}},)"
@@ -140,13 +141,36 @@ void BM_gsl_baseline(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void BM_entrain_counts(benchmark::State& state) {
-  Fixture& f = fixture();
+// The count kernel by rate form, on one scheme whose materials differ only in the rate law:
+// 0 Eq. 13, 1 eq13-ratio-power, 2 eq13-threshold-power, 3 power-table (two diameters, two
+// levels each, the kernel interpolating between them).
+struct RateFormsFixture {
+  entrain_scheme* s = nullptr;
+  RateFormsFixture() {
+    const std::string table = R"({"form": "power-table", "nodes": [
+      {"d_m": 1.5e-4, "threshold_over_sqrt_gd": 3, "rate_at_threshold_per_m2_s": 2e6, "exponent": 4.5},
+      {"d_m": 1.5e-4, "threshold_over_sqrt_gd": 30, "rate_at_threshold_per_m2_s": 6e9, "exponent": 0.9},
+      {"d_m": 3e-4, "threshold_over_sqrt_gd": 3, "rate_at_threshold_per_m2_s": 6e5, "exponent": 4.4},
+      {"d_m": 3e-4, "threshold_over_sqrt_gd": 30, "rate_at_threshold_per_m2_s": 2e9, "exponent": 1.0}]})";
+    const std::string text =
+        std::string(kFormsScheme) + forms_material("a-eq13", false, false) + "," +
+        forms_material("b-ratio-power", false, false, R"({"form": "eq13-ratio-power", "xi": 0.01, "m": -1.2})") + "," +
+        forms_material("c-threshold-power", false, false,
+                       R"({"form": "eq13-threshold-power", "xi": 0.001, "m": -1.2, "q": 0.6})") +
+        "," + forms_material("d-power-table", false, false, table) + "}}";
+    entrain_error e{};
+    if (entrain_scheme_load_buffer(text.data(), text.size(), &s, &e) != ENTRAIN_OK) std::abort();
+  }
+  ~RateFormsFixture() { entrain_scheme_free(s); }
+};
+
+// kTotal cells of one count call (u* 0.5 m/s, d 200 um, the scheme's own threshold).
+void counts_loop(benchmark::State& state, const entrain_scheme* s, int m) {
   std::vector<double> c(kTotal);
   const double area = 1e-4, us = 0.5;
   for (auto _ : state) {
     entrain_batch b{size_t(kTotal), 1, 0, 1, 0};
-    entrain_sample_counts(f.s, 1, nullptr, 1, 1, &b, {&us, 0, 0}, {&kD, 0, 0}, {nullptr, 0, 0},
+    entrain_sample_counts(s, m, nullptr, 1, 1, &b, {&us, 0, 0}, {&kD, 0, 0}, {nullptr, 0, 0},
                           {&area, 0, 0}, 1e-3, {c.data(), 1, 0}, {nullptr, 0, 0}, nullptr, nullptr);
     benchmark::DoNotOptimize(c.data());
   }
@@ -156,12 +180,20 @@ void BM_entrain_counts(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+void BM_counts_rate_forms(benchmark::State& state) {
+  static RateFormsFixture f;
+  counts_loop(state, f.s, int(state.range(0)));
+}
+
+void BM_entrain_counts(benchmark::State& state) { counts_loop(state, fixture().s, 1); }
+
 }  // namespace
 
 BENCHMARK(BM_gsl_baseline)->Arg(kTotal)->UseRealTime();
 BENCHMARK(BM_entrain_exact)->RangeMultiplier(4)->Range(1, kTotal)->UseRealTime();
 BENCHMARK(BM_entrain_fast)->RangeMultiplier(4)->Range(1, kTotal)->UseRealTime();
 BENCHMARK(BM_entrain_counts)->UseRealTime();
+BENCHMARK(BM_counts_rate_forms)->DenseRange(0, 3)->UseRealTime();
 BENCHMARK(BM_forms_exact)->DenseRange(0, 3)->UseRealTime();
 BENCHMARK(BM_forms_fast)->DenseRange(0, 3)->UseRealTime();
 BENCHMARK_MAIN();
