@@ -51,6 +51,14 @@ struct Loaded {
   }
 };
 
+// Two schemes whose material m gives the same thresholds bit for bit over diameters and bonds.
+void expect_same_thresholds(const entrain::Scheme& a, const entrain::Scheme& b, int m) {
+  for (double d : {1e-4, 2e-4, 6e-4})
+    for (double f : {0.0, 2.0, 50.0})
+      EXPECT_EQ(a.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f),
+                b.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f)) << d << " " << f;
+}
+
 // The count kernel's means at u* = 0.6, u*t = 0.4 m/s, d = 200 um, 1e-4 m^2, 1e-6 s.
 void expect_count_means(const entrain::Scheme& s, int m, double mean) {
   const double us = 0.6, ut = 0.4, d = 2e-4, area = 1e-4;
@@ -148,12 +156,7 @@ TEST(Forms, DiameterPowerThresholdMatchesHandValues) {
   // By hand (Python): the cohesion power's values times (2e-4 / 1e-3)**0.5.
   EXPECT_NEAR(s.threshold(m, 2e-4), 0.27759228060292607, 1e-14);
   EXPECT_NEAR(s.threshold(m, 2e-4, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 0.0), 0.1841312575311427, 1e-14);
-  const entrain::Scheme zero = entrain::Scheme::load_buffer(with_p("0.0"));
-  const entrain::Scheme one = entrain::Scheme::load_file(kFormsPath);
-  for (double d : {1e-4, 2e-4, 6e-4})
-    for (double f : {0.0, 2.0, 50.0})
-      EXPECT_EQ(zero.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f),
-                one.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f)) << d << " " << f;
+  expect_same_thresholds(entrain::Scheme::load_buffer(with_p("0.0")), entrain::Scheme::load_file(kFormsPath), m);
   Loaded bad(with_p("4"));
   EXPECT_EQ(bad.st, ENTRAIN_ERR_OUT_OF_RANGE);
   EXPECT_EQ(std::string(bad.e.json_pointer), "/materials/all-new/threshold/p_d");
@@ -182,12 +185,8 @@ TEST(Forms, DiameterPowersThresholdMatchesHandValues) {
   // at the scheme's default F = 2 G and at F = 0.
   EXPECT_NEAR(s.threshold(m, 2e-4), 0.2414862876034885, 1e-14);
   EXPECT_NEAR(s.threshold(m, 2e-4, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 0.0), 0.12313599331706848, 1e-14);
-  const entrain::Scheme zero = entrain::Scheme::load_buffer(with_p("eq12-diameter-powers", ", \"p_d0\": 0.0"));
-  const entrain::Scheme two = entrain::Scheme::load_buffer(with_p("eq12-diameter-power", ""));
-  for (double d : {1e-4, 2e-4, 6e-4})
-    for (double f : {0.0, 2.0, 50.0})
-      EXPECT_EQ(zero.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f),
-                two.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, f)) << d << " " << f;
+  expect_same_thresholds(entrain::Scheme::load_buffer(with_p("eq12-diameter-powers", ", \"p_d0\": 0.0")),
+                         entrain::Scheme::load_buffer(with_p("eq12-diameter-power", "")), m);
   Loaded bad(with_p("eq12-diameter-powers", ", \"p_d0\": 3.5"));
   EXPECT_EQ(bad.st, ENTRAIN_ERR_OUT_OF_RANGE);
   EXPECT_EQ(std::string(bad.e.json_pointer), "/materials/all-new/threshold/p_d0");
