@@ -146,8 +146,8 @@ void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs) {
   const char* panels[][3] = {{"threshold", "u*_t DEM (m/s)", "u*_t scheme (m/s)"},
                              {"rate", "N_e DEM (m^{-2} s^{-1})", "N_e scheme (m^{-2} s^{-1})"}};
   for (const auto& pn : panels) {
-    const bool rate = std::string(pn[0]) == "rate";
-    p += std::string(rate ? "set logscale xy\n" : "unset logscale\n") + "set xlabel '" + pn[1] + "'\nset ylabel '" + pn[2] +
+    // Logarithmic axes for both: a Table 2 campaign's thresholds span 0.1-20 m/s, its rates 1e5-1e10.
+    p += std::string("set logscale xy\n") + "set xlabel '" + pn[1] + "'\nset ylabel '" + pn[2] +
          "'\nset key inside top left\nplot x with lines lc rgb 'gray' title '1:1'";
     int pt = 7;
     for (const auto& c : cs) {
