@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Two result stores of the same cases side by side: equal accuracy, bed for bed (docs/accuracy.md).
 
-Usage: scripts/compare-stores.py OLD_STORE NEW_STORE [--tol 0.05]
+Usage: scripts/compare-stores.py OLD_STORE NEW_STORE [--tol 0.05] [--csv FILE]
 
 For every case id in both stores (the same beds and run seeds when the campaigns share their
 seed): the threshold (each a bracket midpoint; "same" when the brackets are identical, "within"
@@ -13,7 +13,8 @@ for the std). Both runs share the run seed, so identical physics gives identical
 independent-sample interval is the tolerance a difference has to stay inside. Rate points are
 run at multiples of each bed's own threshold: where the thresholds differ, so do their u*; such
 points are compared at the same multiple (the campaign's design point) and counted apart. Prints one line per case and point, then the totals
-and the CPU seconds and particle-steps per phase.
+and the CPU seconds and particle-steps per phase; --csv writes every rate point (new / old with
+its combined relative sigma) for a figure.
 """
 import argparse
 import glob
@@ -50,7 +51,9 @@ def main():
     ap.add_argument("old")
     ap.add_argument("new")
     ap.add_argument("--tol", type=float, default=0.05, help="the bracket tolerance (relative), default 0.05")
+    ap.add_argument("--csv", help="write the rate points to this CSV file")
     a = ap.parse_args()
+    rows = []
     old, new = load(a.old), load(a.new)
     ids = sorted(set(old) & set(new))
     if not ids:
@@ -76,6 +79,11 @@ def main():
             continue
         for ro, rn in zip(o["rates"], n["rates"]):
             moved = abs(rn["u_star_m_s"] / ro["u_star_m_s"] - 1.0) > 1e-9
+            if ro["rate_per_m2_s"] > 0 and rn["rate_per_m2_s"] > 0:
+                ratio = rn["rate_per_m2_s"] / ro["rate_per_m2_s"]
+                rel = math.hypot(ro["rate_sigma_per_m2_s"] / ro["rate_per_m2_s"], rn["rate_sigma_per_m2_s"] / rn["rate_per_m2_s"])
+                rows.append((i, o["material"], o["diameter_m"] * 1e6, o["cohesion_G"], ro["u_star_m_s"] / to["u_star_t_m_s"],
+                             ro["u_star_m_s"], rn["u_star_m_s"], ro["rate_per_m2_s"], rn["rate_per_m2_s"], ratio, ratio * rel))
             tally["moved"] = tally.get("moved", 0) + moved
             verdicts = []
             r = within(ro["rate_per_m2_s"], ro["rate_sigma_per_m2_s"], rn["rate_per_m2_s"], rn["rate_sigma_per_m2_s"])
@@ -101,6 +109,12 @@ def main():
                 line.append(f"{name} {txt}{'' if v else ' OUTSIDE'}")
             at = f"u* {ro['u_star_m_s']:.4g}" + (f" -> {rn['u_star_m_s']:.4g}" if moved else "")
             print(f"  {at}: take-offs {so[0]} -> {sn[0]}; " + "; ".join(line))
+    if a.csv:
+        with open(a.csv, "w") as f:
+            f.write("case,material,diameter_um,cohesion_G,u_star_over_threshold,u_star_old_m_s,u_star_new_m_s,"
+                    "rate_old,rate_new,new_over_old,new_over_old_sigma\n")
+            for r in rows:
+                f.write(",".join(str(x) if isinstance(x, str) else f"{x:.6g}" for x in r) + "\n")
     moved = tally.pop("moved", 0)
     print("within:", ", ".join(f"{k} {v[0]}/{v[1]}" for k, v in tally.items()),
           f"(rate points at a moved u*, their bed's threshold having moved: {moved})")
