@@ -35,8 +35,17 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp -r "$store" "$work/t2"
+# Issue 18's measure, per material: thresholds within max(scatter, 10%) and steady rate points
+# within 3 Poisson sigma, for the written scheme (the report's fig_scheme_vs_dem.csv).
+reproduces() {
+  awk -F, 'NR > 1 && $1 == "written scheme" && ($2 == "threshold" || $12 == 1) {
+             n[$3 " " $2]++; w[$3 " " $2] += $13 }
+           END { for (k in n) printf "publish-table2: %s: %d of %d within\n", k, w[k], n[k] }' \
+      "$1/report/fig_scheme_vs_dem.csv" | sort >&2
+}
 if [ -n "${PARTIAL:-}" ]; then
   "$calib" fit --out "$work/t2" --allow-incomplete
+  reproduces "$work/t2"
   rm -rf out/table2-partial && mkdir -p out && cp -r "$work/t2" out/table2-partial
   echo "publish-table2: partial fit and report in out/table2-partial (not shipped)" >&2
   exit 0
@@ -48,6 +57,7 @@ if ! echo "$status" | awk '{ for (i = 1; i <= NF; i++) if ($i ~ /^[0-9]+\/[0-9]+
   exit 0
 fi
 "$calib" fit --out "$work/t2"
+reproduces "$work/t2"
 cp "$work/t2/scheme.json" schemes/entrain-table2.json
 rm -rf docs/calibration/table2 && mkdir -p docs/calibration
 cp -r "$work/t2/report" docs/calibration/table2
