@@ -5,8 +5,8 @@ add_test(NAME example.c COMMAND saltation_step_c --steps 5)
 add_test(NAME example.c_snow_with_file
          COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/schemes/jia-wang-table3.json
                  --material snow --steps 3 --u-star 0.3)
-# The DEM-calibrated Table 2 scheme, sand and snow, once it is shipped (its campaign runs across
-# sessions: data/table2/README.md).
+# The DEM-calibrated Table 2 scheme, sand and snow, once it is shipped (its campaign runs for
+# hours and resumes from data/table2: data/table2/README.md).
 if(EXISTS ${PROJECT_SOURCE_DIR}/schemes/entrain-table2.json)
   add_test(NAME example.c_table2_sand
            COMMAND saltation_step_c --scheme ${PROJECT_SOURCE_DIR}/schemes/entrain-table2.json --steps 3)

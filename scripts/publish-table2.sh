@@ -35,7 +35,7 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp -r "$store" "$work/t2"
-# Issue 18's measure, per material: thresholds within max(scatter, 10%) and steady rate points
+# How the scheme reproduces its campaign, per material: thresholds within max(scatter, 10%) and steady rate points
 # within 3 Poisson sigma, for the written scheme (the report's fig_scheme_vs_dem.csv).
 reproduces() {
   awk -F, 'NR > 1 && $1 == "written scheme" && ($2 == "threshold" || $12 == 1) {
