@@ -51,6 +51,14 @@ struct Loaded {
   }
 };
 
+// The forms file with its cohesion-power threshold turned into `form`, `fields` after n_phi.
+std::string threshold_form_with(const std::string& form, const std::string& fields) {
+  std::string t = forms_with("\"form\": \"eq12-cohesion-power\"", "\"form\": \"" + form + "\"");
+  const auto pos = t.find("\"n_phi\": 0.5");
+  t.replace(pos, 12, "\"n_phi\": 0.5" + fields);
+  return t;
+}
+
 // Two schemes whose material m gives the same thresholds bit for bit over diameters and bonds.
 void expect_same_thresholds(const entrain::Scheme& a, const entrain::Scheme& b, int m) {
   for (double d : {1e-4, 2e-4, 6e-4})
@@ -141,12 +149,7 @@ TEST(Forms, CohesionPowerThresholdMatchesHandValues) {
 // eq12-diameter-power: eq12-cohesion-power times (d / 1 mm)^p_d; p_d = 0 is the cohesion power
 // bit for bit, and p_d is read with its range.
 TEST(Forms, DiameterPowerThresholdMatchesHandValues) {
-  auto with_p = [](const std::string& p_d) {
-    std::string t = forms_with("\"form\": \"eq12-cohesion-power\"", "\"form\": \"eq12-diameter-power\"");
-    const auto pos = t.find("\"n_phi\": 0.5");
-    t.replace(pos, 12, "\"n_phi\": 0.5, \"p_d\": " + p_d);
-    return t;
-  };
+  auto with_p = [](const std::string& p_d) { return threshold_form_with("eq12-diameter-power", ", \"p_d\": " + p_d); };
   const entrain::Scheme s = entrain::Scheme::load_buffer(with_p("0.5"));
   const int m = s.material("all-new");
   entrain_material_params p{};
@@ -170,10 +173,7 @@ TEST(Forms, DiameterPowerThresholdMatchesHandValues) {
 // (d / 1 mm)^(2 p_d0); p_d0 = 0 is eq12-diameter-power bit for bit.
 TEST(Forms, DiameterPowersThresholdMatchesHandValues) {
   auto with_p = [](const std::string& form, const std::string& extra) {
-    std::string t = forms_with("\"form\": \"eq12-cohesion-power\"", "\"form\": \"" + form + "\"");
-    const auto pos = t.find("\"n_phi\": 0.5");
-    t.replace(pos, 12, "\"n_phi\": 0.5, \"p_d\": 0.5" + extra);
-    return t;
+    return threshold_form_with(form, ", \"p_d\": 0.5" + extra);
   };
   const entrain::Scheme s = entrain::Scheme::load_buffer(with_p("eq12-diameter-powers", ", \"p_d0\": 0.25"));
   const int m = s.material("all-new");
