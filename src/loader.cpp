@@ -233,22 +233,19 @@ void parse_threshold(const json& j, const std::string& ptr, int version, Materia
   } else {
     m.p.threshold_form = choice(t.o, t.ptr, "form",
                                 {"jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power", "eq12-diameter-powers"});
-    if (m.p.threshold_form == 0) {
-      check_keys(t.o, t.ptr, {"form", "A_N"});
-    } else {
-      if (m.p.threshold_form == 1) {
-        check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi"});
-      } else {
-        if (m.p.threshold_form == 2) {
-          check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi", "p_d"});
-        } else {
-          check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi", "p_d", "p_d0"});
-          m.p.threshold_p_d0 = fits.get(t.o, t.ptr, "p_d0", ranges::kThresholdDiameterExponent,
-                                        "the cohesionless term's own diameter exponent p_d0 of (d / 1 mm)^(2 p_d0)");
-        }
-        m.p.threshold_p_d =
-            fits.get(t.o, t.ptr, "p_d", ranges::kThresholdDiameterExponent, "the diameter exponent p_d of (d / 1 mm)");
-      }
+    // Each form adds fields to the one before it (docs/scheme-format.md, "threshold (version 2)").
+    const int form = m.p.threshold_form;
+    if (form == 0) check_keys(t.o, t.ptr, {"form", "A_N"});
+    if (form == 1) check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi"});
+    if (form == 2) check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi", "p_d"});
+    if (form == 3) check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi", "p_d", "p_d0"});
+    if (form == 3)
+      m.p.threshold_p_d0 = fits.get(t.o, t.ptr, "p_d0", ranges::kThresholdDiameterExponent,
+                                    "the cohesionless term's own diameter exponent p_d0 of (d / 1 mm)^(2 p_d0)");
+    if (form >= 2)
+      m.p.threshold_p_d =
+          fits.get(t.o, t.ptr, "p_d", ranges::kThresholdDiameterExponent, "the diameter exponent p_d of (d / 1 mm)");
+    if (form >= 1) {
       m.p.threshold_c_phi =
           fits.get(t.o, t.ptr, "c_phi", ranges::kCohesionEfficiency, "the cohesion efficiency c_phi");
       m.p.threshold_n_phi =

@@ -25,10 +25,12 @@
 
 namespace entrain::cal::fit {
 
-double threshold_cohesion_power(double A_N, double c_phi, double n_phi, double d, double rho_p,
-                                double cohesion_G, double rho_f, double g) {
+double threshold_diameter_powers(double A_N, double c_phi, double n_phi, double p_d, double p_d0, double d,
+                                 double rho_p, double cohesion_G, double rho_f, double g) {
   const double buoyant = (rho_p - rho_f) / rho_f * g * d;
-  return A_N * std::sqrt(buoyant * (1.0 + c_phi * std::pow(cohesion_G, n_phi)));
+  const double rel_d = d / common::kThresholdReferenceDiameter_m;
+  return A_N * std::sqrt(buoyant * (std::pow(rel_d, 2.0 * p_d0) + c_phi * std::pow(cohesion_G, n_phi))) *
+         std::pow(rel_d, p_d);
 }
 
 double rate_ratio_power(double xi, double m, double u, double ut, double d) {
@@ -1019,15 +1021,8 @@ ThresholdOf threshold_of(const FormCandidate& c, const FitOptions& o) {
   const double p_d = c.form == "eq12-diameter-power" || c.form == "eq12-diameter-powers" ? p[3] : 0.0;
   const double p_d0 = c.form == "eq12-diameter-powers" ? p[4] : 0.0;
   return [p, o, p_d, p_d0](const BedRecord& b) {
-    const double rel_d = b.diameter_m / common::kThresholdReferenceDiameter_m;
-    if (p_d0 != 0.0) {
-      const double buoyant = (b.density_kg_m3 - o.rho_f_kg_m3) / o.rho_f_kg_m3 * o.g_m_s2 * b.diameter_m;
-      return p[0] * std::sqrt(buoyant * (std::pow(rel_d, 2.0 * p_d0) + p[1] * std::pow(b.cohesion_G, p[2]))) *
-             std::pow(rel_d, p_d);
-    }
-    const double u = threshold_cohesion_power(p[0], p[1], p[2], b.diameter_m, b.density_kg_m3, b.cohesion_G,
-                                              o.rho_f_kg_m3, o.g_m_s2);
-    return p_d == 0.0 ? u : u * std::pow(rel_d, p_d);
+    return threshold_diameter_powers(p[0], p[1], p[2], p_d, p_d0, b.diameter_m, b.density_kg_m3, b.cohesion_G,
+                                     o.rho_f_kg_m3, o.g_m_s2);
   };
 }
 

@@ -23,11 +23,12 @@ struct SelectionRule {
 FormSelection select_forms(const std::vector<const BedRecord*>& beds, const FitOptions& o,
                            const SelectionRule& rule = {});
 
-// The generalised Eq. 12: u*t = A_N sqrt(((rho_p - rho_f)/rho_f) g d (1 + c_phi F^n_phi)),
-// F = F_phi / G, the bond strength in grain weights (dimensionless throughout).
-double threshold_cohesion_power(double A_N, double c_phi, double n_phi, double diameter_m,
-                                double density_kg_m3, double cohesion_G, double rho_f_kg_m3,
-                                double g_m_s2);
+// The generalised Eq. 12, the three cohesion forms in one: u*t = A_N sqrt(((rho_p - rho_f)/rho_f)
+// g d ((d / 1 mm)^(2 p_d0) + c_phi F^n_phi)) (d / 1 mm)^p_d, F = F_phi / G the bond strength in
+// grain weights. p_d = p_d0 = 0 is eq12-cohesion-power bit for bit, p_d0 = 0 eq12-diameter-power.
+double threshold_diameter_powers(double A_N, double c_phi, double n_phi, double p_d, double p_d0,
+                                 double diameter_m, double density_kg_m3, double cohesion_G,
+                                 double rho_f_kg_m3, double g_m_s2);
 // Eq. 13 times (u*/u*t)^m, zero at and below the threshold.
 double rate_ratio_power(double xi, double m, double u_star_m_s, double u_star_t_m_s,
                         double diameter_m);

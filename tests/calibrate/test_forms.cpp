@@ -46,11 +46,8 @@ struct Truth {
 constexpr double kRhoP = 2650.0, kRhoF = 1.225, kG = 9.8;
 
 double true_threshold(const Truth& t, double d, double coh) {
-  if (t.power_threshold) {
-    const double buoyant = (kRhoP - kRhoF) / kRhoF * kG * d;
-    return t.A_N * std::sqrt(buoyant * (std::pow(d / 1e-3, 2.0 * t.p_d0) + t.c_phi * std::pow(coh, t.n_phi))) *
-           std::pow(d / 1e-3, t.p_d);
-  }
+  if (t.power_threshold)
+    return fit::threshold_diameter_powers(t.A_N, t.c_phi, t.n_phi, t.p_d, t.p_d0, d, kRhoP, coh, kRhoF, kG);
   return t.A_N * fit::shao_lu_regressor(d, kRhoP, coh, kRhoF, kG);
 }
 
