@@ -3,6 +3,8 @@
 // error).
 #include "calibrate/core/report_scheme.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -68,8 +70,10 @@ SchemeComparison compare_scheme(const ReportData& r, const json& scheme, const s
     p.scheme = ls.threshold(ls.material(mat), d, coh);
     const double tol = std::max(std::isfinite(p.scatter) ? p.scatter / p.dem : 0.0, 0.10);
     p.within = std::fabs(p.scheme / p.dem - 1.0) <= tol;
-    ++out.thresholds;
-    out.thresholds_within += p.within;
+    for (SchemeTally* t : {static_cast<SchemeTally*>(&out), &out.by_material[mat]}) {
+      ++t->thresholds;
+      t->thresholds_within += p.within;
+    }
     out.points.push_back(p);
   }
   for (const auto& res : r.results)
@@ -82,14 +86,24 @@ SchemeComparison compare_scheme(const ReportData& r, const json& scheme, const s
       p.steady = q.steady;
       const double dev = std::fabs(p.scheme - p.dem);
       p.within = dev <= 3.0 * p.scatter;
-      if (p.steady) {
-        ++out.rates;
-        out.rates_within3 += p.within;
-        out.rates_within2 += dev <= 2.0 * p.scatter;
-      }
+      if (p.steady)
+        for (SchemeTally* t : {static_cast<SchemeTally*>(&out), &out.by_material[res.material]}) {
+          ++t->rates;
+          t->rates_within3 += p.within;
+          t->rates_within2 += dev <= 2.0 * p.scatter;
+        }
       out.points.push_back(p);
     }
   return out;
+}
+
+double RateCeilingTally::median_abs_z() const {
+  if (abs_z.empty()) return NAN;
+  std::vector<double> z = abs_z;
+  const std::size_t h = z.size() / 2;
+  std::nth_element(z.begin(), z.begin() + h, z.end());
+  if (z.size() % 2) return z[h];
+  return 0.5 * (z[h] + *std::max_element(z.begin(), z.begin() + h));
 }
 
 RateCeiling rate_ceiling(const ReportData& r) {
@@ -105,18 +119,22 @@ RateCeiling rate_ceiling(const ReportData& r) {
       counts.push_back(fit::poisson_count(q->rate_per_m2_s, q->rate_sigma_per_m2_s));
       ln_u.push_back(std::log(q->u_star_m_s));
     }
+    RateCeilingTally* tallies[] = {&out, &out.by_material[std::get<0>(key)]};
     fit::PoissonLineFit law;
     try {
       law = fit::fit_poisson_line(counts, ln_u);
     } catch (const std::exception&) {
-      ++out.groups_undetermined;
+      for (RateCeilingTally* t : tallies) ++t->groups_undetermined;
       continue;
     }
-    ++out.groups;
+    for (RateCeilingTally* t : tallies) ++t->groups;
     for (std::size_t i = 0; i < rates.size(); ++i) {
-      ++out.rates;
-      out.rates_within3 += std::fabs(std::exp(law.a + law.b * ln_u[i]) - rates[i]->rate_per_m2_s) <=
-                           3.0 * rates[i]->rate_sigma_per_m2_s;
+      const double z = (std::exp(law.a + law.b * ln_u[i]) - rates[i]->rate_per_m2_s) / rates[i]->rate_sigma_per_m2_s;
+      for (RateCeilingTally* t : tallies) {
+        ++t->rates;
+        t->rates_within3 += std::fabs(z) <= 3.0;
+        t->abs_z.push_back(std::fabs(z));
+      }
     }
   }
   return out;
@@ -173,11 +191,30 @@ void summary_scheme_vs_dem(std::ostringstream& md, const RateCeiling& ceiling, c
   if (ceiling.groups_undetermined)
     md << "; " << ceiling.groups_undetermined << " (material, d, F_phi) have too few rates to fit a power";
   md << ". The rates it misses scatter between beds at equal u* beyond their counting statistics, or follow no "
-        "power of u*: no rate law that is a power of u* at each (material, d, F_phi) comes closer.\n\n";
+        "power of u*: no rate law that is a power of u* at each (material, d, F_phi) comes closer. Their "
+        "distance from those powers in Poisson sigmas measures that scatter: counting statistics alone give a "
+        "median |z| of 0.674.\n\n"
+        "| material | points fitted | steady rates | within 3 sigma of their own power | median abs z |\n"
+        "|---|---|---|---|---|\n";
+  for (const auto& [mat, t] : ceiling.by_material)
+    md << "| " << mat << " | " << t.groups << " | " << t.rates << " | " << t.rates_within3 << " ("
+       << percent(t.rates ? double(t.rates_within3) / t.rates : NAN) << ") | " << g(t.median_abs_z(), 3) << " |\n";
+  md << "\n";
+  auto tally_line = [](std::ostringstream& o, const SchemeTally& t) {
+    o << "thresholds within max(scatter, 10%): " << t.thresholds_within << " of " << t.thresholds
+      << "; steady rate points within 3 Poisson sigma: " << t.rates_within3 << " of " << t.rates << " ("
+      << percent(t.rates ? double(t.rates_within3) / t.rates : NAN) << "; within 2 sigma: " << t.rates_within2 << ")";
+  };
   for (const auto& c : cs) {
-    md << "### " << c.label << "\n\n" << "Thresholds within max(scatter, 10%): " << c.thresholds_within << " of "
-       << c.thresholds << "; steady rate points within 3 Poisson sigma: " << c.rates_within3 << " of " << c.rates << " ("
-       << percent(c.rates ? double(c.rates_within3) / c.rates : NAN) << "; within 2 sigma: " << c.rates_within2 << ").\n\n";
+    md << "### " << c.label << "\n\nAll materials: ";
+    tally_line(md, c);
+    md << ".\n\n";
+    for (const auto& [mat, t] : c.by_material) {
+      md << "- " << mat << ": ";
+      tally_line(md, t);
+      md << "\n";
+    }
+    md << "\n";
     md << "| quantity | material | d (um) | F_phi (G) | u* (m/s) | DEM | scatter / sigma | scheme | error | within |\n"
           "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& p : c.points)

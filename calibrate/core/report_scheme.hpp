@@ -1,6 +1,7 @@
 // The report's "Scheme vs DEM" and "Form comparison" sections (report_scheme.cpp).
 #pragma once
 
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,18 +22,30 @@ struct SchemePoint {
   bool steady = true, within = false;
 };
 
-struct SchemeComparison {
+struct SchemeTally {
+  std::size_t thresholds = 0, thresholds_within = 0, rates = 0, rates_within3 = 0, rates_within2 = 0;
+};
+
+struct SchemeComparison : SchemeTally {
   std::string label;  // "seed forms", "selected forms"
   std::vector<SchemePoint> points;
-  std::size_t thresholds = 0, thresholds_within = 0, rates = 0, rates_within3 = 0, rates_within2 = 0;
+  std::map<std::string, SchemeTally> by_material;
 };
 
 /// The most a rate law smooth in u* can reach on the campaign's own scatter: at each (material,
 /// d, F_phi), a power of u* fitted by Poisson likelihood to that point's steady rates alone (two
 /// parameters a point), and how many of those rates it puts within 3 Poisson sigma. Points
-/// whose rates do not determine a power (one u*, no counts) are left out and counted.
-struct RateCeiling {
+/// whose rates do not determine a power (one u*, no counts) are left out and counted. The
+/// rates' distances from those powers in Poisson sigmas, |z|, measure their scatter between beds
+/// at equal u*: counting statistics alone give a median |z| of 0.674.
+struct RateCeilingTally {
   std::size_t groups = 0, groups_undetermined = 0, rates = 0, rates_within3 = 0;
+  std::vector<double> abs_z;
+  double median_abs_z() const;  // NaN without a fitted rate
+};
+
+struct RateCeiling : RateCeilingTally {
+  std::map<std::string, RateCeilingTally> by_material;
 };
 RateCeiling rate_ceiling(const ReportData& r);
 

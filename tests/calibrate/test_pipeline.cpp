@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -395,6 +396,26 @@ TEST(Report, RateCeilingFitsAPowerOfUStarAtEachPoint) {
   EXPECT_EQ(ceiling.groups_undetermined, 1u);
   EXPECT_EQ(ceiling.rates, 5u);
   EXPECT_EQ(ceiling.rates_within3, 4u);
+  // One material: its tally is the whole; one |z| per fitted rate, the outlier's far out.
+  ASSERT_EQ(ceiling.by_material.size(), 1u);
+  EXPECT_EQ(ceiling.by_material.at("sand").rates_within3, 4u);
+  ASSERT_EQ(ceiling.abs_z.size(), 5u);
+  EXPECT_GT(*std::max_element(ceiling.abs_z.begin(), ceiling.abs_z.end()), 3.0);
+
+  // A second material with rates exactly on their power (to the counts' rounding): counted apart, |z| ~0.
+  std::vector<CaseResult> two = results;
+  two.push_back(results[0]);
+  two.back().material = "snow";
+  two.back().rates.resize(4);
+  const report_parts::RateCeiling c2 = report_parts::rate_ceiling(report_parts::report_data(c, two, sf));
+  EXPECT_EQ(c2.groups, 2u);
+  EXPECT_EQ(c2.rates, 9u);
+  EXPECT_EQ(c2.by_material.at("snow").rates, 4u);
+  EXPECT_EQ(c2.by_material.at("snow").rates_within3, 4u);
+  EXPECT_LT(c2.by_material.at("snow").median_abs_z(), 1e-2);
+  EXPECT_EQ(c2.by_material.at("sand").rates, 5u);
+  EXPECT_EQ(c2.abs_z.size(), 9u);
+  EXPECT_GT(c2.median_abs_z(), c2.by_material.at("snow").median_abs_z());
 }
 
 // A threshold study determines no scheme: its report still has the thresholds beside the
