@@ -273,6 +273,7 @@ fit::BedRecord to_bed_record(const CaseResult& r) {
     p.rate_per_m2_s = q.rate_per_m2_s;
     p.rate_sigma_per_m2_s = q.rate_sigma_per_m2_s;
     p.events = q.takeoffs.size();
+    p.steady = q.steady;
     for (const TakeoffRecord& t : q.takeoffs)
       p.takeoffs.push_back({t.speed_m_s, t.alpha_deg * common::kRadPerDegree, t.beta_deg * common::kRadPerDegree});
     b.rates.push_back(std::move(p));

@@ -340,16 +340,35 @@ enum class RateForm { eq13, ratio_power, threshold_power };
 // bed's (material, d, F_phi), as a host computes it from the scheme.
 using ThresholdOf = std::function<double(const BedRecord&)>;
 
-// Every rate point above the threshold, with its count and exposure (area x window): the rate's
-// uncertainty is sqrt(max(count, 1)) / exposure (dem/experiment/rate_measurement.cpp).
+// The rate points the rate laws are fitted to and judged on, with their counts and exposures
+// (area x window; the rate's uncertainty is sqrt(max(count, 1)) / exposure,
+// dem/experiment/rate_measurement.cpp): at each (d, F_phi), its steady points above the
+// threshold where they span two u* or more, else all its points above the threshold. The laws
+// are the steady rate a host's saltation sees, and a window that failed the steadiness tests
+// (docs/physics.md, "Rate") measured a rate that changed within it; a (d, F_phi) whose steady
+// runs cannot determine a power keeps all its runs.
 std::vector<RateDatum> rate_data(const Beds& beds, const ThresholdOf& ut_of, double g) {
-  std::vector<RateDatum> out;
+  struct Point {
+    const RatePoint* r;
+    const BedRecord* b;
+    double ut;
+  };
+  std::map<std::pair<double, double>, std::vector<Point>> at;
   for (const BedRecord* b : beds) {
     const double ut = ut_of(*b);
-    for (const RatePoint& r : b->rates) {
-      if (!(r.u_star_m_s > ut) || !(r.rate_sigma_per_m2_s > 0.0)) continue;
-      const PoissonCount c = poisson_count(r.rate_per_m2_s, r.rate_sigma_per_m2_s);
-      out.push_back({c.count, c.exposure, r.u_star_m_s, ut, b->diameter_m, ut / std::sqrt(g * b->diameter_m)});
+    for (const RatePoint& r : b->rates)
+      if (r.u_star_m_s > ut && r.rate_sigma_per_m2_s > 0.0) at[{b->diameter_m, b->cohesion_G}].push_back({&r, b, ut});
+  }
+  std::vector<RateDatum> out;
+  for (const auto& [key, points] : at) {
+    std::vector<double> steady_u;
+    for (const Point& p : points)
+      if (p.r->steady) steady_u.push_back(p.r->u_star_m_s);
+    const bool steady_only = distinct(steady_u) >= 2;
+    for (const Point& p : points) {
+      if (steady_only && !p.r->steady) continue;
+      const PoissonCount c = poisson_count(p.r->rate_per_m2_s, p.r->rate_sigma_per_m2_s);
+      out.push_back({c.count, c.exposure, p.r->u_star_m_s, p.ut, p.b->diameter_m, p.ut / std::sqrt(g * p.b->diameter_m)});
     }
   }
   return out;
@@ -735,7 +754,7 @@ TableNodes table_nodes(const Beds& beds) {
 // fitted rate at the threshold N_t and power b, NaN where the beds do not determine them.
 constexpr std::size_t kNodeValues = 5;
 
-// Each node's N_t and b by Poisson likelihood of its rate points above the threshold:
+// Each node's N_t and b by Poisson likelihood of its rate points (rate_data):
 // ln mu = ln E + ln N_t + b ln(u*/u*t) (stats: fit_poisson_line). A node whose points do not
 // determine a power, or whose power leaves the scheme's range, stays NaN.
 Params fit_rate_table(const Beds& beds, const TableNodes& nodes, const ThresholdOf& ut_of, double g) {
@@ -789,7 +808,7 @@ Model rate_table_model(const Beds& all, const ThresholdOf& ut_of, double g) {
   m.fit = [nodes, ut_of, g](const Beds& b) { return fit_rate_table(b, nodes, ut_of, g); };
   m.k = [fit = m.fit](const Beds& b) { return static_cast<int>(2 * determined_nodes(fit(b))); };
   m.identifiable = [fit = m.fit](const Beds& b) { return determined_nodes(fit(b)) > 0; };
-  // The mean count of every rate point above the threshold under the table `p`.
+  // The mean count of every rate point of rate_data under the table `p`.
   auto means = [ut_of, g](const Params& p, const Beds& b, const std::function<void(const RateDatum&, double)>& use) {
     const common::RateTable t = table_of(p, g);
     for (const RateDatum& q : rate_data(b, ut_of, g)) use(q, q.exposure * common::rate_power_table(t, g, q.u, q.ut, q.d));
@@ -1040,7 +1059,7 @@ FormSelection select_forms(const std::vector<const BedRecord*>& beds, const FitO
                               {rate_model(RateForm::eq13, ut_of, o.g_m_s2), rate_model(RateForm::ratio_power, ut_of, o.g_m_s2),
                                rate_model(RateForm::threshold_power, ut_of, o.g_m_s2),
                                rate_table_model(beds, ut_of, o.g_m_s2)},
-                              "Poisson deviance per held-out rate point above the selected threshold law", beds, o,
+                              "Poisson deviance per held-out rate point above the selected threshold law (steady points where they span two u*)", beds, o,
                               rule));
   s.laws.push_back(select_law(Law::takeoff_speed, {speed_model(o, false), speed_model(o, true)},
                               "negative log-likelihood per held-out take-off (nats)", beds, o, rule));

@@ -24,6 +24,7 @@ struct RatePoint {
   double rate_per_m2_s = 0.0;       // N_e of Eq. 13
   double rate_sigma_per_m2_s = 0.0; // its standard error (counting statistics)
   std::size_t events = 0;
+  bool steady = true;  // the window passed the steadiness tests (docs/physics.md, "Rate")
   std::vector<Takeoff> takeoffs;
 };
 

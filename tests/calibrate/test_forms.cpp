@@ -277,6 +277,54 @@ TEST(FormSelection, SelectsThePowerTableWhereEachLevelHasItsOwnLaw) {
   }
 }
 
+// The table's nodes follow the steady runs where those span two u* or more: a window whose rate
+// changed within it (here 3x the law, flagged not steady) does not bend its node's power, which
+// it does when flagged steady; a node with one steady u* is fitted to all its runs and stays
+// determined.
+TEST(FormSelection, PowerTableNodesFollowTheSteadyRuns) {
+  Truth t;
+  t.power_threshold = true;
+  t.n_phi = 0.6;
+  t.exposure_m2_s = 1e-4;
+  t.level_law = {{0.0, {2e6, 4.5}}, {2.0, {5e7, 1.6}}, {10.0, {3e8, 1.8}}, {30.0, {1e9, 0.9}}};
+  const auto truth = campaign(t, {0.0, 2.0, 10.0, 30.0}, 5, 15, {2e-4, 4e-4});
+  auto spoiled = [&](bool flag_unsteady) {
+    auto beds = truth;
+    for (auto& b : beds) {
+      if (b.cohesion_G == 10.0) {
+        fit::RatePoint& top = b.rates.back();  // 2.2 u*t: the rate grew through the window
+        top.rate_per_m2_s *= 3.0;
+        top.rate_sigma_per_m2_s *= std::sqrt(3.0);
+        top.steady = !flag_unsteady;
+      }
+      if (b.cohesion_G == 2.0)  // one steady u* (1.3 u*t) left at this node
+        for (std::size_t i = 1; i < b.rates.size(); ++i) b.rates[i].steady = false;
+    }
+    return beds;
+  };
+  // The power table's node powers at one cohesion level, selected or not.
+  auto node_exponent = [](const fit::FormSelection& s, double coh) {
+    std::vector<double> b;
+    for (const auto& c : law(s, fit::Law::rate).candidates)
+      if (c.form == "power-table")
+        for (int i = 0; i < 8; ++i) {
+          const std::string at = "nodes/" + std::to_string(i) + "/";
+          if (param(c, at + "cohesion_G") == coh) b.push_back(param(c, at + "exponent"));
+        }
+    EXPECT_EQ(b.size(), 2u);  // one node per diameter
+    return b;
+  };
+  const auto beds_flagged = spoiled(true);
+  const fit::FormSelection flagged = select(beds_flagged);
+  const auto& rate = law(flagged, fit::Law::rate);
+  EXPECT_EQ(rate.candidates[rate.selected].form, "power-table") << rate.reason;
+  for (double b : node_exponent(flagged, 10.0)) EXPECT_NEAR(b, 1.8, 0.3);
+  for (double b : node_exponent(flagged, 2.0)) EXPECT_NEAR(b, 1.6, 0.3);  // all runs: still determined
+  const auto beds_unflagged = spoiled(false);
+  const fit::FormSelection unflagged = select(beds_unflagged);
+  for (double b : node_exponent(unflagged, 10.0)) EXPECT_GT(b, 1.8 + 0.5);
+}
+
 // Thresholds that grow faster with d than Eq. 12's sqrt(d) (p_d = 0.6, as the DEM's do) select
 // eq12-diameter-power over four diameters and recover p_d; one diameter cannot determine it.
 TEST(FormSelection, SelectsTheDiameterPowerWhenThresholdsGrowFasterWithD) {
