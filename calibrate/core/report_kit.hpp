@@ -38,6 +38,10 @@ inline std::string g(double v, int prec = 4) {
 
 inline std::string quote(const std::string& s) { return "\"" + s + "\""; }
 
+// How a plot script names a file of its report: by its bare name, since gnuplot runs in the
+// report's directory, so that the scripts rerun from there wherever the report is copied.
+inline std::string plot_ref(const std::string& name) { return name; }
+
 
 class Writer {
  public:
@@ -67,10 +71,11 @@ class Writer {
     if (!f) throw std::runtime_error("cannot write \"" + gp + "\"");
     std::fprintf(f, "set terminal pngcairo size 900,620 enhanced font 'sans,11'\nset output %s\n"
                     "set datafile separator ','\nset key outside right top\nset grid\n%s\n",
-                 quote(path(base + ".png")).c_str(), body.c_str());
+                 quote(plot_ref(base + ".png")).c_str(), body.c_str());
     std::fclose(f);
     if (!have_gnuplot_) return;
-    const std::string cmd = gnuplot_ + " " + quote(gp) + " > " + quote(path(base + ".gnuplot.log")) + " 2>&1";
+    const std::string cmd = "cd " + quote(dir_) + " && " + gnuplot_ + " " + quote(base + ".gp") + " > " +
+                            quote(base + ".gnuplot.log") + " 2>&1";
     if (std::system(cmd.c_str()) == 0 && fs::exists(path(base + ".png"))) {
       ++summary.png_written;
       fs::remove(path(base + ".gnuplot.log"));

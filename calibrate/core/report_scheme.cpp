@@ -159,7 +159,7 @@ void write_scheme_vs_dem_csv(Writer& w, const std::vector<SchemeComparison>& cs)
 // Two panels, thresholds and rates: the scheme's prediction against the DEM's measurement with
 // its scatter, one point style per scheme, and the 1:1 line.
 void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs) {
-  const std::string f = quote(w.path("fig_scheme_vs_dem.csv"));
+  const std::string f = quote(plot_ref("fig_scheme_vs_dem.csv"));
   std::string p = "set multiplot layout 1,2 title 'Scheme vs DEM (error bars: bed-to-bed scatter, Poisson sigma)'\n";
   const char* panels[][3] = {{"threshold", "u*_t DEM (m/s)", "u*_t scheme (m/s)"},
                              {"rate", "N_e DEM (m^{-2} s^{-1})", "N_e scheme (m^{-2} s^{-1})"}};

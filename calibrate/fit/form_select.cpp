@@ -233,8 +233,28 @@ std::array<double, 3> diameter_powers_shape(const ThresholdSums& t, double c, do
   return clamp(gsl_multimin_fminimizer_x(m.get()), fit_n, n);
 }
 
+// The threshold laws are fitted to each (d, F_phi)'s mean threshold over its beds, the value a
+// host's u*t stands for and the seed's Fig. 2-3 plot: every bed record's u*t is replaced by its
+// point's mean, so a point weighs as many records as it has beds. Fitted to the records
+// themselves, ln-least squares would follow each point's geometric mean, which one bed whose
+// weakest grain lets go far below its siblings' pulls down (docs/physics.md, "Weak beds"). The
+// likelihood and the held-out errors stay those of the bed records.
+std::vector<ThresholdPoint> at_point_means(std::vector<ThresholdPoint> pts) {
+  std::map<std::pair<double, double>, std::pair<double, double>> sum;  // (F, ln d) -> (sum u*t, beds)
+  for (const auto& q : pts) {
+    auto& s = sum[{q.cohesion_G, q.ln_d_rel}];
+    s.first += q.y;
+    s.second += 1.0;
+  }
+  for (auto& q : pts) {
+    const auto& s = sum[{q.cohesion_G, q.ln_d_rel}];
+    q.y = s.first / s.second;
+  }
+  return pts;
+}
+
 Params fit_threshold(const Beds& beds, const FitOptions& o, ThresholdForm f) {
-  const auto pts = threshold_points(beds, o);
+  const auto pts = at_point_means(threshold_points(beds, o));
   if (f == ThresholdForm::eq12) {
     double ln_A_N = 0.0;
     for (const auto& q : pts) ln_A_N += std::log(q.y) - std::log(q.eq12_regressor);

@@ -1,5 +1,5 @@
 set terminal pngcairo size 900,620 enhanced font 'sans,11'
-set output "/tmp/tmp.xLLrR0iqi0/t2/report/fig8a_alpha_pdf.png"
+set output "fig8a_alpha_pdf.png"
 set datafile separator ','
 set key outside right top
 set grid
@@ -7,4 +7,4 @@ set title 'Take-off angle alpha = atan(w/u) PDF (Fig. 8a)'
 set xlabel 'alpha (deg)'
 set ylabel 'PDF (1/deg)'
 set style fill transparent solid 0.35
-plot "/tmp/tmp.xLLrR0iqi0/t2/report/fig8a_alpha_pdf.csv" skip 1 using 2:(strcol(1) eq 'sand' ? $3 : NaN) with boxes lt 1 title 'sand runs', "/tmp/tmp.xLLrR0iqi0/t2/report/fig8a_alpha_pdf.csv" skip 1 using 2:(strcol(1) eq 'sand' ? $4 : NaN) with lines lw 2 lt 1 title 'sand fit', "/tmp/tmp.xLLrR0iqi0/t2/report/fig8a_alpha_pdf.csv" skip 1 using 2:(strcol(1) eq 'snow' ? $3 : NaN) with boxes lt 2 title 'snow runs', "/tmp/tmp.xLLrR0iqi0/t2/report/fig8a_alpha_pdf.csv" skip 1 using 2:(strcol(1) eq 'snow' ? $4 : NaN) with lines lw 2 lt 2 title 'snow fit'
+plot "fig8a_alpha_pdf.csv" skip 1 using 2:(strcol(1) eq 'sand' ? $3 : NaN) with boxes lt 1 title 'sand runs', "fig8a_alpha_pdf.csv" skip 1 using 2:(strcol(1) eq 'sand' ? $4 : NaN) with lines lw 2 lt 1 title 'sand fit', "fig8a_alpha_pdf.csv" skip 1 using 2:(strcol(1) eq 'snow' ? $3 : NaN) with boxes lt 2 title 'snow runs', "fig8a_alpha_pdf.csv" skip 1 using 2:(strcol(1) eq 'snow' ? $4 : NaN) with lines lw 2 lt 2 title 'snow fit'
