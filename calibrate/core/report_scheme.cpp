@@ -157,7 +157,7 @@ void write_scheme_vs_dem_csv(Writer& w, const std::vector<SchemeComparison>& cs)
 }
 
 // Two panels, thresholds and rates: the scheme's prediction against the DEM's measurement with
-// its scatter, one point style per scheme, and the 1:1 line.
+// its scatter, one point style per scheme and material, and the 1:1 line.
 void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs) {
   const std::string f = quote(plot_ref("fig_scheme_vs_dem.csv"));
   std::string p = "set multiplot layout 1,2 title 'Scheme vs DEM (error bars: bed-to-bed scatter, Poisson sigma)'\n";
@@ -168,11 +168,13 @@ void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs) {
     p += std::string("set logscale xy\n") + "set xlabel '" + pn[1] + "'\nset ylabel '" + pn[2] +
          "'\nset key inside top left\nplot x with lines lc rgb 'gray' title '1:1'";
     int pt = 7;
-    for (const auto& c : cs) {
-      p += ", " + f + " skip 1 using (strcol(1) eq '" + c.label + "' && strcol(2) eq '" + pn[0] +
-           "' ? $8 : NaN):10:9 with xerrorbars pt " + std::to_string(pt) + " title '" + c.label + "'";
-      pt += 2;
-    }
+    for (const auto& c : cs)
+      for (const auto& m : c.by_material) {
+        p += ", " + f + " skip 1 using (strcol(1) eq '" + c.label + "' && strcol(2) eq '" + pn[0] +
+             "' && strcol(3) eq '" + m.first + "' ? $8 : NaN):10:9 with xerrorbars pt " + std::to_string(pt) +
+             " title '" + c.label + ", " + m.first + "'";
+        pt += 2;
+      }
     p += "\n";
   }
   w.plot("fig_scheme_vs_dem", p + "unset multiplot");
