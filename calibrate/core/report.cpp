@@ -94,7 +94,7 @@ void write_published_curves(Writer& w, const ReportData& r) {
 // Fig. 2's plot commands for the published curves: thin lines of the material's colour.
 std::string published_curve_plots(const std::string& material, int lt) {
   std::string p;
-  const std::string file = quote(plot_ref("fig2_published_curves.csv"));
+  const std::string file = quote("fig2_published_curves.csv");
   int col = 3, dash = 3;
   for (const PublishedThreshold& c : published_thresholds())
     p += ", " + file + " skip 1 using 2:(strcol(1) eq '" + material + "' ? $" + std::to_string(col++) +
@@ -136,10 +136,10 @@ void plot_thresholds(Writer& w, const Campaign& c) {
   for (const auto& m : c.materials)
     for (double coh : c.cohesions_G) {
       const std::string sel = "(strcol(1) eq '" + m.name + "' && abs($2 - " + g(coh, 8) + ") < 1e-9 ? ";
-      p2 += std::string(first2 ? "" : ", ") + quote(plot_ref("fig2_threshold_vs_diameter.csv")) + " skip 1 using 3:" + sel +
+      p2 += std::string(first2 ? "" : ", ") + quote("fig2_threshold_vs_diameter.csv") + " skip 1 using 3:" + sel +
             "$4 : NaN):5:6 with yerrorbars lt " + std::to_string(lt) + " pt 7 title '" + m.name + " " + g(coh) + " G', " +
-            quote(plot_ref("fig2_shao_lu_curves.csv")) + " skip 1 using 3:" + sel + "$5 : NaN) with lines lt " +
-            std::to_string(lt) + " notitle, " + quote(plot_ref("fig2_shao_lu_curves.csv")) + " skip 1 using 3:" + sel +
+            quote("fig2_shao_lu_curves.csv") + " skip 1 using 3:" + sel + "$5 : NaN) with lines lt " +
+            std::to_string(lt) + " notitle, " + quote("fig2_shao_lu_curves.csv") + " skip 1 using 3:" + sel +
             "$4 : NaN) with lines lt " + std::to_string(lt) + " dt 2 notitle";
       first2 = false;
       ++lt;
@@ -153,10 +153,10 @@ void plot_thresholds(Writer& w, const Campaign& c) {
   for (const auto& m : c.materials)
     for (double d : c.diameters_m) {
       const std::string sel = "(strcol(1) eq '" + m.name + "' && abs($3 - " + g(d * 1e6, 8) + ") < 1e-6 ? ";
-      p3 += std::string(first3 ? "" : ", ") + quote(plot_ref("fig3_threshold_vs_cohesion.csv")) + " skip 1 using 2:" + sel +
+      p3 += std::string(first3 ? "" : ", ") + quote("fig3_threshold_vs_cohesion.csv") + " skip 1 using 2:" + sel +
             "$4 : NaN):5:6 with yerrorbars lt " + std::to_string(lt) + " pt 7 title '" + m.name + " " + g(d * 1e6) + " um', " +
-            quote(plot_ref("fig3_shao_lu_curves.csv")) + " skip 1 using 2:" + sel + "$5 : NaN) with lines lt " +
-            std::to_string(lt) + " notitle, " + quote(plot_ref("fig3_shao_lu_curves.csv")) + " skip 1 using 2:" + sel +
+            quote("fig3_shao_lu_curves.csv") + " skip 1 using 2:" + sel + "$5 : NaN) with lines lt " +
+            std::to_string(lt) + " notitle, " + quote("fig3_shao_lu_curves.csv") + " skip 1 using 2:" + sel +
             "$4 : NaN) with lines lt " + std::to_string(lt) + " dt 2 notitle";
       first3 = false;
       ++lt;
@@ -180,7 +180,7 @@ void figure_response_time(Writer& w, const ReportData& r) {
   int lt = 1;
   for (const auto& m : r.c.materials)
     for (double coh : r.c.cohesions_G) {
-      p += std::string(first ? "" : ", ") + quote(plot_ref("fig4_tcrit_vs_ustar.csv")) + " skip 1 using 5:(strcol(1) eq '" +
+      p += std::string(first ? "" : ", ") + quote("fig4_tcrit_vs_ustar.csv") + " skip 1 using 5:(strcol(1) eq '" +
            m.name + "' && abs($3 - " + g(coh, 8) + ") < 1e-9 ? $6 : NaN) with points lt " + std::to_string(lt++) +
            " pt 7 title '" + m.name + " " + g(coh) + " G'";
       first = false;
@@ -226,9 +226,9 @@ void figure_rate(Writer& w, const ReportData& r) {
   for (const auto& [k, gr] : r.groups) {
     const auto& [mat, d, coh] = k;
     const std::string sel = "(strcol(1) eq '" + mat + "' && abs($2 - " + g(d * 1e6, 8) + ") < 1e-6 && abs($3 - " + g(coh, 8) + ") < 1e-9 ? ";
-    p += std::string(first ? "" : ", ") + quote(plot_ref("fig6_rate_vs_ustar.csv")) + " skip 1 using 5:" + sel +
+    p += std::string(first ? "" : ", ") + quote("fig6_rate_vs_ustar.csv") + " skip 1 using 5:" + sel +
          "$6 : NaN):7 with yerrorbars lt " + std::to_string(lt) + " pt 7 title '" + mat + " " + g(d * 1e6) + " um " + g(coh) +
-         " G', " + quote(plot_ref("fig6_eq13_curves.csv")) + " skip 1 using 4:" + sel + "$5 : NaN) with lines lt " +
+         " G', " + quote("fig6_eq13_curves.csv") + " skip 1 using 4:" + sel + "$5 : NaN) with lines lt " +
          std::to_string(lt) + " notitle";
     first = false;
     ++lt;
@@ -291,11 +291,11 @@ void figure_speed(Writer& w, const ReportData& r) {
   int lt = 1;
   for (const auto& m : r.sf.materials) {
     const std::string sel = "(strcol(1) eq '" + m.material + "' ? ";
-    pa += std::string(first ? "" : ", ") + histogram_and_fit(plot_ref("fig7a_speed_pdf.csv"), sel, lt, m.material, "lognormal fit");
-    pb += std::string(first ? "" : ", ") + quote(plot_ref("fig7b_speed_vs_ustar.csv")) + " skip 1 using 4:" + sel +
+    pa += std::string(first ? "" : ", ") + histogram_and_fit("fig7a_speed_pdf.csv", sel, lt, m.material, "lognormal fit");
+    pb += std::string(first ? "" : ", ") + quote("fig7b_speed_vs_ustar.csv") + " skip 1 using 4:" + sel +
           "$5 : NaN) with points pt 7 lt " + std::to_string(lt) + " title '" + m.material + " groups', " +
-          quote(plot_ref("fig7b_fitted_lines.csv")) + " skip 1 using 2:" + sel + "$3 : NaN) with lines lw 2 lt " +
-          std::to_string(lt) + " title '" + m.material + " fitted mean', " + quote(plot_ref("fig7b_speed_vs_ustar.csv")) +
+          quote("fig7b_fitted_lines.csv") + " skip 1 using 2:" + sel + "$3 : NaN) with lines lw 2 lt " +
+          std::to_string(lt) + " title '" + m.material + " fitted mean', " + quote("fig7b_speed_vs_ustar.csv") +
           " skip 1 using 4:" + sel + "$9 : NaN) with linespoints dt 2 lt " + std::to_string(lt) + " title 'sqrt(2gd)'";
     first = false;
     ++lt;
@@ -340,7 +340,7 @@ void figure_angles(Writer& w, const ReportData& r) {
   for (const auto& m : r.sf.materials) {
     const std::string sel = "(strcol(1) eq '" + m.material + "' ? ";
     for (auto* pp : {&pa, &pb}) {
-      const std::string file = pp == &pa ? plot_ref("fig8a_alpha_pdf.csv") : plot_ref("fig8b_beta_pdf.csv");
+      const std::string file = pp == &pa ? "fig8a_alpha_pdf.csv" : "fig8b_beta_pdf.csv";
       *pp += std::string(first ? "" : ", ") + histogram_and_fit(file, sel, lt, m.material, "fit");
     }
     first = false;

@@ -38,10 +38,6 @@ inline std::string g(double v, int prec = 4) {
 
 inline std::string quote(const std::string& s) { return "\"" + s + "\""; }
 
-// How a plot script names a file of its report: by its bare name, since gnuplot runs in the
-// report's directory, so that the scripts rerun from there wherever the report is copied.
-inline std::string plot_ref(const std::string& name) { return name; }
-
 
 class Writer {
  public:
@@ -63,7 +59,9 @@ class Writer {
     std::fclose(f);
     ++summary.csv_written;
   }
-  // body: gnuplot commands after the terminal and output are set.
+  // body: gnuplot commands after the terminal and output are set. A script names the report's
+  // files by their bare names and gnuplot runs in the report's directory, so the scripts rerun
+  // from there wherever the report is copied.
   void plot(const std::string& base, const std::string& body) {
     summary.figures.push_back(base);
     const std::string gp = path(base + ".gp");
@@ -71,7 +69,7 @@ class Writer {
     if (!f) throw std::runtime_error("cannot write \"" + gp + "\"");
     std::fprintf(f, "set terminal pngcairo size 900,620 enhanced font 'sans,11'\nset output %s\n"
                     "set datafile separator ','\nset key outside right top\nset grid\n%s\n",
-                 quote(plot_ref(base + ".png")).c_str(), body.c_str());
+                 quote(base + ".png").c_str(), body.c_str());
     std::fclose(f);
     if (!have_gnuplot_) return;
     const std::string cmd = "cd " + quote(dir_) + " && " + gnuplot_ + " " + quote(base + ".gp") + " > " +

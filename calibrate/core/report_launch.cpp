@@ -82,7 +82,7 @@ void figure_launch(Writer& w, const ReportData& r) {
   for (const auto& f : figs) {
     std::string p = std::string("set title '") + f.title + "'\nset xlabel '" + f.xlabel +
                     "'\nset ylabel 'PDF'\nset style fill transparent solid 0.35\nplot ";
-    const std::string file = quote(plot_ref(std::string(f.base) + ".csv"));
+    const std::string file = quote(std::string(f.base) + ".csv");
     bool first = true;
     int lt = 1;
     for (const auto& m : r.c.materials) {

@@ -97,14 +97,7 @@ SchemeComparison compare_scheme(const ReportData& r, const json& scheme, const s
   return out;
 }
 
-double RateCeilingTally::median_abs_z() const {
-  if (abs_z.empty()) return NAN;
-  std::vector<double> z = abs_z;
-  const std::size_t h = z.size() / 2;
-  std::nth_element(z.begin(), z.begin() + h, z.end());
-  if (z.size() % 2) return z[h];
-  return 0.5 * (z[h] + *std::max_element(z.begin(), z.begin() + h));
-}
+double RateCeilingTally::median_abs_z() const { return quantile(abs_z, 0.5); }
 
 RateCeiling rate_ceiling(const ReportData& r) {
   std::map<std::tuple<std::string, double, double>, std::vector<const RateRecord*>> by_point;
@@ -159,7 +152,7 @@ void write_scheme_vs_dem_csv(Writer& w, const std::vector<SchemeComparison>& cs)
 // Two panels, thresholds and rates: the scheme's prediction against the DEM's measurement with
 // its scatter, one point style per scheme and material, and the 1:1 line.
 void plot_scheme_vs_dem(Writer& w, const std::vector<SchemeComparison>& cs) {
-  const std::string f = quote(plot_ref("fig_scheme_vs_dem.csv"));
+  const std::string f = quote("fig_scheme_vs_dem.csv");
   std::string p = "set multiplot layout 1,2 title 'Scheme vs DEM (error bars: bed-to-bed scatter, Poisson sigma)'\n";
   const char* panels[][3] = {{"threshold", "u*_t DEM (m/s)", "u*_t scheme (m/s)"},
                              {"rate", "N_e DEM (m^{-2} s^{-1})", "N_e scheme (m^{-2} s^{-1})"}};
