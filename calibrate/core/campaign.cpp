@@ -54,20 +54,37 @@ std::uint64_t seed_value(const json& v, const std::string& ptr) {
 
 std::vector<AccuracyPreset> make_presets() {
   // docs/calibration.md explains each choice; the accuracy study (docs/accuracy.md) measures what they cost and give.
+  // README's main command and smoke runs. A bed's threshold is its weakest grain's, found
+  // within the window, so the footprint and the window set it: the quick preset takes the
+  // production preset's box, threshold window, ramp and tolerance (on a 20 x 10 d box with a
+  // 0.03 s window sand 200 um read 62% above production, and under production's window alone
+  // still 24% (0 G) and 36% (2 G) above; docs/perf/calibrate.md, "The quick campaign") and saves
+  // on what moves no threshold: a shallower, shorter-fallen deposit, fewer integrated layers,
+  // short rate runs that stop at 100 take-offs, two beds.
   AccuracyPreset quick;
   quick.name = "quick";
   quick.dt_fraction = 0.1;
-  quick.box_x_d = 20.0;
-  quick.box_y_d = 10.0;
+  quick.box_x_d = 40.0;
+  quick.box_y_d = 20.0;
   quick.box_z_d = 30.0;
   quick.grains_per_d2 = 8.0;
-  quick.threshold_window_s = 0.03;
+  quick.threshold_window_s = 0.1;
   quick.rate_duration_s = 0.05;
   quick.rate_transient_s = 0.005;
+  quick.rate_target_takeoffs = 100;
   quick.repeats = 2;
   quick.frozen_depth_d = 3.0;
   quick.insert_height_d = 15.0;
-  quick.threshold_rel_tol = 0.1;
+  quick.threshold_rel_tol = 0.05;
+  quick.wind_ramp_s = 0.02;
+  quick.purpose =
+      "a check of the whole pipeline (DEM, fit, scheme, report) in minutes, and a first look at a "
+      "material: its thresholds come from the production preset's search (box, window, ramp, "
+      "tolerance) and were measured within 10% of the production preset's for sand 200 um "
+      "(docs/perf/calibrate.md). It is not a scheme for a host code: two beds give coarse "
+      "intervals, and its rates and launch laws come from short runs stopped at 100 take-offs "
+      "that no production comparison has checked; use schemes/entrain-table2.json, or run your "
+      "campaign at the production preset";
 
   AccuracyPreset standard;
   standard.name = "standard";
@@ -83,6 +100,9 @@ std::vector<AccuracyPreset> make_presets() {
   standard.frozen_depth_d = 4.0;
   standard.insert_height_d = 20.0;
   standard.threshold_rel_tol = 0.05;
+  standard.purpose =
+      "the accuracy study's baseline (docs/accuracy.md); its 0.05 s threshold window puts u*t some "
+      "60% above the reference preset's: not for a scheme a host code uses";
 
   // The accuracy study's recommendation (docs/accuracy.md): the standard preset with the
   // reference's threshold window, the one knob whose change moves u*t above the noise, paid
@@ -95,6 +115,10 @@ std::vector<AccuracyPreset> make_presets() {
   // contacts' first swing (a drag ratio of about 1.5) lowers bonded thresholds by a fifth, and
   // no natural wind rises in a contact time (docs/physics.md, "Wind ramp").
   production.wind_ramp_s = 0.02;
+  production.purpose =
+      "calibration: the preset of the shipped Table 2 scheme (9.8% combined error against the "
+      "reference preset in the accuracy study, docs/accuracy.md); a scheme for a host code "
+      "within the materials, diameters and cohesions its campaign measured";
 
   AccuracyPreset reference;
   reference.name = "reference";
@@ -110,6 +134,9 @@ std::vector<AccuracyPreset> make_presets() {
   reference.frozen_depth_d = 0.0;
   reference.insert_height_d = 0.0;
   reference.threshold_rel_tol = 0.02;
+  reference.purpose =
+      "the accuracy yardstick: convergence checks and the values the cheaper presets are judged "
+      "against (docs/accuracy.md); some 8 times the production preset's cost";
   return {quick, standard, production, reference};
 }
 
@@ -349,6 +376,13 @@ nlohmann::json preset_to_json(const AccuracyPreset& p) {
   return j;
 }
 
+bool preset_overridden(const AccuracyPreset& p) {
+  json own = preset_to_json(p), named = preset_to_json(preset_by_name(p.name));
+  own.erase("repeats");
+  named.erase("repeats");
+  return own != named;
+}
+
 Campaign parse_campaign(const json& j) {
   try {
     return parse_campaign_fields(j);
@@ -435,12 +469,12 @@ nlohmann::json quick_campaign_json() {
     "format": "entrain-campaign",
     "version": 1,
     "name": "quick-sand-200um",
-    "description": "Embedded quick campaign: sand 200 um, cohesionless and 2 G, three u* relative to each bed's threshold, 4 beds, quick preset.",
+    "description": "Embedded quick campaign: sand 200 um, cohesionless and 2 G, three u* relative to each bed's threshold, 2 beds, quick preset.",
     "materials": ["sand"],
     "diameters_um": [200],
     "cohesions_G": [0, 2],
     "u_star": {"relative_to_threshold": [1.25, 1.6, 2.0]},
-    "repeats": 4,
+    "repeats": 2,
     "seed": 2026,
     "accuracy": "quick",
     "fit": {"bootstrap_replicates": 1000, "bootstrap_seed": 1}

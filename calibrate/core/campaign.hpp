@@ -45,12 +45,18 @@ struct AccuracyPreset {
   // Effects the seed leaves out (fluid::AeroOptions, docs/physics.md): off, as in the seed.
   bool lift = false;     // Saffman-type lift on exposed grains, at the case default coefficient
   bool shading = false;  // upstream grains shade the drag, at the case default slope
+  // What a scheme fitted at this preset is for and what it is not: the report's first lines.
+  // Not a knob: it stays out of preset_to_json, so it moves no campaign's hash.
+  std::string purpose;
 };
 
 // The presets by name; throws CampaignError for an unknown name (lists the allowed ones).
 const AccuracyPreset& preset_by_name(const std::string& name);
 std::vector<std::string> preset_names();
 nlohmann::json preset_to_json(const AccuracyPreset& p);
+// Whether p's knobs differ from those of the preset it is named after (campaign overrides);
+// repeats aside, which a campaign sets for itself.
+bool preset_overridden(const AccuracyPreset& p);
 
 struct MaterialSpec {
   std::string name;          // [a-z0-9_-], as in the scheme file

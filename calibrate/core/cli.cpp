@@ -238,14 +238,18 @@ Subcommands add_subcommands(CLI::App& app, Options& o) {
   s.estimate->add_option("--target", o.target_path, "the campaign to estimate (e.g. campaigns/jia-wang-table2.json)")->required();
   s.estimate->add_option("--cores", o.cores, "cores of the target machine")->check(CLI::Range(1, 1000000));
 
-  s.presets = app.add_subcommand("presets", "print the accuracy presets (JSON)");
+  s.presets = app.add_subcommand("presets", "print the accuracy presets (JSON: their knobs and what each is for)");
   s.campaign = app.add_subcommand("campaign", "print the embedded quick campaign (JSON)");
   return s;
 }
 
 int print_presets(const MpiSession& mpi) {
   json j = json::array();
-  for (const auto& n : preset_names()) j.push_back(preset_to_json(preset_by_name(n)));
+  for (const auto& n : preset_names()) {
+    json p = preset_to_json(preset_by_name(n));
+    p["purpose"] = preset_by_name(n).purpose;
+    j.push_back(p);
+  }
   if (mpi.rank() == 0) std::cout << j.dump(2) << "\n";
   return 0;
 }

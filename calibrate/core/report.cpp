@@ -444,13 +444,24 @@ std::string scheme_provenance(const json& scheme) {
          scheme["provenance"].value("date", "") + ")";
 }
 
-// summary.md: provenance, Table 3 per material, thresholds, cost, the figures written.
+// summary.md's first lines: what a scheme of this preset is for and what it is not, so that a
+// quick scheme is not taken for a calibration.
+void summary_purpose(std::ostringstream& md, const AccuracyPreset& p) {
+  md << "**What this scheme is for** (preset `" << p.name << "`): " << p.purpose << ".";
+  if (preset_overridden(p))
+    md << " This campaign overrides some of the preset's knobs (`accuracy.overrides`), so that is what the preset is "
+          "for, not a measurement of this run.";
+  md << "\n\n";
+}
+
+// summary.md: purpose, provenance, Table 3 per material, thresholds, cost, the figures written.
 std::string summary_markdown(const ResultStore& store, const ReportData& r, const json& scheme,
                              const ReportSummary& written, const std::vector<SchemeComparison>& vs_dem) {
   const Campaign& c = r.c;
   const std::vector<CaseResult>& results = r.results;
   std::ostringstream md;
   md << "# Calibration report: " << c.name << "\n\n";
+  summary_purpose(md, c.accuracy);
   md << "Campaign `" << c.name << "` (hash `" << store.hash() << "`), accuracy preset `" << c.accuracy.name << "`, "
      << results.size() << " of " << enumerate_cases(c).size() << " cases, runner `"
      << (results.empty() ? "" : results.front().runner) << "`. Scheme: " << scheme_provenance(scheme) << ".\n\n";

@@ -226,7 +226,7 @@ TEST(Campaign, ProductionIsStandardWithTheReferenceWindowTheQuickStepAndARamp) {
   EXPECT_EQ(p.threshold_window_s, r.threshold_window_s);
   EXPECT_EQ(p.dt_fraction, q.dt_fraction);
   EXPECT_EQ(p.wind_ramp_s, 0.02);  // docs/physics.md, "Wind ramp": the calibration's wind rises
-  for (const auto* other : {&q, &s, &r}) EXPECT_EQ(other->wind_ramp_s, 0.0) << other->name;
+  for (const auto* other : {&s, &r}) EXPECT_EQ(other->wind_ramp_s, 0.0) << other->name;
   nlohmann::json a = preset_to_json(p), b = preset_to_json(s);
   for (const char* k : {"preset", "threshold_window_s", "dt_fraction", "wind_ramp_s"}) {
     a.erase(k);
@@ -234,6 +234,46 @@ TEST(Campaign, ProductionIsStandardWithTheReferenceWindowTheQuickStepAndARamp) {
   }
   EXPECT_EQ(a, b);  // everything else is the standard's
   EXPECT_EQ(load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/jia-wang-table2.json").accuracy.name, "production");
+}
+
+// docs/perf/calibrate.md, "The quick campaign": a bed's threshold depends on its footprint and
+// the window, so README's main job searches as production does and saves elsewhere.
+TEST(Campaign, QuickSearchesThresholdsAsProductionDoes) {
+  const auto& q = preset_by_name("quick");
+  const auto& p = preset_by_name("production");
+  EXPECT_EQ(q.box_x_d, p.box_x_d);
+  EXPECT_EQ(q.box_y_d, p.box_y_d);
+  EXPECT_EQ(q.threshold_window_s, p.threshold_window_s);
+  EXPECT_EQ(q.wind_ramp_s, p.wind_ramp_s);
+  EXPECT_EQ(q.threshold_rel_tol, p.threshold_rel_tol);
+  EXPECT_EQ(q.dt_fraction, p.dt_fraction);
+  // Cheaper where the threshold did not move beyond the beds' scatter: the deposit, the
+  // integrated layers, the rate runs, the beds.
+  EXPECT_LT(q.grains_per_d2, p.grains_per_d2);
+  EXPECT_LT(q.frozen_depth_d, p.frozen_depth_d);
+  EXPECT_LT(q.rate_duration_s, p.rate_duration_s);
+  EXPECT_GT(q.rate_target_takeoffs, 0);
+  EXPECT_LT(q.repeats, p.repeats);
+  EXPECT_EQ(parse_campaign(quick_campaign_json()).repeats, q.repeats);
+}
+
+// The report's first lines say what each preset's scheme is for; the text is no knob.
+TEST(Campaign, EveryPresetSaysWhatItIsForOutsideTheHash) {
+  for (const auto& n : preset_names()) {
+    const AccuracyPreset& p = preset_by_name(n);
+    EXPECT_GT(p.purpose.size(), 40u) << n;
+    EXPECT_FALSE(preset_to_json(p).contains("purpose")) << n;
+    EXPECT_FALSE(preset_overridden(p)) << n;
+  }
+  EXPECT_NE(preset_by_name("quick").purpose.find("not a scheme for a host code"), std::string::npos);
+  json j = quick_campaign_json();
+  j["repeats"] = 3;  // a campaign's own field, not an override of the preset
+  EXPECT_FALSE(preset_overridden(parse_campaign(j).accuracy));
+  AccuracyPreset a = parse_campaign(j).accuracy;
+  a.purpose = "another text";
+  EXPECT_EQ(preset_to_json(a), preset_to_json(parse_campaign(j).accuracy));
+  j["accuracy"] = {{"preset", "quick"}, {"overrides", {{"box_x_d", 20}}}};
+  EXPECT_TRUE(preset_overridden(parse_campaign(j).accuracy));
 }
 
 TEST(Campaign, ShippedCampaignFilesParse) {
@@ -262,15 +302,17 @@ TEST(Campaign, UnreadableFileIsAClearError) {
 }
 
 // The readings' knobs: parsed, range-checked with the field named, and written into the
-// normalised campaign only when set, so a campaign that leaves them keeps its hash.
+// normalised campaign only when set, so a campaign that leaves them keeps its hash. On the
+// standard preset, which keeps every reading at its default (quick and production ramp).
 TEST(Campaign, ReadingKnobsParseNameTheirRangeAndKeepTheHashAtDefaults) {
-  const Campaign a = parse_campaign(minimal());
+  json j = minimal();
+  j["accuracy"] = "standard";
+  const Campaign a = parse_campaign(j);
   EXPECT_EQ(a.accuracy.wind_ramp_s, 0.0);
   EXPECT_LT(a.accuracy.h_bed_porosity, 0.0);
   EXPECT_EQ(a.accuracy.threshold_window_t_ref, 0.0);
   EXPECT_FALSE(preset_to_json(a.accuracy).contains("wind_ramp_s"));
-  json j = minimal();
-  j["accuracy"] = {{"preset", "quick"},
+  j["accuracy"] = {{"preset", "standard"},
                    {"overrides", {{"wind_ramp_s", 0.0}, {"h_bed_porosity", "measured"}, {"threshold_window_t_ref", 0}}}};
   EXPECT_EQ(campaign_hash(parse_campaign(j)), campaign_hash(a));  // the defaults spelled out
   j["accuracy"]["overrides"] = {{"wind_ramp_s", 0.05}, {"h_bed_porosity", 0.5}, {"threshold_window_t_ref", 22}};
@@ -324,16 +366,18 @@ TEST(Campaign, SleepLiftAndShadingAreOffInEveryPresetAndAnOverrideTurnsThemOn) {
 }
 
 // The rate runs' target count (docs/calibration.md, "Stopping at a target count"): off in every
-// preset, off leaves the campaign's hash as it was, set it is a changed campaign, and a bad
-// value names its field and range.
+// preset but quick (README's main job stops its rate runs at 100), off leaves the campaign's
+// hash as it was, set it is a changed campaign, and a bad value names its field and range.
 TEST(Campaign, RateTargetTakeoffsIsAKnobOffByDefault) {
   for (const std::string& n : preset_names()) {
-    EXPECT_EQ(preset_by_name(n).rate_target_takeoffs, 0) << n;
-    EXPECT_FALSE(preset_to_json(preset_by_name(n)).contains("rate_target_takeoffs")) << n;
+    const bool quick = n == "quick";
+    EXPECT_EQ(preset_by_name(n).rate_target_takeoffs, quick ? 100 : 0) << n;
+    EXPECT_EQ(preset_to_json(preset_by_name(n)).contains("rate_target_takeoffs"), quick) << n;
   }
   json j = minimal();
+  j["accuracy"] = "standard";
   const Campaign off = parse_campaign(j);
-  j["accuracy"] = {{"preset", "quick"}, {"overrides", {{"rate_target_takeoffs", 0}}}};
+  j["accuracy"] = {{"preset", "standard"}, {"overrides", {{"rate_target_takeoffs", 0}}}};
   EXPECT_EQ(campaign_hash(parse_campaign(j)), campaign_hash(off));
   j["accuracy"]["overrides"] = {{"rate_target_takeoffs", 100}};
   const Campaign on = parse_campaign(j);

@@ -353,6 +353,11 @@ TEST(Report, WritesCsvFiguresAndSummary) {
   std::ifstream md(r.summary_path);
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("Table 3: sand"), std::string::npos);
+  // The first lines after the title: what the quick scheme is for and what it is not.
+  const std::string head = text.substr(0, text.find("Campaign `"));
+  EXPECT_NE(head.find("**What this scheme is for** (preset `quick`): " + preset_by_name("quick").purpose),
+            std::string::npos) << head;
+  EXPECT_EQ(head.find("overrides"), std::string::npos) << head;
   EXPECT_NE(text.find("0.111"), std::string::npos);  // the seed's value beside the fit
   EXPECT_NE(text.find("0.62"), std::string::npos);
   EXPECT_NE(text.find(" ended at rest) |"), std::string::npos);  // the cost table's probe count
