@@ -72,14 +72,19 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
-// A store's campaign.json is the campaign in full (campaign_to_json), which leaves a wind ramp
-// of 0 out. Stores written while every preset had the step never state it, and a preset that
-// now ramps must not read them as ramped: an unstated ramp in a stored campaign is the step.
-static json with_step_if_unstated(json campaign) {
+// A store's campaign.json is the campaign in full (campaign_to_json), which leaves the knobs
+// written only when set out at their defaults: a wind ramp of 0 and no rate target. Stores
+// written while every preset had the step and no target never state them, and a preset that
+// now ramps or stops at a target (production, quick) must not read them so: an unstated ramp
+// in a stored campaign is the step, an unstated target none.
+static json with_unstated_knobs_off(json campaign) {
   if (campaign.is_object() && campaign.contains("accuracy") && campaign["accuracy"].is_object()) {
     json& acc = campaign["accuracy"];
-    if (acc.contains("overrides") && acc["overrides"].is_object() && !acc["overrides"].contains("wind_ramp_s"))
-      acc["overrides"]["wind_ramp_s"] = 0.0;
+    if (acc.contains("overrides") && acc["overrides"].is_object()) {
+      json& o = acc["overrides"];
+      if (!o.contains("wind_ramp_s")) o["wind_ramp_s"] = 0.0;
+      if (!o.contains("rate_target_takeoffs")) o["rate_target_takeoffs"] = 0;
+    }
   }
   return campaign;
 }
@@ -131,7 +136,7 @@ ResultStore ResultStore::open_existing(const std::string& dir) {
     throw StoreError("\"" + (d / "store.json").string() + "\" is not an entrain-calibration-store version 1");
   Campaign c;
   try {
-    c = parse_campaign(with_step_if_unstated(json::parse(read_file((d / "campaign.json").string()))));
+    c = parse_campaign(with_unstated_knobs_off(json::parse(read_file((d / "campaign.json").string()))));
   } catch (const json::exception& e) {
     throw StoreError("\"" + (d / "campaign.json").string() + "\" is not valid JSON: " + e.what());
   } catch (const CampaignError& e) {

@@ -115,6 +115,30 @@ TEST(Store, AStoreThatStatesNoRampIsTheStepItWasRunWith) {
   fs::remove_all(now);
 }
 
+// A store of the quick preset before it ramped and stopped its rate runs at 100 take-offs
+// (campaigns/studies/quick-old.json spells that preset out) states neither: it is read as it
+// was run, under its own hash, and today's quick campaign is another campaign, refused.
+TEST(Store, AnOldQuickStoreIsReadAsRunAndRefusesTodaysQuickCampaign) {
+  const std::string dir = fresh_dir("old-quick-store");
+  const Campaign old_quick = load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/studies/quick-old.json");
+  EXPECT_EQ(old_quick.name, parse_campaign(quick_campaign_json()).name);
+  ResultStore::open_or_create(dir, old_quick);
+  const json stored = json::parse(std::ifstream(fs::path(dir) / "campaign.json"))["accuracy"]["overrides"];
+  ASSERT_FALSE(stored.contains("wind_ramp_s"));
+  ASSERT_FALSE(stored.contains("rate_target_takeoffs"));
+  const ResultStore s = ResultStore::open_existing(dir);  // throws where the hashes disagree
+  EXPECT_EQ(s.campaign().accuracy.wind_ramp_s, 0.0);
+  EXPECT_EQ(s.campaign().accuracy.rate_target_takeoffs, 0);
+  EXPECT_EQ(s.hash(), campaign_hash(old_quick));
+  try {
+    ResultStore::open_or_create(dir, parse_campaign(quick_campaign_json()));
+    ADD_FAILURE() << "today's quick campaign was not refused";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("the campaign changed"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 // The shipped Table 2 store (data/table2) belongs to the shipped campaign file under today's
 // code: a later session resumes it instead of starting over, and every case file in it reads.
 TEST(Store, TheShippedTable2StoreIsTheShippedCampaignsAndResumable) {
