@@ -17,9 +17,11 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >"$build.configure.log" 2>&1 \
   || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" --target entrain-study
 study="$build/calibrate/study/entrain-study"
-configs="quick,standard,production,dt-quick,box-quick,window-quick,frozen-quick,bed-quick,tol-quick"
-if [ "$which" = all ]; then
-  configs="$configs,dt-ref,box-ref,window-ref,frozen-ref,bed-ref,tol-ref"
-fi
+# The variations the study defines (a knob where the quick preset has the standard's value, as
+# the box, has none), towards the quick values or, with "all", to both sides.
+side='-quick'
+[ "$which" = all ] && side='-\(quick\|ref\)'
+variations=$("$study" list | sed -n 's/^ *"name": "\([a-z0-9.-]*'"$side"'\)",\{0,1\}$/\1/p' | paste -sd, -)
+configs="quick,standard,production,$variations"
 "$study" run --out "$out" --threads "$(nproc)" --progress-interval 30 --configs "$configs"
 echo "table: $out/summary.md   CSV: $out/accuracy.csv   plot: $out/work-precision.png" >&2

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs one small campaign (tests/calibrate/distributed-campaign.json: the quick preset on 3 beds,
-# 6 cases) three ways and compares every result byte for byte:
+# 6 cases, its box, window and rate runs overridden to the small, short ones of the quick preset
+# before it searched thresholds as production does, for speed) three ways and compares every
+# result byte for byte:
 #   one     one process (2 worker threads)
 #   mpi     mpirun -n 4 --oversubscribe (4 ranks for 3 beds: one rank gets none)
 #   merged  3 shards (--shard i/3, one directory each, run one after another) + merge

@@ -152,14 +152,15 @@ else()
 endif()
 
 # 8. one tiny real DEM campaign (2 beds of 8d x 8d, 2 u* levels): one process, then two ranks
-#    (or two shards without MPI) on the same bed cache, giving the same scheme.
+#    (or two shards without MPI) on the same bed cache, giving the same scheme. The wind is a
+#    step: the quick preset's 0.02 s ramp would double these 0.02 s runs.
 if(DEM)
   file(WRITE ${WORK}/dem.json [=[{"format": "entrain-campaign", "version": 1, "name": "tiny-dem",
     "materials": ["sand"], "diameters_um": [200], "cohesions_G": [0],
     "u_star": {"relative_to_threshold": [1.4, 2.0]}, "repeats": 2, "seed": 5,
     "accuracy": {"preset": "quick", "overrides": {"box_x_d": 8, "box_y_d": 8, "box_z_d": 16, "grains_per_d2": 6,
       "threshold_window_s": 0.02, "rate_duration_s": 0.02, "rate_transient_s": 0.002, "threshold_rel_tol": 0.25,
-      "insert_height_d": 10, "frozen_depth_d": 2}},
+      "insert_height_d": 10, "frozen_depth_d": 2, "wind_ramp_s": 0}},
     "fit": {"bootstrap_replicates": 50}}]=])
   run_ok(dem_single ${DEM} run ${WORK}/dem.json --out ${WORK}/dem1 --threads 2 --no-report --bed-cache ${WORK}/beds)
   if(WITH_MPI)
