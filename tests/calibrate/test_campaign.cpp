@@ -236,20 +236,23 @@ TEST(Campaign, ProductionIsStandardWithTheReferenceWindowTheQuickStepAndARamp) {
   EXPECT_EQ(load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/jia-wang-table2.json").accuracy.name, "production");
 }
 
-// docs/perf/calibrate.md, "The quick campaign": a bed's threshold depends on its footprint and
-// the window, so README's main job searches as production does and saves elsewhere.
-TEST(Campaign, QuickSearchesThresholdsAsProductionDoes) {
+// docs/perf/calibrate.md, "The quick campaign": a bed's threshold depends on its footprint, its
+// deposit and the window, so README's main job runs production's beds and threshold search.
+TEST(Campaign, QuickRunsProductionsBedsAndThresholdSearch) {
   const auto& q = preset_by_name("quick");
   const auto& p = preset_by_name("production");
+  // The bed procedure (the same bed key, so the same beds) and the search.
   EXPECT_EQ(q.box_x_d, p.box_x_d);
   EXPECT_EQ(q.box_y_d, p.box_y_d);
+  EXPECT_EQ(q.box_z_d, p.box_z_d);
+  EXPECT_EQ(q.grains_per_d2, p.grains_per_d2);
+  EXPECT_EQ(q.insert_height_d, p.insert_height_d);
+  EXPECT_EQ(q.h0_d, p.h0_d);
+  EXPECT_EQ(q.dt_fraction, p.dt_fraction);
   EXPECT_EQ(q.threshold_window_s, p.threshold_window_s);
   EXPECT_EQ(q.wind_ramp_s, p.wind_ramp_s);
   EXPECT_EQ(q.threshold_rel_tol, p.threshold_rel_tol);
-  EXPECT_EQ(q.dt_fraction, p.dt_fraction);
-  // Cheaper where the threshold did not move beyond the beds' scatter: the deposit, the
-  // integrated layers, the rate runs, the beds.
-  EXPECT_LT(q.grains_per_d2, p.grains_per_d2);
+  // Cheaper where no probe's outcome moved: the integrated layers, the rate runs, the beds.
   EXPECT_LT(q.frozen_depth_d, p.frozen_depth_d);
   EXPECT_LT(q.rate_duration_s, p.rate_duration_s);
   EXPECT_GT(q.rate_target_takeoffs, 0);
