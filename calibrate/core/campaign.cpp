@@ -71,8 +71,8 @@ std::vector<AccuracyPreset> make_presets() {
   quick.box_z_d = 30.0;
   quick.grains_per_d2 = 10.0;
   quick.threshold_window_s = 0.1;
-  quick.rate_duration_s = 0.03;
-  quick.rate_transient_s = 0.003;
+  quick.rate_duration_s = 0.05;
+  quick.rate_transient_s = 0.005;
   quick.rate_target_takeoffs = 100;
   quick.repeats = 2;
   quick.frozen_depth_d = 3.0;
@@ -84,9 +84,9 @@ std::vector<AccuracyPreset> make_presets() {
       "material: its beds and threshold search are the production preset's (grains below 3 d frozen "
       "instead of 4 d), so its thresholds are production's (bed by bed for sand 200 um, "
       "docs/perf/calibrate.md). It is not a scheme for a host code: its rates and launch laws come "
-      "from 0.03 s runs stopped at 100 take-offs on two beds, which no production comparison has "
-      "checked, and two beds give coarse intervals; use schemes/entrain-table2.json, or run your "
-      "campaign at the production preset";
+      "from 0.05 s runs stopped at 100 take-offs, at two u* on two beds, which no production "
+      "comparison has checked, and two beds give coarse intervals; use schemes/entrain-table2.json, "
+      "or run your campaign at the production preset";
 
   AccuracyPreset standard;
   standard.name = "standard";
@@ -471,11 +471,11 @@ nlohmann::json quick_campaign_json() {
     "format": "entrain-campaign",
     "version": 1,
     "name": "quick-sand-200um",
-    "description": "Embedded quick campaign: sand 200 um, cohesionless and 2 G, three u* relative to each bed's threshold, 2 beds, quick preset.",
+    "description": "Embedded quick campaign: sand 200 um, cohesionless and 2 G, two u* relative to each bed's threshold, 2 beds, quick preset.",
     "materials": ["sand"],
     "diameters_um": [200],
     "cohesions_G": [0, 2],
-    "u_star": {"relative_to_threshold": [1.25, 1.6, 2.0]},
+    "u_star": {"relative_to_threshold": [1.6, 2.0]},
     "repeats": 2,
     "seed": 2026,
     "accuracy": "quick",
