@@ -74,7 +74,7 @@ std::vector<AccuracyPreset> make_presets() {
   quick.rate_duration_s = 0.05;
   quick.rate_transient_s = 0.005;
   quick.rate_target_takeoffs = 100;
-  quick.repeats = 2;
+  quick.repeats = 4;
   quick.frozen_depth_d = 3.0;
   quick.insert_height_d = 20.0;
   quick.threshold_rel_tol = 0.05;
@@ -84,9 +84,9 @@ std::vector<AccuracyPreset> make_presets() {
       "material: its beds and threshold search are the production preset's (grains below 3 d frozen "
       "instead of 4 d), so its thresholds are production's (bed by bed for sand 200 um, "
       "docs/perf/calibrate.md). It is not a scheme for a host code: its rates and launch laws come "
-      "from 0.05 s runs stopped at 100 take-offs, at two u* on two beds, which no production "
-      "comparison has checked, and two beds give coarse intervals; use schemes/entrain-table2.json, "
-      "or run your campaign at the production preset";
+      "from 0.05 s runs (stopped at 100 take-offs) on a few beds, which no production comparison "
+      "has checked, and a few beds give coarse intervals; use schemes/entrain-table2.json, or run "
+      "your campaign at the production preset";
 
   AccuracyPreset standard;
   standard.name = "standard";
@@ -471,12 +471,12 @@ nlohmann::json quick_campaign_json() {
     "format": "entrain-campaign",
     "version": 1,
     "name": "quick-sand-200um",
-    "description": "Embedded quick campaign: sand 200 um, cohesionless and 2 G, two u* relative to each bed's threshold, 2 beds, quick preset.",
+    "description": "Embedded quick campaign: sand 200 um, cohesionless, three u* relative to each bed's threshold, 4 beds, quick preset.",
     "materials": ["sand"],
     "diameters_um": [200],
-    "cohesions_G": [0, 2],
-    "u_star": {"relative_to_threshold": [1.6, 2.0]},
-    "repeats": 2,
+    "cohesions_G": [0],
+    "u_star": {"relative_to_threshold": [1.25, 1.6, 2.0]},
+    "repeats": 4,
     "seed": 2026,
     "accuracy": "quick",
     "fit": {"bootstrap_replicates": 1000, "bootstrap_seed": 1}

@@ -445,12 +445,25 @@ std::string scheme_provenance(const json& scheme) {
 }
 
 // summary.md's first lines: what a scheme of this preset is for and what it is not, so that a
-// quick scheme is not taken for a calibration.
-void summary_purpose(std::ostringstream& md, const AccuracyPreset& p) {
+// quick scheme is not taken for a calibration, and where its campaign measured.
+void summary_purpose(std::ostringstream& md, const Campaign& c) {
+  const AccuracyPreset& p = c.accuracy;
   md << "**What this scheme is for** (preset `" << p.name << "`): " << p.purpose << ".";
   if (preset_overridden(p))
     md << " This campaign overrides some of the preset's knobs (`accuracy.overrides`), so that is what the preset is "
           "for, not a measurement of this run.";
+  auto list = [](const std::vector<double>& v) {
+    std::string s;
+    for (double x : v) s += (s.empty() ? "" : ", ") + g(x);
+    return s;
+  };
+  std::string mats;
+  for (const auto& m : c.materials) mats += (mats.empty() ? "" : ", ") + m.name;
+  md << " It holds where its campaign measured (" << mats << "; d = " << list(c.diameters_um) << " um; F_phi = "
+     << list(c.cohesions_G) << " G); elsewhere its laws extrapolate.";
+  if (std::none_of(c.cohesions_G.begin(), c.cohesions_G.end(), [](double f) { return f > 0.0; }))
+    md << " No bonded level was measured: at F_phi > 0 its threshold is the seed's Eq. 12 cohesion term, which falls "
+          "short of this DEM's bonded beds by 2-3 times (docs/calibration.md, \"Threshold search\").";
   md << "\n\n";
 }
 
@@ -461,7 +474,7 @@ std::string summary_markdown(const ResultStore& store, const ReportData& r, cons
   const std::vector<CaseResult>& results = r.results;
   std::ostringstream md;
   md << "# Calibration report: " << c.name << "\n\n";
-  summary_purpose(md, c.accuracy);
+  summary_purpose(md, c);
   md << "Campaign `" << c.name << "` (hash `" << store.hash() << "`), accuracy preset `" << c.accuracy.name << "`, "
      << results.size() << " of " << enumerate_cases(c).size() << " cases, runner `"
      << (results.empty() ? "" : results.front().runner) << "`. Scheme: " << scheme_provenance(scheme) << ".\n\n";

@@ -382,6 +382,9 @@ TEST(Report, WritesCsvFiguresAndSummary) {
   EXPECT_NE(head.find("**What this scheme is for** (preset `quick`): " + preset_by_name("quick").purpose),
             std::string::npos) << head;
   EXPECT_EQ(head.find("overrides"), std::string::npos) << head;
+  EXPECT_NE(head.find("It holds where its campaign measured (sand; d = 200, 300 um; F_phi = 0, 5 G)"), std::string::npos)
+      << head;
+  EXPECT_EQ(head.find("No bonded level was measured"), std::string::npos) << head;  // 5 G was
   EXPECT_NE(text.find("0.111"), std::string::npos);  // the seed's value beside the fit
   EXPECT_NE(text.find("0.62"), std::string::npos);
   EXPECT_NE(text.find(" ended at rest) |"), std::string::npos);  // the cost table's probe count
@@ -466,6 +469,33 @@ TEST(Report, WithoutASchemeKeepsThresholdsAndPublishedCurves) {
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("Scheme: none"), std::string::npos);
   EXPECT_EQ(text.find("## Scheme vs DEM"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// The first lines say where the campaign measured; a cohesionless campaign says its bonded
+// thresholds are the seed's term, and one that overrides its preset says the preset's purpose
+// is not a measurement of the run.
+TEST(Report, FirstLinesSayWhatAnOverriddenCohesionlessCampaignIsNot) {
+  const std::string dir = fresh_dir("report-purpose");
+  json j = campaign_to_json(tiny_campaign(3));
+  j["cohesions_G"] = {0};
+  j["accuracy"] = {{"preset", "quick"}, {"overrides", {{"frozen_depth_d", 4}}}};
+  const Campaign c = parse_campaign(j);
+  const ResultStore s = ResultStore::open_or_create(dir, c);
+  entrain::cal::testing::SyntheticTestRunner runner;
+  execute(c, enumerate_cases(c), s, runner, ExecOptions{});
+  std::vector<fit::BedRecord> beds;
+  for (const auto& r : s.load_all()) beds.push_back(to_bed_record(r));
+  const fit::SchemeFit sf = fit::fit_scheme(beds, fit_options_of(c));
+  ::setenv("ENTRAIN_GNUPLOT", "/nonexistent/gnuplot", 1);  // the text is what is tested
+  const ReportSummary r = write_report(s, sf, json(), (fs::path(dir) / "report").string());
+  ::unsetenv("ENTRAIN_GNUPLOT");
+  std::ifstream md(r.summary_path);
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  const std::string head = text.substr(0, text.find("Campaign `"));
+  EXPECT_NE(head.find("overrides some of the preset's knobs"), std::string::npos) << head;
+  EXPECT_NE(head.find("F_phi = 0 G); elsewhere its laws extrapolate. No bonded level was measured"), std::string::npos)
+      << head;
   fs::remove_all(dir);
 }
 
