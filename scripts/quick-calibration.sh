@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job (README): installs what is missing, builds entrain, and runs the embedded quick
-# calibration campaign (real DEM runs, a few minutes on 2 cores). Writes the fitted scheme and
-# its report (figures, CSV, Markdown) under OUT (default out/quick).
+# calibration campaign (real DEM runs, about 4.5 minutes on 2 idle cores). Writes the fitted
+# scheme and its report (figures, CSV, Markdown) under OUT (default out/quick).
 # Usage: scripts/quick-calibration.sh [OUT]
 set -euo pipefail
 cd "$(dirname "$0")/.."

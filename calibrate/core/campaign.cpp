@@ -74,7 +74,7 @@ std::vector<AccuracyPreset> make_presets() {
   quick.rate_duration_s = 0.05;
   quick.rate_transient_s = 0.005;
   quick.rate_target_takeoffs = 100;
-  quick.repeats = 4;
+  quick.repeats = 2;
   quick.frozen_depth_d = 3.0;
   quick.insert_height_d = 20.0;
   quick.threshold_rel_tol = 0.05;

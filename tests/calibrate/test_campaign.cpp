@@ -1,6 +1,7 @@
 // Campaign parsing and validation, case enumeration, the shipped campaign files.
 #include "calibrate/core/campaign.hpp"
 #include "calibrate/core/execute.hpp"
+#include "calibrate/fit/form_select.hpp"
 
 #include <gtest/gtest.h>
 
@@ -257,7 +258,11 @@ TEST(Campaign, QuickRunsProductionsBedsAndThresholdSearch) {
   EXPECT_LT(q.rate_duration_s, p.rate_duration_s);
   EXPECT_GT(q.rate_target_takeoffs, 0);
   EXPECT_LT(q.repeats, p.repeats);
-  EXPECT_EQ(parse_campaign(quick_campaign_json()).repeats, q.repeats);
+  // README's main job has beds enough for the fit to select forms (the seed's Eq. 12 follows no
+  // campaign of this DEM), and the production beds it names.
+  const Campaign main_job = parse_campaign(quick_campaign_json());
+  EXPECT_GE(static_cast<std::size_t>(main_job.repeats), entrain::cal::fit::SelectionRule{}.min_physical_beds);
+  EXPECT_EQ(main_job.seed, load_campaign(ENTRAIN_SOURCE_DIR "/campaigns/jia-wang-table2.json").seed);
 }
 
 // The report's first lines say what each preset's scheme is for; the text is no knob.
