@@ -54,40 +54,6 @@ std::uint64_t seed_value(const json& v, const std::string& ptr) {
 
 std::vector<AccuracyPreset> make_presets() {
   // docs/calibration.md explains each choice; the accuracy study (docs/accuracy.md) measures what they cost and give.
-  // README's main command and smoke runs: the production preset's beds and threshold search on
-  // two beds. A bed's threshold is its weakest grain's within the window, so the footprint, the
-  // deposit and the window all set it, and the box, deposit, time step, window, ramp and
-  // tolerance are production's, which makes the beds production's own (a 20 x 10 d box with a
-  // shallower deposit and a 0.03 s window read sand 200 um 62% above production; production's
-  // window on that box still 24% at 0 G and 36% at 2 G; production's box with the shallower
-  // deposit moved single 2 G beds by -12% to +46%: docs/perf/calibrate.md, "The quick
-  // campaign"). It saves where no probe's outcome moved: fewer integrated layers, short rate
-  // runs that stop at 100 take-offs, two beds.
-  AccuracyPreset quick;
-  quick.name = "quick";
-  quick.dt_fraction = 0.1;
-  quick.box_x_d = 40.0;
-  quick.box_y_d = 20.0;
-  quick.box_z_d = 30.0;
-  quick.grains_per_d2 = 10.0;
-  quick.threshold_window_s = 0.1;
-  quick.rate_duration_s = 0.05;
-  quick.rate_transient_s = 0.005;
-  quick.rate_target_takeoffs = 100;
-  quick.repeats = 2;
-  quick.frozen_depth_d = 3.0;
-  quick.insert_height_d = 20.0;
-  quick.threshold_rel_tol = 0.05;
-  quick.wind_ramp_s = 0.02;
-  quick.purpose =
-      "a check of the whole pipeline (DEM, fit, scheme, report) in minutes and a first look at a "
-      "material: its beds and threshold search are the production preset's (grains below 3 d frozen "
-      "instead of 4 d), so its thresholds are production's (bed by bed for sand 200 um, "
-      "docs/perf/calibrate.md). It is not a scheme for a host code: its rates and launch laws come "
-      "from 0.05 s runs (stopped at 100 take-offs) on a few beds, which no production comparison "
-      "has checked, and a few beds give coarse intervals; use schemes/entrain-table2.json, or run "
-      "your campaign at the production preset";
-
   AccuracyPreset standard;
   standard.name = "standard";
   standard.dt_fraction = 0.05;
@@ -121,6 +87,31 @@ std::vector<AccuracyPreset> make_presets() {
       "calibration: the preset of the shipped Table 2 scheme (9.8% combined error against the "
       "reference preset in the accuracy study, docs/accuracy.md); a scheme for a host code "
       "within the materials, diameters and cohesions its campaign measured";
+
+  // README's main command and smoke runs: the production preset's beds and threshold search on
+  // fewer beds. A bed's threshold is its weakest grain's within the window, so the footprint, the
+  // deposit and the window all set it, and the box, deposit, time step, window, ramp and
+  // tolerance stay production's, which makes the beds production's own (a 20 x 10 d box with a
+  // shallower deposit and a 0.03 s window read sand 200 um 62% above production; production's
+  // window on that box still 24% at 0 G and 36% at 2 G; production's box with the shallower
+  // deposit moved single 2 G beds by -12% to +46%: docs/perf/calibrate.md, "The quick
+  // campaign"). It saves where no probe's outcome moved: fewer integrated layers, short rate
+  // runs that stop at 100 take-offs, two beds unless a campaign says more.
+  AccuracyPreset quick = production;
+  quick.name = "quick";
+  quick.frozen_depth_d = 3.0;
+  quick.rate_duration_s = 0.05;
+  quick.rate_transient_s = 0.005;
+  quick.rate_target_takeoffs = 100;
+  quick.repeats = 2;
+  quick.purpose =
+      "a check of the whole pipeline (DEM, fit, scheme, report) in minutes and a first look at a "
+      "material: its beds and threshold search are the production preset's (grains below 3 d frozen "
+      "instead of 4 d), so its thresholds are production's (bed by bed for sand 200 um, "
+      "docs/perf/calibrate.md). It is not a scheme for a host code: its rates and launch laws come "
+      "from 0.05 s runs (stopped at 100 take-offs) on a few beds, which no production comparison "
+      "has checked, and a few beds give coarse intervals; use schemes/entrain-table2.json, or run "
+      "your campaign at the production preset";
 
   AccuracyPreset reference;
   reference.name = "reference";

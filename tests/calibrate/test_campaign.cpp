@@ -242,22 +242,19 @@ TEST(Campaign, ProductionIsStandardWithTheReferenceWindowTheQuickStepAndARamp) {
 TEST(Campaign, QuickRunsProductionsBedsAndThresholdSearch) {
   const auto& q = preset_by_name("quick");
   const auto& p = preset_by_name("production");
-  // The bed procedure (the same bed key, so the same beds) and the search.
-  EXPECT_EQ(q.box_x_d, p.box_x_d);
-  EXPECT_EQ(q.box_y_d, p.box_y_d);
-  EXPECT_EQ(q.box_z_d, p.box_z_d);
-  EXPECT_EQ(q.grains_per_d2, p.grains_per_d2);
-  EXPECT_EQ(q.insert_height_d, p.insert_height_d);
-  EXPECT_EQ(q.h0_d, p.h0_d);
-  EXPECT_EQ(q.dt_fraction, p.dt_fraction);
-  EXPECT_EQ(q.threshold_window_s, p.threshold_window_s);
-  EXPECT_EQ(q.wind_ramp_s, p.wind_ramp_s);
-  EXPECT_EQ(q.threshold_rel_tol, p.threshold_rel_tol);
   // Cheaper where no probe's outcome moved: the integrated layers, the rate runs, the beds.
   EXPECT_LT(q.frozen_depth_d, p.frozen_depth_d);
   EXPECT_LT(q.rate_duration_s, p.rate_duration_s);
   EXPECT_GT(q.rate_target_takeoffs, 0);
   EXPECT_LT(q.repeats, p.repeats);
+  // Everything else, the bed procedure (so the same bed key and beds) and the search, is
+  // production's.
+  json a = preset_to_json(q), b = preset_to_json(p);
+  for (const char* k : {"preset", "frozen_depth_d", "rate_duration_s", "rate_transient_s", "rate_target_takeoffs", "repeats"}) {
+    a.erase(k);
+    b.erase(k);
+  }
+  EXPECT_EQ(a, b);
   // README's main job has beds enough for the fit to select forms (the seed's Eq. 12 follows no
   // campaign of this DEM), and the production beds it names.
   const Campaign main_job = parse_campaign(quick_campaign_json());
