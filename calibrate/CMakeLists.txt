@@ -7,7 +7,7 @@ find_package(Threads REQUIRED)
 
 # fit/: the fitting code alone (GSL), so that its tests need neither DEM nor campaigns.
 entrain_part_library(entrain_calibrate_fit calibrate/fit
-  SOURCES fit/domain.cpp fit/form_select.cpp fit/launch_fit.cpp fit/published_thresholds.cpp fit/scheme_fit.cpp fit/stats.cpp
+  SOURCES fit/domain.cpp fit/form_select.cpp fit/launch_fit.cpp fit/published_thresholds.cpp fit/rate_threshold.cpp fit/scheme_fit.cpp fit/stats.cpp
   DEPENDS GSL::gsl entrain_common)
 add_library(entrain::calibrate_fit ALIAS entrain_calibrate_fit)
 
@@ -24,7 +24,8 @@ set(ENTRAIN_CALIBRATE_CORE_IO_SOURCES
   core/results.cpp
   core/scheme_domain.cpp
   core/scheme_writer.cpp
-  core/store.cpp)
+  core/store.cpp
+  core/threshold_definitions.cpp)
 entrain_part_library(entrain_calibrate_core calibrate/core
   SOURCES ${ENTRAIN_CALIBRATE_CORE_IO_SOURCES} core/execute.cpp
   DEPENDS entrain_calibrate_fit entrain_common nlohmann_json::nlohmann_json CLI11::CLI11

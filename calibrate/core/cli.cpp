@@ -16,6 +16,7 @@
 #include "calibrate/core/report.hpp"
 #include "calibrate/core/scheme_domain.hpp"
 #include "calibrate/core/scheme_writer.hpp"
+#include "calibrate/core/threshold_definitions.hpp"
 
 #ifdef ENTRAIN_HAVE_MPI
 #include <mpi.h>
@@ -197,6 +198,7 @@ int default_threads(const MpiSession& mpi) {
 struct Options {
   std::string campaign_path, out_dir, shard_text, bed_cache, target_path;
   std::vector<std::string> merge_inputs;
+  std::vector<double> reference_rates;
   bool quick = false, no_report = false, allow_incomplete = false;
   int threads = 0;
   int cores = 2;
@@ -204,7 +206,7 @@ struct Options {
 };
 
 struct Subcommands {
-  CLI::App *run, *merge, *fit, *report, *status, *estimate, *presets, *campaign;
+  CLI::App *run, *merge, *fit, *report, *status, *estimate, *thresholds, *presets, *campaign;
 };
 
 Subcommands add_subcommands(CLI::App& app, Options& o) {
@@ -240,6 +242,13 @@ Subcommands add_subcommands(CLI::App& app, Options& o) {
   s.estimate->add_option("--out", o.out_dir, "result directory of the sample run (same preset)")->required();
   s.estimate->add_option("--target", o.target_path, "the campaign to estimate (e.g. campaigns/jia-wang-table2.json)")->required();
   s.estimate->add_option("--cores", o.cores, "cores of the target machine")->check(CLI::Range(1, 1000000));
+
+  s.thresholds = app.add_subcommand(
+      "thresholds", "both threshold definitions per case as CSV: the first take-off within the window, the rate it reads, "
+                    "and the u* at which the case's rate runs reach each reference rate");
+  s.thresholds->add_option("--out", o.out_dir, "result directory")->required();
+  s.thresholds->add_option("--rate", o.reference_rates,
+                           "reference rate per m^2 s (repeatable; default: 10, the wind-tunnel reading of docs/nearbed-flow.md)");
 
   s.presets = app.add_subcommand("presets", "print the accuracy presets (JSON: their knobs and what each is for)");
   s.campaign = app.add_subcommand("campaign", "print the embedded quick campaign (JSON)");
@@ -390,6 +399,13 @@ int dispatch(const Subcommands& cmd, const Options& o, const MpiSession& mpi, co
     return estimate_campaign(ResultStore::open_existing(o.out_dir), load_campaign(o.target_path), o.cores);
   }
   if (cmd.status->parsed()) return print_status(o.out_dir);
+  if (cmd.thresholds->parsed()) {
+    if (mpi.rank() != 0) return 0;
+    std::vector<double> rates = o.reference_rates;
+    if (rates.empty()) rates.push_back(kWindTunnelReferenceRate_per_m2_s);
+    std::cout << threshold_definitions_csv(threshold_definitions(ResultStore::open_existing(o.out_dir), rates), rates);
+    return 0;
+  }
   Finalize fin;
   fin.report = !o.no_report;
   fin.allow_incomplete = o.allow_incomplete;

@@ -3,7 +3,7 @@
 # tools (ENTRAIN_BUILD_TOOLS), which tests/CMakeLists.txt requires for this folder.
 set(ENTRAIN_CAL_TEST_DEFS ENTRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(test_calibrate_fit test_fit.cpp test_forms.cpp test_published_thresholds.cpp)
+add_executable(test_calibrate_fit test_fit.cpp test_forms.cpp test_published_thresholds.cpp test_rate_threshold.cpp)
 entrain_include_root(test_calibrate_fit PRIVATE tests/calibrate)
 target_link_libraries(test_calibrate_fit PRIVATE entrain_calibrate_fit GTest::gtest_main entrain_warnings)
 gtest_discover_tests(test_calibrate_fit PROPERTIES LABELS calibrate)

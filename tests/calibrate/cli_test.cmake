@@ -130,6 +130,21 @@ if(NOT EXISTS ${WORK}/merged/report/summary.md)
 endif()
 run_ok(status ${SYNTH} status --out ${WORK}/merged)
 
+# 6a. thresholds: a CSV row per case (24) under a header that names the reference rates; a
+# reference rate that is not positive is refused, naming the option.
+execute_process(COMMAND ${SYNTH} thresholds --out ${WORK}/merged --rate 10 --rate 1e4
+                RESULT_VARIABLE rc OUTPUT_VARIABLE thr ERROR_VARIABLE err)
+string(REGEX MATCHALL "\n[a-z]+-d[0-9]+um-c[0-9]+G-r[0-9]," thr_rows "\n${thr}")
+list(LENGTH thr_rows n_thr)
+if(NOT rc EQUAL 0 OR NOT thr MATCHES "^case,material,d_um,.*,u_star_at_10_per_m2_s_m_s,reading,u_star_at_10000_per_m2_s_m_s,reading\n"
+   OR NOT n_thr EQUAL 24)
+  message(FATAL_ERROR "thresholds: exit ${rc}, ${n_thr} rows\n${thr}\n${err}")
+endif()
+execute_process(COMMAND ${SYNTH} thresholds --out ${WORK}/merged --rate 0 RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(rc EQUAL 0 OR NOT err MATCHES "--rate: a reference rate must be > 0")
+  message(FATAL_ERROR "thresholds --rate 0: exit ${rc}\n${err}")
+endif()
+
 # 6b. estimate: a target cohesion between two measured levels is interpolated between them; a
 # measured level (0 G included) uses its own sample.
 string(REPLACE "\"cohesions_G\": [0, 5]" "\"cohesions_G\": [0, 2.5, 5]" TARGET_CAMPAIGN "${CAMPAIGN}")
