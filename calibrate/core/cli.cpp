@@ -248,7 +248,7 @@ Subcommands add_subcommands(CLI::App& app, Options& o) {
                     "and the u* at which the case's rate runs reach each reference rate");
   s.thresholds->add_option("--out", o.out_dir, "result directory")->required();
   s.thresholds->add_option("--rate", o.reference_rates,
-                           "reference rate per m^2 s (repeatable; default: 10, the wind-tunnel reading of docs/nearbed-flow.md)");
+                           "a further reference rate per m^2 s (repeatable)");
 
   s.presets = app.add_subcommand("presets", "print the accuracy presets (JSON: their knobs and what each is for)");
   s.campaign = app.add_subcommand("campaign", "print the embedded quick campaign (JSON)");
@@ -401,8 +401,7 @@ int dispatch(const Subcommands& cmd, const Options& o, const MpiSession& mpi, co
   if (cmd.status->parsed()) return print_status(o.out_dir);
   if (cmd.thresholds->parsed()) {
     if (mpi.rank() != 0) return 0;
-    std::vector<double> rates = o.reference_rates;
-    if (rates.empty()) rates.push_back(kWindTunnelReferenceRate_per_m2_s);
+    const std::vector<double>& rates = o.reference_rates;
     std::cout << threshold_definitions_csv(threshold_definitions(ResultStore::open_existing(o.out_dir), rates), rates);
     return 0;
   }

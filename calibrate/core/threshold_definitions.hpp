@@ -14,13 +14,6 @@ namespace entrain::cal {
 
 class ResultStore;
 
-// The reference rate for a comparison with wind tunnels. Bagnold (1941) and Iversen & White
-// (1982) judged the threshold by eye, as the wind at which grains move continuously over the
-// bed; none states it as a rate. A watcher who sees about 0.1 m^2 of bed and calls motion
-// continuous at about one grain a second in view reads about 10 per m^2 s: an order of
-// magnitude, so the study reports 1 and 100 beside it.
-inline constexpr double kWindTunnelReferenceRate_per_m2_s = 10.0;
-
 struct CaseThresholds {
   std::string id, material;
   double diameter_m = 0.0, cohesion_G = 0.0;
