@@ -49,13 +49,12 @@ RateThreshold rate_defined_threshold(const std::vector<RatePoint>& rates, double
     lo = above - 1, hi = above;
   }
   const RatePoint &a = *runs[lo], &b = *runs[hi];
-  // Two runs at one u* or one rate fix no power; report the crossing as unread.
-  if (!(b.u_star_m_s > a.u_star_m_s) || a.rate_per_m2_s == b.rate_per_m2_s) {
-    if (t.reading == RateReading::interpolated) {
-      t.u_star_m_s = b.u_star_m_s;
-      return t;
-    }
-    t.reading = RateReading::none;
+  // Two runs whose rate does not rise with u* fix no power to extrapolate along (near a
+  // threshold, single take-offs scatter so); between two runs the bracket itself is the reading
+  // when they share a u*.
+  if (!(b.u_star_m_s > a.u_star_m_s) || !(b.rate_per_m2_s > a.rate_per_m2_s)) {
+    if (t.reading == RateReading::interpolated) t.u_star_m_s = b.u_star_m_s;
+    else t.reading = RateReading::none;
     return t;
   }
   t.u_star_m_s = power_law_crossing(a.u_star_m_s, a.rate_per_m2_s, b.u_star_m_s, b.rate_per_m2_s, n_ref_per_m2_s);

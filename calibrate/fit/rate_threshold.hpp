@@ -28,7 +28,8 @@ struct RateThreshold {
 // The u* at which the rate reaches n_ref_per_m2_s (> 0): the runs with take-offs in ascending
 // u*, the first one at or above n_ref and the one before it, ln N interpolated linearly in
 // ln u* (a local power law, the form the rate laws share near a node). Runs without a take-off
-// bound the rate only and are left out. Throws std::invalid_argument for n_ref <= 0 or NaN.
+// bound the rate only and are left out; two nearest runs whose rate does not rise with u*
+// give no extrapolation (reading none). Throws std::invalid_argument for n_ref <= 0 or NaN.
 RateThreshold rate_defined_threshold(const std::vector<RatePoint>& rates, double n_ref_per_m2_s);
 
 // The rate that the seed's definition reads: a stationary Poisson rate N on area A lifts a first

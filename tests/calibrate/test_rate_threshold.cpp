@@ -67,6 +67,18 @@ TEST(RateThreshold, NeedsTwoRunsWithTakeoffs) {
   EXPECT_EQ(fit::rate_reading_name(t.reading), "none");
 }
 
+TEST(RateThreshold, TwoLowestRunsThatDoNotRiseGiveNoExtrapolation) {
+  // Single take-offs near the threshold: 0.24 m/s measured below 0.22 m/s.
+  std::vector<fit::RatePoint> r = {run(0.22, 7.3e4, 1), run(0.24, 6.5e4, 1), run(0.29, 1.5e6), run(0.33, 4.5e6)};
+  fit::RateThreshold t = fit::rate_defined_threshold(r, 10.0);
+  EXPECT_EQ(t.reading, fit::RateReading::none);
+  EXPECT_TRUE(std::isnan(t.u_star_m_s));
+  fit::RateThreshold between = fit::rate_defined_threshold(r, 1e6);
+  EXPECT_EQ(between.reading, fit::RateReading::interpolated);
+  EXPECT_GT(between.u_star_m_s, 0.24);
+  EXPECT_LT(between.u_star_m_s, 0.29);
+}
+
 TEST(RateThreshold, TheFirstRunAtOrAboveTheReferenceBoundsANoisyCurve) {
   // 0.29 m/s measured above 0.33 m/s: the crossing is the first one from below.
   std::vector<fit::RatePoint> r = {run(0.25, 100.0), run(0.29, 1000.0), run(0.33, 500.0), run(0.40, 1e4)};
