@@ -656,3 +656,29 @@ TEST(Report, LaunchAtLastContactAndHowBondedBedsFail) {
   EXPECT_NE(text.find("| all bonded | 24 | 24 | 16 | 8 | 0 |", bonds), std::string::npos);
   fs::remove_all(dir);
 }
+
+// Every campaign file the project ships parses, and every result store it ships opens with
+// every case readable: a study or a scheme is only as reproducible as its inputs and its store.
+TEST(Store, EveryShippedCampaignParsesAndEveryShippedStoreOpens) {
+  std::size_t campaigns = 0, stores = 0;
+  for (const auto& e : fs::recursive_directory_iterator(ENTRAIN_SOURCE_DIR "/campaigns")) {
+    if (e.path().extension() != ".json") continue;
+    EXPECT_NO_THROW(load_campaign(e.path().string())) << e.path();
+    ++campaigns;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(ENTRAIN_SOURCE_DIR "/data")) {
+    if (e.path().filename() != "store.json") continue;
+    const std::string dir = e.path().parent_path().string();
+    try {
+      const ResultStore s = ResultStore::open_existing(dir);
+      std::vector<std::string> problems;
+      EXPECT_FALSE(s.finished(&problems).empty()) << dir;
+      EXPECT_TRUE(problems.empty()) << dir << ": " << (problems.empty() ? "" : problems.front());
+    } catch (const std::exception& ex) {
+      ADD_FAILURE() << dir << ": " << ex.what();
+    }
+    ++stores;
+  }
+  EXPECT_GE(campaigns, 50u);
+  EXPECT_GE(stores, 40u);
+}
