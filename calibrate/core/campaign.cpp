@@ -392,6 +392,10 @@ nlohmann::json preset_to_json(const AccuracyPreset& p) {
   return j;
 }
 
+double box_footprint_m2(const AccuracyPreset& p, double diameter_m) {
+  return p.box_x_d * p.box_y_d * diameter_m * diameter_m;
+}
+
 bool preset_overridden(const AccuracyPreset& p) {
   json own = preset_to_json(p), named = preset_to_json(preset_by_name(p.name));
   own.erase("repeats");

@@ -60,6 +60,8 @@ struct AccuracyPreset {
 const AccuracyPreset& preset_by_name(const std::string& name);
 std::vector<std::string> preset_names();
 nlohmann::json preset_to_json(const AccuracyPreset& p);
+// The bed's footprint at diameter d: box_x_d x box_y_d diameters, in m^2 (the A of a rate per area).
+double box_footprint_m2(const AccuracyPreset& p, double diameter_m);
 // Whether p's knobs differ from those of the preset it is named after (campaign overrides);
 // repeats aside, which a campaign sets for itself.
 bool preset_overridden(const AccuracyPreset& p);

@@ -14,6 +14,7 @@
 #include "calibrate/core/report_launch.hpp"
 #include "calibrate/core/report_scheme.hpp"
 #include "calibrate/fit/published_thresholds.hpp"
+#include "calibrate/fit/rate_threshold.hpp"
 #include "calibrate/fit/stats.hpp"
 #include "common/constants.hpp"
 
@@ -495,7 +496,13 @@ void summary_table3(std::ostringstream& md, const fit::MaterialFit& m) {
 
 // The summary's threshold table (Fig. 2-3 in numbers).
 void summary_thresholds(std::ostringstream& md, const ReportData& r) {
-  md << "## Thresholds per case (Fig. 2-3)\n\n| material | d (um) | F_phi (G) | beds | u*t mean (m/s) | min | max | t_crit mean (s) | Shao & Lu, A_N = 0.111 |\n|---|---|---|---|---|---|---|---|---|\n";
+  const AccuracyPreset& p = r.c.accuracy;
+  md << "## Thresholds per case (Fig. 2-3)\n\nEach u*t is the seed's definition (Sec. 2.4): the smallest u* that lifts a first grain within "
+     << g(p.threshold_window_s) << " s on the " << g(p.box_x_d) << " d x " << g(p.box_y_d)
+     << " d box. Were entrainment stationary, that would be the u* at which the rate per area reaches ln 2 / (A T), the "
+        "column \"rate it reads\"; `entrain-calibrate thresholds` gives the u* at which each case's rate runs reach a rate "
+        "of your choice (docs/nearbed-flow.md, \"Threshold definitions\").\n\n"
+        "| material | d (um) | F_phi (G) | beds | u*t mean (m/s) | min | max | t_crit mean (s) | rate it reads (per m^2 s) | Shao & Lu, A_N = 0.111 |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [k, gr] : r.groups) {
     const auto& [mat, d, coh] = k;
     double mean = NAN, tc = NAN, mn = NAN, mx = NAN;
@@ -510,7 +517,9 @@ void summary_thresholds(std::ostringstream& md, const ReportData& r) {
       for (double v : gr.tcrit) tc += v / gr.tcrit.size();
     }
     md << "| " << mat << " | " << g(d * 1e6) << " | " << g(coh) << " | " << gr.beds << " | " << g(mean) << " | " << g(mn)
-       << " | " << g(mx) << " | " << g(tc) << " | " << g(0.111 * fit::shao_lu_regressor(d, r.density.at(mat), coh, r.rho_f, r.grav)) << " |\n";
+       << " | " << g(mx) << " | " << g(tc) << " | "
+       << g(fit::first_takeoff_equivalent_rate_per_m2_s(box_footprint_m2(p, d), p.threshold_window_s)) << " | "
+       << g(0.111 * fit::shao_lu_regressor(d, r.density.at(mat), coh, r.rho_f, r.grav)) << " |\n";
   }
 }
 

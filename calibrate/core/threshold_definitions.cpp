@@ -19,7 +19,7 @@ std::vector<CaseThresholds> threshold_definitions(const ResultStore& store, cons
     t.diameter_m = r.diameter_m;
     t.cohesion_G = r.cohesion_G;
     t.repeat = r.repeat;
-    t.box_area_m2 = p.box_x_d * p.box_y_d * r.diameter_m * r.diameter_m;
+    t.box_area_m2 = box_footprint_m2(p, r.diameter_m);
     t.window_s = p.threshold_window_s;
     t.first_takeoff_found = r.threshold_found;
     if (r.threshold_found) t.first_takeoff_u_star_m_s = r.u_star_t_m_s;
