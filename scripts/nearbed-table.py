@@ -6,13 +6,15 @@ report is older than the cases (a threshold study has no scheme; its report's Fi
 the bed mean at each diameter beside the published curves of calibrate/fit/published_thresholds,
 so no formula is copied here), then prints one Markdown table: option | material | d | u*t |
 Iversen & White | ratio, and per option the sand exponent and the largest sand error.
-Usage: scripts/nearbed-table.py [OUT_DIR] [CALIBRATE]  (defaults out/nearbed, build/release/...)"""
+Usage: scripts/nearbed-table.py [OUT_DIR] [CALIBRATE]  (defaults out/nearbed, build/release/...);
+STUDY=select tabulates the selection study's stores (select-<option>-<material>) instead."""
 import csv, glob, math, os, subprocess, sys
 
 out = sys.argv[1] if len(sys.argv) > 1 else "out/nearbed"
 cal = sys.argv[2] if len(sys.argv) > 2 else "build/release/calibrate/entrain-calibrate"
+study = os.environ.get("STUDY", "screen")
 rows = {}
-for store in sorted(glob.glob(os.path.join(out, "screen-*"))):
+for store in sorted(glob.glob(os.path.join(out, study + "-*"))):
     cases = glob.glob(os.path.join(store, "cases", "*.json"))
     if not cases:
         continue
@@ -21,7 +23,7 @@ for store in sorted(glob.glob(os.path.join(out, "screen-*"))):
         subprocess.run([cal, "report", "--out", store], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     if not os.path.exists(fig2):
         continue
-    option = os.path.basename(store)[len("screen-"):].rsplit("-", 1)[0]
+    option = os.path.basename(store)[len(study) + 1:].rsplit("-", 1)[0]
     for r in csv.DictReader(open(fig2)):
         if float(r["cohesion_G"]) != 0.0:
             continue
