@@ -9,6 +9,8 @@
 #include <limits>
 #include <vector>
 
+#include "common/table_bracket.hpp"
+
 namespace entrain::common {
 
 // One node: a diameter d, its dimensionless threshold T = u*t / sqrt(g d) (one per cohesion
@@ -57,19 +59,6 @@ inline RateTable rate_table(const std::vector<RateNode>& nodes, double g, std::s
   return t;
 }
 
-// The pair of entries that brackets x (the end pair outside them) and x's fraction between
-// them; one entry gives (0, 0, 0).
-template <class Key>
-inline void rate_table_bracket(std::size_t n, const Key& key, double x, std::size_t& i0, std::size_t& i1, double& f) {
-  i0 = i1 = 0;
-  f = 0.0;
-  if (n < 2) return;
-  i1 = 1;
-  while (i1 + 1 < n && key(i1) < x) ++i1;
-  i0 = i1 - 1;
-  f = (x - key(i0)) / (key(i1) - key(i0));
-}
-
 // N_e = N_t (u*/u*t)^b above the threshold, 0 at and below it, NaN for u*t <= 0 or an empty
 // table. Between nodes lambda and b are linear in ln T along each diameter's nodes, then linear
 // in ln d between diameters; beyond the nodes the end pair extrapolates, and a single node is
@@ -81,14 +70,14 @@ inline double rate_power_table(const RateTable& t, double g, double u_star, doub
   auto along = [ln_T](const RateTable::Diameter& dd, double& lambda, double& b) {
     std::size_t i0, i1;
     double f;
-    rate_table_bracket(dd.levels.size(), [&](std::size_t i) { return dd.levels[i].ln_T; }, ln_T, i0, i1, f);
+    table_bracket(dd.levels.size(), [&](std::size_t i) { return dd.levels[i].ln_T; }, ln_T, i0, i1, f);
     const RateTable::Level &a = dd.levels[i0], &c = dd.levels[i1];
     lambda = a.lambda + f * (c.lambda - a.lambda);
     b = a.exponent + f * (c.exponent - a.exponent);
   };
   std::size_t j0, j1;
   double f;
-  rate_table_bracket(t.diameters.size(), [&](std::size_t j) { return t.diameters[j].ln_d; }, std::log(d), j0, j1, f);
+  table_bracket(t.diameters.size(), [&](std::size_t j) { return t.diameters[j].ln_d; }, std::log(d), j0, j1, f);
   double l0, b0, l1, b1;
   along(t.diameters[j0], l0, b0);
   along(t.diameters[j1], l1, b1);

@@ -11,10 +11,15 @@
 
 namespace entrain::common {
 
+// ((rho_p - rho_f)/rho_f) g d, Eq. 12's cohesionless term (m^2/s^2).
+inline double threshold_buoyant_m2_s2(double density_kg_m3, double rho_f_kg_m3, double g_m_s2, double d_m) {
+  return (density_kg_m3 - rho_f_kg_m3) / rho_f_kg_m3 * g_m_s2 * d_m;
+}
+
 inline double threshold_eq12_powers_m_s(double A_N, double c_phi, double n_phi, double p_d, double p_d0,
                                         double diameter_m, double density_kg_m3, double F_over_G,
                                         double rho_f_kg_m3, double g_m_s2) {
-  const double buoyant = (density_kg_m3 - rho_f_kg_m3) / rho_f_kg_m3 * g_m_s2 * diameter_m;
+  const double buoyant = threshold_buoyant_m2_s2(density_kg_m3, rho_f_kg_m3, g_m_s2, diameter_m);
   const double rel_d = diameter_m / kThresholdReferenceDiameter_m;
   return A_N * std::sqrt(buoyant * (std::pow(rel_d, 2.0 * p_d0) + c_phi * std::pow(F_over_G, n_phi))) *
          std::pow(rel_d, p_d);

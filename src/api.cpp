@@ -393,7 +393,7 @@ entrain_status entrain_threshold_with_policy(const entrain_scheme* s, int materi
   const entrain::detail::Placement pl = entrain::detail::place_threshold(p, m.domain, c.gravity_m_s2, policy,
                                                                          cohesion_kind, cohesion_value, d, gamma);
   if (pl.refused) return refuse(err, m, pl, policy);
-  const double ut = entrain::detail::threshold_u_star(p, c, d, gamma);
+  const double ut = entrain::detail::threshold_u_star(p, &m.threshold_table, c, d, gamma);
   if (!std::isfinite(ut))
     return report(err, ENTRAIN_ERR_INVALID_ARGUMENT,
                   "the threshold is not finite for diameter " + fmt(diameter_m) + " m and cohesion " +
@@ -432,7 +432,7 @@ entrain_status entrain_rate_with_policy(const entrain_scheme* s, int material, d
   const int policy = call_policy(s, domain_policy);
   entrain::detail::ThresholdBand band;
   const entrain::detail::Placement pl =
-      entrain::detail::place_rate(p, m.domain, p.constants, policy, false, band, d, us, ut);
+      entrain::detail::place_rate(p, &m.threshold_table, m.domain, p.constants, policy, false, band, d, us, ut);
   if (pl.refused) return refuse(err, m, pl, policy);
   const double r = entrain::detail::rate_per_m2_s(p, &m.rate_table, us, ut, d);
   if (!std::isfinite(r))
@@ -508,6 +508,7 @@ entrain_status entrain_sample_counts(const entrain_scheme* s, int material,
     cs.own_threshold = u_star_t_m_s.data == nullptr;
     cs.p = s->s.materials[size_t(material)].p;
     cs.rate_table = &s->s.materials[size_t(material)].rate_table;
+    cs.threshold_table = &s->s.materials[size_t(material)].threshold_table;
     cs.c = o.constants ? *o.constants : cs.p.constants;
     const entrain::detail::Material& m = s->s.materials[size_t(material)];
     cs.domain_policy = call_policy(s, o.domain_policy);

@@ -84,17 +84,18 @@ inline Placement place_threshold(const entrain_material_params& p, const Domain&
 }
 
 // The thresholds the scheme gives at d over the domain's cohesions: [u*t(d, F min), u*t(d, F max)]
-// (every threshold form grows with F_phi). A batch keeps the last diameter's in a ThresholdBand.
+// (every threshold form grows with F_phi; a threshold table's nodes must,
+// common/threshold_table.hpp). A batch keeps the last diameter's in a ThresholdBand.
 struct ThresholdBand {
   double d = NAN, lo = NAN, hi = NAN;
 };
-inline void threshold_band(const entrain_material_params& p, const Domain& dom, const entrain_constants& c,
-                           double d, ThresholdBand& band) {
+inline void threshold_band(const entrain_material_params& p, const ThresholdTable* table, const Domain& dom,
+                           const entrain_constants& c, double d, ThresholdBand& band) {
   if (d == band.d) return;
   const double g = c.gravity_m_s2;
   band.d = d;
-  band.lo = threshold_u_star(p, c, d, cohesion_gamma_N_m(p, d, g, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, dom.F_phi_over_weight.lo));
-  band.hi = threshold_u_star(p, c, d, cohesion_gamma_N_m(p, d, g, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, dom.F_phi_over_weight.hi));
+  band.lo = threshold_u_star(p, table, c, d, cohesion_gamma_N_m(p, d, g, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, dom.F_phi_over_weight.lo));
+  band.hi = threshold_u_star(p, table, c, d, cohesion_gamma_N_m(p, d, g, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, dom.F_phi_over_weight.hi));
 }
 
 // The rate's point (d, u*, u*t), in the coordinates the rate laws take: d, the threshold u*t
@@ -106,8 +107,8 @@ inline void threshold_band(const entrain_material_params& p, const Domain& dom, 
 // measured runs, which is not checked either. Under clamp d moves into [d min, d max], u*t into
 // the band at that d, and u* keeps its ratio to u*t (capped at the largest); inside, nothing
 // changes.
-inline Placement place_rate(const entrain_material_params& p, const Domain& dom, const entrain_constants& c,
-                            int policy, bool own_threshold, ThresholdBand& band, double& d, double& us, double& ut) {
+inline Placement place_rate(const entrain_material_params& p, const ThresholdTable* table, const Domain& dom,
+                            const entrain_constants& c, int policy, bool own_threshold, ThresholdBand& band, double& d, double& us, double& ut) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   if (policy == ENTRAIN_DOMAIN_EXTRAPOLATE) return {};
   if (!dom.known) return unplaceable(DomainField::unknown_domain, d);
@@ -119,7 +120,7 @@ inline Placement place_rate(const entrain_material_params& p, const Domain& dom,
   if (d2 != d) pl = outside_of(DomainField::diameter, d, dom.diameter_m);
   double lo = ut, hi = ut;
   if (!own_threshold) {
-    threshold_band(p, dom, c, d2, band);
+    threshold_band(p, table, dom, c, d2, band);
     lo = band.lo;
     hi = band.hi;
     if (!pl.outside() && !(ut >= lo && ut <= hi)) pl = {DomainField::threshold, ut, lo, hi, false};

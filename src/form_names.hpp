@@ -11,7 +11,7 @@ namespace entrain::detail::form_names {
 
 // Version 2 "threshold.form"; a version 1 file's "shao_lu_2000" law is the first.
 inline const std::initializer_list<std::string_view> kThreshold = {
-    "jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power", "eq12-diameter-powers"};
+    "jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power", "eq12-diameter-powers", "threshold-table"};
 // Version 2 "rate.form"; a version 1 file's "shao_2008" law is the first.
 inline const std::initializer_list<std::string_view> kRate = {
     "shao-2008-eq13", "eq13-ratio-power", "eq13-threshold-power", "power-table"};

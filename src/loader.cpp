@@ -217,11 +217,52 @@ void parse_A_N(const Section& t, Material& m, Fits& fits) {
   m.p.A_N_sqrt = v;
 }
 
+// The threshold table's nodes (threshold form 4, common/threshold_table.hpp): each {d_m,
+// F_phi_over_weight, u_star_t_m_s}, in any order, no two at the same (d, F), and at one diameter
+// no threshold below that of a weaker bond.
+void parse_threshold_table(const Section& t, Material& m, Fits& fits) {
+  const std::string count = "an array of 1 to " + std::to_string(ranges::kMaxThresholdTableNodes) + " nodes";
+  const json& nodes = need(t.o, t.ptr, "nodes", count + " {d_m, F_phi_over_weight, u_star_t_m_s}");
+  const std::string np = child_pointer(t.ptr, "nodes");
+  if (!nodes.is_array() || nodes.empty() || nodes.size() > ranges::kMaxThresholdTableNodes)
+    fail(nodes.is_array() ? ENTRAIN_ERR_OUT_OF_RANGE : ENTRAIN_ERR_WRONG_TYPE, np,
+         "expected " + count + ", found " +
+             (nodes.is_array() ? std::to_string(nodes.size()) + " nodes" : std::string(json_type_name(nodes))));
+  std::vector<common::ThresholdNode> all;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const std::string ip = np + "/" + std::to_string(i);
+    expect_object(nodes[i], ip, "a threshold table node");
+    check_keys(nodes[i], ip, {"d_m", "F_phi_over_weight", "u_star_t_m_s"});
+    common::ThresholdNode n{};
+    n.d_m = number(nodes[i], ip, "d_m", common::ranges::kDiameter_m, "the node's diameter (m)");
+    n.F_phi_over_weight = number(nodes[i], ip, "F_phi_over_weight", ranges::kThresholdTableCohesion,
+                                 "the node's bond strength F_phi / G");
+    n.u_star_t_m_s = fits.get(nodes[i], ip, "u_star_t_m_s", ranges::kThresholdTableUStar_m_s,
+                              "the node's threshold u*t (m/s)");
+    all.push_back(n);
+  }
+  const entrain_constants& c = m.p.constants;
+  common::ThresholdTableCheck check;
+  m.threshold_table =
+      common::threshold_table(all, m.p.particle_density_kg_m3, c.air_density_kg_m3, c.gravity_m_s2, &check);
+  using Problem = common::ThresholdTableCheck::Problem;
+  if (check.problem == Problem::duplicate)
+    fail(ENTRAIN_ERR_OUT_OF_RANGE, np + "/" + std::to_string(check.node),
+         "two nodes at the same diameter and F_phi_over_weight (this one and node " + std::to_string(check.other) + ")");
+  if (check.problem == Problem::falling)
+    fail(ENTRAIN_ERR_OUT_OF_RANGE, np + "/" + std::to_string(check.node),
+         "u_star_t_m_s " + format_number(all[check.node].u_star_t_m_s) + " is below node " +
+             std::to_string(check.other) + "'s " + format_number(all[check.other].u_star_t_m_s) +
+             " at the same diameter and a weaker bond: a node's threshold must not fall as F_phi_over_weight grows");
+}
+
 // Version 1: Eq. 12 ("law": "shao_lu_2000"). Version 2: a named form, Eq. 12 itself
-// ("jia-wang-eq12") or Eq. 12 with a fitted cohesion efficiency and exponent
-// ("eq12-cohesion-power": u*t^2 = A_N^2 ((rho_p - rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi)).
+// ("jia-wang-eq12"), Eq. 12 with a fitted cohesion efficiency and exponent
+// ("eq12-cohesion-power": u*t^2 = A_N^2 ((rho_p - rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi)),
+// its diameter powers, or a table of the threshold at a campaign's nodes ("threshold-table";
+// A_N, c_phi, n_phi, p_d and p_d0 are then NaN). The constants are parsed before it.
 void parse_threshold(const json& j, const std::string& ptr, int version, Material& m, Fits& fits) {
-  const char* need_what = version == 1 ? "an object {\"law\", \"A_N\"}" : "an object {\"form\", \"A_N\", ...}";
+  const char* need_what = version == 1 ? "an object {\"law\", \"A_N\"}" : "an object {\"form\", ...}";
   const Section t = section(j, ptr, "threshold", need_what, "the threshold law");
   m.p.threshold_form = 0;
   m.p.threshold_c_phi = kNaN;
@@ -235,6 +276,12 @@ void parse_threshold(const json& j, const std::string& ptr, int version, Materia
     m.p.threshold_form = choice(t.o, t.ptr, "form", form_names::kThreshold);
     // Each form adds fields to the one before it (docs/scheme-format.md, "threshold (version 2)").
     const int form = m.p.threshold_form;
+    if (form == 4) {
+      check_keys(t.o, t.ptr, {"form", "nodes"});
+      parse_threshold_table(t, m, fits);
+      m.p.A_N_sqrt = m.p.threshold_p_d = m.p.threshold_p_d0 = kNaN;
+      return;
+    }
     if (form == 0) check_keys(t.o, t.ptr, {"form", "A_N"});
     if (form == 1) check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi"});
     if (form == 2) check_keys(t.o, t.ptr, {"form", "A_N", "c_phi", "n_phi", "p_d"});

@@ -7,6 +7,7 @@
 #include "common/constants.hpp"
 #include "common/rate_table.hpp"
 #include "common/threshold_law.hpp"
+#include "common/threshold_table.hpp"
 #include "entrain/entrain.h"
 
 namespace entrain::detail {
@@ -60,23 +61,30 @@ inline double cohesion_F_over_G(const entrain_material_params& p, double d, doub
   }
 }
 
+// Threshold form 4, threshold-table (common/threshold_table.hpp): the threshold at each node of a
+// campaign.
+using common::ThresholdTable;
+
 // Eq. 12, square-root form (form 0; the loader converts the squared form), or a version 2 form:
 // 1 eq12-cohesion-power, 2 eq12-diameter-power, 3 eq12-diameter-powers, the generalised Eq. 12 of
 // common/threshold_law.hpp with F = F_phi / G, F_phi = gamma d and G the grain weight. c_phi =
 // (pi/6) rho_p / (rho_p - rho_f), n_phi = 1 in form 1 is Eq. 12 itself; forms 2 and 3 follow the
 // DEM's thresholds, which grow faster with d than Eq. 12's sqrt(d) (docs/physics.md, "Thresholds
-// against data").
-inline double threshold_u_star(const entrain_material_params& p, const entrain_constants& c,
-                               double d, double gamma) {
+// against data"). Form 4 is the threshold table above (`table`, the material's; NaN without one).
+inline double threshold_u_star(const entrain_material_params& p, const ThresholdTable* table,
+                               const entrain_constants& c, double d, double gamma) {
   const double rho_f = c.air_density_kg_m3;
   if (p.threshold_form != 0) {
     const double f_over_G = gamma * d / grain_weight_N(p.particle_density_kg_m3, d, c.gravity_m_s2);
+    if (p.threshold_form == 4)
+      return table ? common::threshold_table_m_s(*table, d, f_over_G, p.particle_density_kg_m3, rho_f, c.gravity_m_s2)
+                   : std::numeric_limits<double>::quiet_NaN();
     const double p_d = p.threshold_form == 1 ? 0.0 : p.threshold_p_d;
     const double p_d0 = p.threshold_form == 3 ? p.threshold_p_d0 : 0.0;
     return common::threshold_eq12_powers_m_s(p.A_N_sqrt, p.threshold_c_phi, p.threshold_n_phi, p_d, p_d0, d,
                                              p.particle_density_kg_m3, f_over_G, rho_f, c.gravity_m_s2);
   }
-  const double buoyant = (p.particle_density_kg_m3 - rho_f) / rho_f * c.gravity_m_s2 * d;
+  const double buoyant = common::threshold_buoyant_m2_s2(p.particle_density_kg_m3, rho_f, c.gravity_m_s2, d);
   return p.A_N_sqrt * std::sqrt(buoyant + gamma / (rho_f * d));
 }
 

@@ -698,7 +698,7 @@ inline double own_threshold(const CountSetup& s, double d, Placement& pl) {
     if (good_diameter(d))
       pl = place_threshold(s.p, *s.domain, s.c.gravity_m_s2, s.domain_policy, ENTRAIN_COHESION_SCHEME_DEFAULT, 0.0,
                            d, gamma);
-  return threshold_u_star(s.p, s.c, d, gamma);
+  return threshold_u_star(s.p, s.threshold_table, s.c, d, gamma);
 }
 
 // The count loop; Placed: each cell placed in the domain under a policy other than extrapolate,
@@ -733,7 +733,7 @@ size_t counts_loop(const CountSetup& s, const Walk& wk, entrain_view u_star, ent
     if constexpr (Placed) {
       if (good_u_star(us) && good_diameter(dd) && std::isfinite(ut) && ut >= 0.0) {
         if (!pl.refused) {
-          const Placement pr = place_rate(s.p, *s.domain, s.c, s.domain_policy, s.own_threshold, band, dd, us, ut);
+          const Placement pr = place_rate(s.p, s.threshold_table, *s.domain, s.c, s.domain_policy, s.own_threshold, band, dd, us, ut);
           if (!pl.outside()) pl = pr;
           pl.refused = pl.refused || pr.refused;
         }

@@ -37,6 +37,7 @@ struct CountSetup {
   entrain_constants c;
   entrain_material_params p;
   const RateTable* rate_table = nullptr;  // the material's, for rate form 3
+  const ThresholdTable* threshold_table = nullptr;  // the material's, for threshold form 4
   int domain_policy = ENTRAIN_DOMAIN_EXTRAPOLATE;  // resolved, as LaunchSetup's
   const Domain* domain = nullptr;
 };

@@ -16,6 +16,7 @@ struct Material {
   std::string name;
   entrain_material_params p{};
   RateTable rate_table;  // rate form 3's nodes (empty otherwise)
+  ThresholdTable threshold_table;  // threshold form 4's nodes (empty otherwise)
   std::map<std::string, entrain_fit_info> fits;  // key: pointer relative to the material
   Domain domain;  // where the laws were calibrated (known = false: the file states none)
 };

@@ -52,6 +52,11 @@ inline constexpr Range kRateTableThreshold = Range::open_closed(0.0, 1e6);
 inline constexpr Range kRateAtThreshold_per_m2_s = Range::open_closed(0.0, 1e20);
 inline constexpr Range kRateTableExponent = kRateRatioExponent;
 inline constexpr std::size_t kMaxRateTableNodes = 4096;
+// The threshold table's nodes (threshold form threshold-table): the node's bond strength in grain
+// weights (the campaign's), its threshold u*t and how many nodes a material may have.
+inline constexpr Range kThresholdTableCohesion = common::ranges::kBondStrength_G;
+inline constexpr Range kThresholdTableUStar_m_s = Range::open_closed(0.0, 1e3);
+inline constexpr std::size_t kMaxThresholdTableNodes = kMaxRateTableNodes;
 inline constexpr Range kWeibullShape = Range::closed(0.2, 50.0);
 inline constexpr Range kLaunchReferenceHeight_d = Range::closed(0.0, 100.0);
 

@@ -187,7 +187,8 @@ typedef struct entrain_material_params {
   double beta_std_rad;             /**< normal beta: standard deviation */
   int threshold_form;              /**< format version 2 forms (docs/scheme-format.md); a version 1 file gives
                                         form 0 / shape 0 in this and the fields below. 0: Eq. 12 (jia-wang-eq12); 1: eq12-cohesion-power; 2: eq12-diameter-power;
-                                        3: eq12-diameter-powers */
+                                        3: eq12-diameter-powers; 4: a table of nodes (threshold-table: the nodes are in the file;
+                                        A_N_sqrt, c_phi, n_phi, p_d, p_d0 NaN) */
   double threshold_c_phi;          /**< form 1: u*t^2 = A_N^2 ((rho_p-rho_f)/rho_f) g d (1 + c_phi (F_phi/G)^n_phi), the c_phi */
   double threshold_n_phi;          /**< form 1: the n_phi */
   int rate_form;                   /**< 0: Eq. 13 (shao-2008-eq13); 1: Eq. 13 times (u* / u*t)^m (eq13-ratio-power);
@@ -319,7 +320,7 @@ ENTRAIN_API int entrain_scheme_format_version(const entrain_scheme* scheme);
  * \param scheme a loaded scheme.
  * \param material 0-based index.
  * \param part "threshold" (jia-wang-eq12, eq12-cohesion-power, eq12-diameter-power,
- *        eq12-diameter-powers), "rate" (shao-2008-eq13, eq13-ratio-power, eq13-threshold-power,
+ *        eq12-diameter-powers, threshold-table), "rate" (shao-2008-eq13, eq13-ratio-power, eq13-threshold-power,
  *        power-table), "cohesion" (F_phi_over_d, gamma_constant), "takeoff_speed" or
  *        "takeoff_angle_alpha" (lognormal, weibull). A version 1 file's laws give the first name
  *        of each list.

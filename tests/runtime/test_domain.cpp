@@ -66,6 +66,7 @@ std::vector<Form> threshold_forms() {
                         "\"n_phi\": 0.5", "\"n_phi\": 0.5, \"p_d\": 0.3"),
                    "all-new"));
   f.push_back(form("eq12-diameter-powers", kTable, "table-and-powers"));
+  f.push_back(form("threshold-table", slurp(ENTRAIN_TEST_DATA_DIR "/forms-v2-threshold-table.json"), "threshold-table"));
   return f;
 }
 

@@ -427,6 +427,108 @@ TEST(Forms, PowerTableRefusesBadNodes) {
   }
 }
 
+// The threshold table: two diameters, three and two bond levels. ln A = ln(u*t / sqrt(B)), B =
+// ((rho_p - rho_f)/rho_f) g d, is linear in ln(1 + F) along a diameter's nodes, then in ln d;
+// beyond them the end pair extrapolates. Hand values (Python) from the nodes below (sand in air,
+// g = 9.8), given in no order.
+std::string threshold_table(const std::string& nodes) {
+  std::string t = slurp(kFormsPath);
+  const auto from = t.find("\"form\": \"eq12-cohesion-power\"");
+  const auto to = t.find("\"n_phi\": 0.5", from);
+  EXPECT_NE(to, std::string::npos);
+  if (to != std::string::npos) t.replace(from, to + 12 - from, "\"form\": \"threshold-table\", \"nodes\": [" + nodes + "]");
+  return t;
+}
+const std::string kThresholdNodes =
+    "{\"d_m\": 4e-4, \"F_phi_over_weight\": 10, \"u_star_t_m_s\": 1.2},"
+    "{\"d_m\": 2e-4, \"F_phi_over_weight\": 2, \"u_star_t_m_s\": 0.4},"
+    "{\"d_m\": 2e-4, \"F_phi_over_weight\": 0, \"u_star_t_m_s\": 0.2},"
+    "{\"d_m\": 4e-4, \"F_phi_over_weight\": 0, \"u_star_t_m_s\": 0.35},"
+    "{\"d_m\": 2e-4, \"F_phi_over_weight\": 10, \"u_star_t_m_s\": {\"value\": 0.8, \"ci95\": [0.7, 0.9], \"n\": 4}}";
+
+TEST(Forms, ThresholdTableMatchesHandValues) {
+  const entrain::Scheme s = entrain::Scheme::load_buffer(threshold_table(kThresholdNodes));
+  const int m = s.material("all-new");
+  entrain_material_params p{};
+  ASSERT_EQ(entrain_scheme_material_params(s.get(), m, &p, nullptr), ENTRAIN_OK);
+  EXPECT_EQ(p.threshold_form, 4);
+  EXPECT_TRUE(std::isnan(p.A_N_sqrt) && std::isnan(p.threshold_c_phi) && std::isnan(p.threshold_p_d));
+  EXPECT_EQ(s.form(m, "threshold"), "threshold-table");
+  auto at = [&](double d, double F) { return s.threshold(m, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, F); };
+  auto near = [](double a, double b) { EXPECT_NEAR(a, b, 1e-14 * b) << a << " vs " << b; };
+  // At the nodes, and at the material's default bond (2 G), also given in newtons.
+  near(at(2e-4, 2.0), 0.4);
+  near(at(4e-4, 10.0), 1.2);
+  near(s.threshold(m, 2e-4), 0.4);
+  const double G = 2650.0 * (entrain::common::kPi / 6.0) * 2e-4 * 2e-4 * 2e-4 * 9.8;
+  near(s.threshold(m, 2e-4, ENTRAIN_COHESION_F_PHI_N, 2.0 * G), 0.4);
+  // Between the bonds at 200 um (F = 5) and at 400 um (F = 2, between its 0 and 10 G).
+  near(at(2e-4, 5.0), 0.5789683094062164);
+  near(at(4e-4, 2.0), 0.6155082173154978);
+  // Between the diameters halfway in ln d: sqrt(B) carries d, so u*t is the nodes' geometric mean.
+  near(at(std::sqrt(2e-4 * 4e-4), 0.0), std::sqrt(0.2 * 0.35));
+  // Beyond the nodes: 50 G at 200 um, and 800 um (0.35^2 / 0.2) without a bond.
+  near(at(2e-4, 50.0), 1.8133651892408966);
+  near(at(8e-4, 0.0), 0.35 * 0.35 / 0.2);
+  // A host's own air density enters through B, as in every Eq. 12 form.
+  entrain_constants c = p.constants;
+  c.air_density_kg_m3 = 1.0;
+  near(s.threshold(m, 2e-4, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 2.0, &c), 0.4 * 1.1068441884637743);
+  // The count kernel's own threshold (no u*t view) is the table's: 400 um at 2 G.
+  const double us = 1.0, d = 4e-4, area = 1e-4;
+  double count = 0.0, expected = 0.0;
+  entrain_batch b{1, 1, 0, 1, 0};
+  ASSERT_EQ(entrain_sample_counts(s.get(), m, nullptr, 1, 1, &b, {&us, 0, 0}, {&d, 0, 0}, {nullptr, 0, 0},
+                                  {&area, 0, 0}, 1e-6, {&count, 1, 0}, {&expected, 1, 0}, nullptr, nullptr),
+            ENTRAIN_OK);
+  near(expected, s.expected_count(m, d, us, 0.6155082173154978, area, 1e-6));
+  // A node's fitted value keeps its interval, under its pointer.
+  const entrain_fit_info fi = s.fit_info(m, "/threshold/nodes/4/u_star_t_m_s");
+  EXPECT_EQ(fi.ci95_lo, 0.7);
+  EXPECT_EQ(fi.n, 4);
+  // One node is Eq. 12's cohesionless scaling everywhere: u*t grows as sqrt(d).
+  const entrain::Scheme one =
+      entrain::Scheme::load_buffer(threshold_table("{\"d_m\": 2e-4, \"F_phi_over_weight\": 0, \"u_star_t_m_s\": 0.2}"));
+  near(one.threshold(m, 8e-4, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, 10.0), 0.4);
+}
+
+TEST(Forms, ThresholdTableRefusesBadNodes) {
+  const std::string node = "{\"d_m\": 2e-4, \"F_phi_over_weight\": 2, \"u_star_t_m_s\": 0.4}";
+  struct Case {
+    std::string nodes, pointer, says;
+    entrain_status st;
+  };
+  const Case cases[] = {
+      {"", "/materials/all-new/threshold/nodes", "1 to 4096", ENTRAIN_ERR_OUT_OF_RANGE},
+      {node + "," + node, "/materials/all-new/threshold/nodes/1", "same diameter and F_phi_over_weight",
+       ENTRAIN_ERR_OUT_OF_RANGE},
+      {node + ",{\"d_m\": 2e-4, \"F_phi_over_weight\": 10, \"u_star_t_m_s\": 0.3}",
+       "/materials/all-new/threshold/nodes/1", "must not fall as F_phi_over_weight grows", ENTRAIN_ERR_OUT_OF_RANGE},
+      {"{\"d_m\": 2e-4, \"F_phi_over_weight\": -1, \"u_star_t_m_s\": 0.4}",
+       "/materials/all-new/threshold/nodes/0/F_phi_over_weight", "[0, 1000]", ENTRAIN_ERR_OUT_OF_RANGE},
+      {"{\"d_m\": 2e-4, \"F_phi_over_weight\": 2, \"u_star_t_m_s\": 0}",
+       "/materials/all-new/threshold/nodes/0/u_star_t_m_s", "threshold", ENTRAIN_ERR_OUT_OF_RANGE},
+      {"{\"d_m\": 0.5, \"F_phi_over_weight\": 2, \"u_star_t_m_s\": 0.4}",
+       "/materials/all-new/threshold/nodes/0/d_m", "diameter", ENTRAIN_ERR_OUT_OF_RANGE},
+      {"{\"d_m\": 2e-4, \"F_phi_over_weight\": 2}",
+       "/materials/all-new/threshold/nodes/0/u_star_t_m_s", "threshold", ENTRAIN_ERR_MISSING_FIELD},
+      {"{\"d_m\": 2e-4, \"F_phi_over_weight\": 2, \"u_star_t_m_s\": 0.4, \"A_N\": 0.1}",
+       "/materials/all-new/threshold/nodes/0/A_N", "", ENTRAIN_ERR_UNKNOWN_FIELD},
+  };
+  for (const Case& c : cases) {
+    Loaded bad(threshold_table(c.nodes));
+    EXPECT_EQ(bad.st, c.st) << c.nodes << ": " << bad.e.message;
+    EXPECT_EQ(std::string(bad.e.json_pointer), c.pointer) << bad.e.message;
+    EXPECT_NE(std::string(bad.e.message).find(c.says), std::string::npos) << bad.e.message;
+  }
+  // The form's fields are its nodes alone.
+  std::string stray = threshold_table(node);
+  stray.replace(stray.find("\"nodes\""), 7, "\"A_N\": 0.1, \"nodes\"");
+  Loaded with_A_N(stray);
+  EXPECT_EQ(with_A_N.st, ENTRAIN_ERR_UNKNOWN_FIELD) << with_A_N.e.message;
+  EXPECT_EQ(std::string(with_A_N.e.json_pointer), "/materials/all-new/threshold/A_N");
+}
+
 TEST(Forms, SeedFormsInVersion2GiveVersion1Bits) {
   const entrain::Scheme v2 = entrain::Scheme::load_file(kFormsPath);
   std::string v1 = slurp(kFormsPath);
