@@ -250,28 +250,44 @@ std::string law_name(fit::Law l) {
   return "";
 }
 
+// A table form's parameter `name` ("nodes/<i>/<value>"); nullptr where it has none.
+const fit::Estimate* table_value(const fit::FormCandidate& c, const std::string& name) {
+  for (const auto& p : c.params)
+    if (p.name == name) return &p.estimate;
+  return nullptr;
+}
+
+std::string with_ci(const fit::Estimate& e) {
+  if (!std::isfinite(e.value)) return "not determined";
+  return std::isfinite(e.ci.lo) ? g(e.value) + " [" + g(e.ci.lo) + ", " + g(e.ci.hi) + "]" : g(e.value);
+}
+
 // The power table's nodes: where each sits (d, F_phi, T = u*t / sqrt(g d) of the selected
 // threshold law), its rate at the threshold and its power of u*/u*t, with their intervals.
 void summary_rate_table(std::ostringstream& md, const fit::FormCandidate& c) {
-  auto value = [&](const std::string& name) -> const fit::Estimate* {
-    for (const auto& p : c.params)
-      if (p.name == name) return &p.estimate;
-    return nullptr;
-  };
-  auto with_ci = [](const fit::Estimate& e) {
-    return std::isfinite(e.ci.lo) ? g(e.value) + " [" + g(e.ci.lo) + ", " + g(e.ci.hi) + "]" : g(e.value);
-  };
   md << "power-table nodes:\n\n| d (um) | F_phi (G) | u*t / sqrt(g d) | N_t (m^-2 s^-1) [95%] | power of u*/u*t [95%] |\n"
         "|---|---|---|---|---|\n";
   for (std::size_t i = 0;; ++i) {
     const std::string at = "nodes/" + std::to_string(i) + "/";
-    const fit::Estimate* d = value(at + "d_m");
+    const fit::Estimate* d = table_value(c, at + "d_m");
     if (!d) break;
-    const fit::Estimate &n_t = *value(at + "rate_at_threshold_per_m2_s"), &b = *value(at + "exponent");
-    md << "| " << g(d->value * 1e6) << " | " << g(value(at + "cohesion_G")->value) << " | "
-       << g(value(at + "threshold_over_sqrt_gd")->value) << " | "
-       << (std::isfinite(n_t.value) ? with_ci(n_t) : "not determined") << " | "
-       << (std::isfinite(b.value) ? with_ci(b) : "not determined") << " |\n";
+    md << "| " << g(d->value * 1e6) << " | " << g(table_value(c, at + "cohesion_G")->value) << " | "
+       << g(table_value(c, at + "threshold_over_sqrt_gd")->value) << " | "
+       << with_ci(*table_value(c, at + "rate_at_threshold_per_m2_s")) << " | "
+       << with_ci(*table_value(c, at + "exponent")) << " |\n";
+  }
+  md << "\n";
+}
+
+// The threshold table's nodes: where each sits and its threshold, with its interval.
+void summary_threshold_table(std::ostringstream& md, const fit::FormCandidate& c) {
+  md << "threshold-table nodes:\n\n| d (um) | F_phi (G) | u*t (m/s) [95%] |\n|---|---|---|\n";
+  for (std::size_t i = 0;; ++i) {
+    const std::string at = "nodes/" + std::to_string(i) + "/";
+    const fit::Estimate* d = table_value(c, at + "d_m");
+    if (!d) break;
+    md << "| " << g(d->value * 1e6) << " | " << g(table_value(c, at + "cohesion_G")->value) << " | "
+       << with_ci(*table_value(c, at + "u_star_t_m_s")) << " |\n";
   }
   md << "\n";
 }
@@ -293,6 +309,8 @@ void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf) {
         std::string ps;
         if (c.form == "power-table")
           ps = std::to_string(c.k / 2) + " nodes (below)";
+        else if (c.form == "threshold-table")
+          ps = std::to_string(c.k - 1) + " nodes (below)";
         else
           for (const auto& p : c.params) ps += (ps.empty() ? "" : ", ") + p.name + " = " + g(p.estimate.value);
         md << "| " << c.form << " | " << (c.identifiable ? ps : "not determined") << " | " << c.k << " | " << c.n << " | "
@@ -304,6 +322,7 @@ void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf) {
       md << "\n";
       for (const fit::FormCandidate& c : ls.candidates)
         if (c.form == "power-table" && c.identifiable) summary_rate_table(md, c);
+        else if (c.form == "threshold-table" && c.identifiable) summary_threshold_table(md, c);
     }
 }
 

@@ -124,6 +124,32 @@ bool seed_form_fit_written(const fit::MaterialFit& m, fit::Law law) {
   return m.forms.laws.empty() || !m.forms.selected(law).identifiable;
 }
 
+// How many nodes a table form's candidate has (its parameters "nodes/<i>/...").
+std::size_t table_nodes(const fit::FormCandidate& c) {
+  std::size_t n = 0;
+  while (std::any_of(c.params.begin(), c.params.end(), [&](const fit::FormParameter& p) {
+    return p.name.rfind("nodes/" + std::to_string(n) + "/", 0) == 0;
+  }))
+    ++n;
+  return n;
+}
+
+// The threshold table's determined nodes (fit: threshold_table_model): where each sits and its
+// threshold with its interval (the count n of a node's beds is not kept).
+json threshold_table_v2(const std::string& material, const fit::FormCandidate& c) {
+  json nodes = json::array();
+  for (std::size_t i = 0, n = table_nodes(c); i < n; ++i) {
+    const std::string at = "nodes/" + std::to_string(i) + "/";
+    fit::Estimate ut = param(c, at + "u_star_t_m_s");
+    if (!std::isfinite(ut.value)) continue;
+    ut.samples = 0;
+    nodes.push_back({{"d_m", param(c, at + "d_m").value},
+                     {"F_phi_over_weight", param(c, at + "cohesion_G").value},
+                     {"u_star_t_m_s", fitted(material, "a threshold table node's threshold", ut)}});
+  }
+  return {{"form", c.form}, {"nodes", nodes}};
+}
+
 json threshold_v2(const fit::MaterialFit& m) {
   if (seed_form_fit_written(m, fit::Law::threshold)) {
     json an = fitted(m.material, "A_N", m.A_N);
@@ -131,6 +157,7 @@ json threshold_v2(const fit::MaterialFit& m) {
     return {{"form", "jia-wang-eq12"}, {"A_N", an}};
   }
   const fit::FormCandidate& c = m.forms.selected(fit::Law::threshold);
+  if (c.form == "threshold-table") return threshold_table_v2(m.material, c);
   json an = fitted(m.material, "A_N", param(c, "A_N"));
   an["form"] = "sqrt";
   if (c.form == "jia-wang-eq12") return {{"form", c.form}, {"A_N", an}};
@@ -152,10 +179,8 @@ json threshold_v2(const fit::MaterialFit& m) {
 // threshold and its power, with their intervals (the count n of a node's points is not kept).
 json rate_table_v2(const std::string& material, const fit::FormCandidate& c) {
   json nodes = json::array();
-  for (std::size_t i = 0;; ++i) {
+  for (std::size_t i = 0, n = table_nodes(c); i < n; ++i) {
     const std::string at = "nodes/" + std::to_string(i) + "/";
-    if (std::none_of(c.params.begin(), c.params.end(), [&](const fit::FormParameter& p) { return p.name.rfind(at, 0) == 0; }))
-      break;
     fit::Estimate n_t = param(c, at + "rate_at_threshold_per_m2_s"), b = param(c, at + "exponent");
     if (!std::isfinite(n_t.value) || !std::isfinite(b.value)) continue;
     n_t.samples = b.samples = 0;

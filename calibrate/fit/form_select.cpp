@@ -1,5 +1,6 @@
 #include "calibrate/fit/form_select.hpp"
 
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multimin.h>
 #include <gsl/gsl_rng.h>
@@ -23,6 +24,7 @@
 #include "common/range.hpp"
 #include "common/rate_table.hpp"
 #include "common/threshold_law.hpp"
+#include "common/threshold_table.hpp"
 
 namespace entrain::cal::fit {
 
@@ -72,6 +74,7 @@ struct Model {
   std::function<double(const Params&, const Beds&)> ks = nullptr;
   std::function<Score(const Params&, const Beds&)> pearson = nullptr;  // counts: sum (N - mu)^2 / mu
   bool rms = false;  // the held-out measure is sqrt(sum / n), else sum / n
+  bool tabulated = false;  // FormCandidate::tabulated
 };
 
 std::size_t distinct(const std::vector<double>& v) {
@@ -89,6 +92,7 @@ enum class ThresholdForm { eq12, cohesion_power, diameter_power, diameter_powers
 struct ThresholdPoint {
   double y, buoyant, cohesion_G, eq12_regressor;
   double ln_d_rel;  // ln(d / 1 mm), the diameter power's regressor
+  double d_m, density_kg_m3;
 };
 
 std::vector<ThresholdPoint> threshold_points(const Beds& beds, const FitOptions& o) {
@@ -97,7 +101,7 @@ std::vector<ThresholdPoint> threshold_points(const Beds& beds, const FitOptions&
     if (b->threshold_found)
       p.push_back({b->u_star_t_m_s, (b->density_kg_m3 - o.rho_f_kg_m3) / o.rho_f_kg_m3 * o.g_m_s2 * b->diameter_m,
                    b->cohesion_G, shao_lu_regressor(b->diameter_m, b->density_kg_m3, b->cohesion_G, o.rho_f_kg_m3, o.g_m_s2),
-                   std::log(b->diameter_m / common::kThresholdReferenceDiameter_m)});
+                   std::log(b->diameter_m / common::kThresholdReferenceDiameter_m), b->diameter_m, b->density_kg_m3});
   return p;
 }
 
@@ -290,6 +294,38 @@ double threshold_log_residual(const ThresholdPoint& q, const Params& p, Threshol
   return std::log(q.y) - std::log(p[0]) - (d_power ? p[3] * q.ln_d_rel : 0.0) - threshold_log_shape(q, p, f);
 }
 
+// The residual ln u*t - ln(law) of each bed record under parameters p, for the points pts.
+using ThresholdResiduals =
+    std::function<std::function<double(const ThresholdPoint&)>(const Params& p, const std::vector<ThresholdPoint>& pts)>;
+
+// A threshold form's likelihood and held-out loss: Gaussian scatter of ln u*t about the law, its
+// variance profiled out (in terms of u*t), and the squared log residual per bed record.
+void set_threshold_scores(Model& m, const FitOptions& o, const ThresholdResiduals& residuals) {
+  m.loglik = [o, residuals](const Params& p, const Beds& b) {
+    const auto pts = threshold_points(b, o);
+    const auto e = residuals(p, pts);
+    double ss = 0.0, jac = 0.0;
+    for (const auto& q : pts) {
+      const double r = e(q);
+      ss += r * r;
+      jac += std::log(q.y);
+    }
+    const double n = static_cast<double>(pts.size());
+    return Score{-0.5 * n * (kLn2Pi + std::log(ss / n) + 1.0) - jac, pts.size()};
+  };
+  m.loss = [o, residuals](const Params& p, const Beds& b) {
+    const auto pts = threshold_points(b, o);
+    const auto e = residuals(p, pts);
+    Score s;
+    for (const auto& q : pts) {
+      const double r = e(q);
+      s += Score{r * r, 1};
+    }
+    return s;
+  };
+  m.rms = true;
+}
+
 Model threshold_model(const FitOptions& o, ThresholdForm f) {
   static const char* const kNames[] = {"jia-wang-eq12", "eq12-cohesion-power", "eq12-diameter-power",
                                        "eq12-diameter-powers"};
@@ -319,27 +355,101 @@ Model threshold_model(const FitOptions& o, ThresholdForm f) {
     return cohesion_ok && distinct(dia_free) >= 2 && distinct(dia_bonded) >= 2;
   };
   m.fit = [o, f](const Beds& b) { return fit_threshold(b, o, f); };
-  // Gaussian scatter of ln u*t about the law, its variance profiled out; in terms of u*t.
-  m.loglik = [o, f](const Params& p, const Beds& b) {
-    const auto pts = threshold_points(b, o);
-    double ss = 0.0, jac = 0.0;
-    for (const auto& q : pts) {
-      const double e = threshold_log_residual(q, p, f);
-      ss += e * e;
-      jac += std::log(q.y);
-    }
-    const double n = static_cast<double>(pts.size());
-    return Score{-0.5 * n * (kLn2Pi + std::log(ss / n) + 1.0) - jac, pts.size()};
+  set_threshold_scores(m, o, [f](const Params& p, const std::vector<ThresholdPoint>&) {
+    return [&p, f](const ThresholdPoint& q) { return threshold_log_residual(q, p, f); };
+  });
+  return m;
+}
+
+// ---- threshold: the table (common/threshold_table.hpp), the mean threshold at each (d, F_phi) --
+
+// Per node three values: d_m and cohesion_G (where the node sits), then its threshold u*t, NaN
+// where no bed there has one.
+constexpr std::size_t kThresholdNodeValues = 3;
+
+// The table's nodes: every (diameter, cohesion) of the campaign with a threshold, by d, then F.
+std::vector<std::pair<double, double>> threshold_node_keys(const Beds& all, const FitOptions& o) {
+  std::set<std::pair<double, double>> keys;
+  for (const ThresholdPoint& q : threshold_points(all, o)) keys.emplace(q.d_m, q.cohesion_G);
+  return {keys.begin(), keys.end()};
+}
+
+// Each node's mean threshold over its beds (the value every law is fitted to, at_point_means),
+// made non-decreasing in F at each diameter by pooling adjacent violators weighted by their beds
+// (a bond never makes a bed easier to lift, and the format refuses a table that falls). On data
+// that do not fall this is the node means themselves.
+Params fit_threshold_table(const Beds& beds, const FitOptions& o, const std::vector<std::pair<double, double>>& keys) {
+  std::map<std::pair<double, double>, std::pair<double, double>> sum;  // (d, F) -> (sum u*t, beds)
+  for (const ThresholdPoint& q : threshold_points(beds, o)) {
+    auto& v = sum[{q.d_m, q.cohesion_G}];
+    v.first += q.y;
+    v.second += 1.0;
+  }
+  Params p;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto it = sum.find(keys[i]);
+    p.insert(p.end(), {keys[i].first, keys[i].second, it == sum.end() ? kNaN : it->second.first / it->second.second});
+  }
+  // Pool adjacent violators along each diameter's determined nodes (keys are by d, then F).
+  struct Block {
+    double mean, weight;
+    std::size_t first, last;  // node indices
   };
-  m.loss = [o, f](const Params& p, const Beds& b) {
-    Score s;
-    for (const auto& q : threshold_points(b, o)) {
-      const double e = threshold_log_residual(q, p, f);
-      s += Score{e * e, 1};
+  for (std::size_t begin = 0; begin < keys.size();) {
+    std::size_t end = begin;
+    while (end < keys.size() && keys[end].first == keys[begin].first) ++end;
+    std::vector<Block> blocks;
+    for (std::size_t i = begin; i < end; ++i) {
+      if (!std::isfinite(p[i * kThresholdNodeValues + 2])) continue;
+      blocks.push_back({p[i * kThresholdNodeValues + 2], sum[keys[i]].second, i, i});
+      while (blocks.size() > 1 && blocks[blocks.size() - 2].mean > blocks.back().mean) {
+        Block b = blocks.back();
+        blocks.pop_back();
+        Block& a = blocks.back();
+        a.mean = (a.mean * a.weight + b.mean * b.weight) / (a.weight + b.weight);
+        a.weight += b.weight;
+        a.last = b.last;
+      }
     }
-    return s;
-  };
-  m.rms = true;
+    for (const Block& b : blocks)
+      for (std::size_t i = b.first; i <= b.last; ++i)
+        if (std::isfinite(p[i * kThresholdNodeValues + 2])) p[i * kThresholdNodeValues + 2] = b.mean;
+    begin = end;
+  }
+  return p;
+}
+
+std::size_t determined_threshold_nodes(const Params& p) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + kThresholdNodeValues <= p.size(); i += kThresholdNodeValues)
+    n += std::isfinite(p[i + 2]) ? 1 : 0;
+  return n;
+}
+
+common::ThresholdTable threshold_table_of(const Params& p, double density_kg_m3, const FitOptions& o) {
+  std::vector<common::ThresholdNode> nodes;
+  for (std::size_t i = 0; i + kThresholdNodeValues <= p.size(); i += kThresholdNodeValues)
+    if (std::isfinite(p[i + 2])) nodes.push_back({p[i], p[i + 1], p[i + 2]});
+  return common::threshold_table(nodes, density_kg_m3, o.rho_f_kg_m3, o.g_m_s2);
+}
+
+Model threshold_table_model(const Beds& all, const FitOptions& o) {
+  const auto keys = threshold_node_keys(all, o);
+  Model m;
+  m.form = "threshold-table";
+  m.tabulated = true;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (const char* v : {"d_m", "cohesion_G", "u_star_t_m_s"}) m.names.push_back("nodes/" + std::to_string(i) + "/" + v);
+  m.fit = [o, keys](const Beds& b) { return fit_threshold_table(b, o, keys); };
+  m.k = [fit = m.fit](const Beds& b) { return static_cast<int>(determined_threshold_nodes(fit(b))) + 1; };
+  m.identifiable = [fit = m.fit](const Beds& b) { return determined_threshold_nodes(fit(b)) > 0; };
+  set_threshold_scores(m, o, [o](const Params& p, const std::vector<ThresholdPoint>& pts) {
+    const common::ThresholdTable t = threshold_table_of(p, pts.empty() ? 0.0 : pts.front().density_kg_m3, o);
+    return [t, o](const ThresholdPoint& q) {
+      return std::log(q.y) -
+             std::log(common::threshold_table_m_s(t, q.d_m, q.cohesion_G, q.density_kg_m3, o.rho_f_kg_m3, o.g_m_s2));
+    };
+  });
   return m;
 }
 
@@ -820,6 +930,7 @@ Model rate_table_model(const Beds& all, const ThresholdOf& ut_of, double g) {
   const TableNodes nodes = table_nodes(all);
   Model m;
   m.form = "power-table";
+  m.tabulated = true;
   for (std::size_t i = 0; i < nodes.keys.size(); ++i)
     for (const char* v : {"d_m", "cohesion_G", "threshold_over_sqrt_gd", "rate_at_threshold_per_m2_s", "exponent"})
       m.names.push_back("nodes/" + std::to_string(i) + "/" + v);
@@ -898,6 +1009,7 @@ Splits splits_of(const Beds& beds, const SelectionRule& rule) {
 FormCandidate evaluate(const Model& m, const Beds& beds, const Splits& sp) {
   FormCandidate c;
   c.form = m.form;
+  c.tabulated = m.tabulated;
   c.identifiable = m.identifiable(beds);
   const double nan = kNaN;
   c.log_likelihood = c.aic = c.bic = c.heldout_bed = c.heldout_cohesion = c.heldout_diameter = nan;
@@ -991,6 +1103,19 @@ bool heldout_no_worse(const FormCandidate& b, const FormCandidate& a) {
   return any;
 }
 
+// Whether `law` lacks fit against `table`, a table of the campaign's nodes: the likelihood-ratio
+// statistic 2 (ln L table - ln L law) / phi exceeds the chi-square quantile of
+// SelectionRule::table_lack_of_fit_p with the difference in parameters (phi the rates'
+// over-dispersion, 1 for thresholds). At a node the threshold table is the saturated model, which
+// nests every threshold law: this is the classical lack-of-fit test of a regression with
+// replicates (Draper & Smith 1998, Sec. 2.1), for the rates the same statistic as evidence.
+bool lacks_fit(const FormCandidate& law, const FormCandidate& table, const SelectionRule& rule) {
+  const int dk = table.k - law.k;
+  if (dk <= 0) return table.log_likelihood > law.log_likelihood;
+  const double stat = 2.0 * (table.log_likelihood - law.log_likelihood) / std::max(1.0, table.dispersion);
+  return stat > gsl_cdf_chisq_Qinv(rule.table_lack_of_fit_p, static_cast<double>(dk));
+}
+
 std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4g", v);
@@ -1010,11 +1135,21 @@ void choose(LawSelection& ls, const Splits& sp, const SelectionRule& rule) {
     ls.reason = "seed form kept: the results do not determine it";
     return;
   }
-  for (std::size_t j = 1; j < ls.candidates.size(); ++j) {
-    const FormCandidate& c = ls.candidates[j];
-    if (!c.identifiable || !(c.aic <= seed.aic - rule.min_aic_gain) || !heldout_no_worse(c, seed)) continue;
-    if (ls.selected == 0 || c.aic < ls.candidates[ls.selected].aic) ls.selected = j;
-  }
+  // The laws first, then the tables: a table must pass the rule against the seed's form and
+  // show that the law it replaces lacks fit (lacks_fit).
+  auto best_of = [&](bool tables, std::size_t start) {
+    std::size_t best = start;
+    for (std::size_t j = 1; j < ls.candidates.size(); ++j) {
+      const FormCandidate& c = ls.candidates[j];
+      if (c.tabulated != tables || !c.identifiable || !(c.aic <= seed.aic - rule.min_aic_gain) ||
+          !heldout_no_worse(c, seed) || (tables && !lacks_fit(ls.candidates[start], c, rule)))
+        continue;
+      if (best == start || c.aic < ls.candidates[best].aic) best = j;
+    }
+    return best;
+  };
+  const std::size_t law = best_of(false, 0);
+  ls.selected = best_of(true, law);
   if (ls.selected == 0) {
     ls.reason = "seed form kept: no candidate has AIC at least " + fmt(rule.min_aic_gain) +
                 " below it together with a held-out error no larger";
@@ -1023,6 +1158,9 @@ void choose(LawSelection& ls, const Splits& sp, const SelectionRule& rule) {
   const FormCandidate& c = ls.candidates[ls.selected];
   ls.reason = c.form + " selected: AIC " + fmt(c.aic) + " against " + fmt(seed.aic) + ", held-out (bed) " +
               fmt(c.heldout_bed) + " against " + fmt(seed.heldout_bed);
+  if (law != 0 && law != ls.selected)
+    ls.reason += "; the law " + ls.candidates[law].form + " lacks fit against it (ln L " +
+                 fmt(ls.candidates[law].log_likelihood) + " against " + fmt(c.log_likelihood) + ")";
 }
 
 LawSelection select_law(Law law, const std::vector<Model>& models, const std::string& measure, const Beds& beds,
@@ -1051,6 +1189,11 @@ ThresholdOf threshold_of(const FormCandidate& c, const FitOptions& o) {
   if (!c.identifiable) return [](const BedRecord&) { return kNaN; };
   std::vector<double> p;
   for (const FormParameter& fp : c.params) p.push_back(fp.estimate.value);
+  if (c.form == "threshold-table")
+    return [p, o](const BedRecord& b) {
+      return common::threshold_table_m_s(threshold_table_of(p, b.density_kg_m3, o), b.diameter_m, b.cohesion_G,
+                                         b.density_kg_m3, o.rho_f_kg_m3, o.g_m_s2);
+    };
   if (c.form == "jia-wang-eq12")
     return [p, o](const BedRecord& b) {
       return p[0] * shao_lu_regressor(b.diameter_m, b.density_kg_m3, b.cohesion_G, o.rho_f_kg_m3, o.g_m_s2);
@@ -1070,7 +1213,7 @@ FormSelection select_forms(const std::vector<const BedRecord*>& beds, const FitO
   s.laws.push_back(select_law(Law::threshold,
                               {threshold_model(o, ThresholdForm::eq12), threshold_model(o, ThresholdForm::cohesion_power),
                                threshold_model(o, ThresholdForm::diameter_power),
-                               threshold_model(o, ThresholdForm::diameter_powers)},
+                               threshold_model(o, ThresholdForm::diameter_powers), threshold_table_model(beds, o)},
                               "rms of ln(u*t scheme / u*t DEM) per held-out bed record", beds, o, rule));
   const ThresholdOf ut_of = threshold_of(s.laws[0].candidates[s.laws[0].selected], o);
   s.laws.push_back(select_law(Law::rate,

@@ -16,6 +16,9 @@ namespace entrain::cal::fit {
 struct SelectionRule {
   std::size_t min_physical_beds = 3;
   double min_aic_gain = 2.0;
+  // A table (threshold-table, power-table) replaces the selected law only where that law lacks
+  // fit at this significance (docs/calibration.md, "Choosing the forms").
+  double table_lack_of_fit_p = 0.01;
 };
 
 // Fits every candidate of every law for one material's records and selects; the selected

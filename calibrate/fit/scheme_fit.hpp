@@ -90,6 +90,9 @@ struct FormCandidate {
   std::string form;  // the format's name: "jia-wang-eq12", "eq12-cohesion-power", "weibull", ...
   std::vector<FormParameter> params;
   bool identifiable = false;  // the campaign determines its parameters
+  // A table of the campaign's nodes (threshold-table, power-table), not a law: it replaces the
+  // law the rule selects only where that law lacks fit (docs/calibration.md, "Choosing the forms").
+  bool tabulated = false;
   int k = 0;                  // parameters of the likelihood (a fitted scatter included)
   std::size_t n = 0;          // data of the likelihood
   double log_likelihood = 0.0, aic = 0.0, bic = 0.0;
