@@ -41,14 +41,19 @@ struct Truth {
   double speed_a = 0.1, speed_b = 0.25, speed_sigma_ln = 0.25, speed_k = 3.0;
   double alpha_median = 0.2, alpha_sigma_ln = 0.7, alpha_scale = 0.3, alpha_k = 1.6;
   std::size_t takeoffs_per_rate = 150;
+  // A factor on the threshold at some (d, F_phi): thresholds that no law of d times a law of
+  // F_phi follows, as the near-bed DEM's (docs/calibration.md, "Table 2 on the near-bed flow").
+  std::map<std::pair<double, double>, double> threshold_factor;
 };
 
 constexpr double kRhoP = 2650.0, kRhoF = 1.225, kG = 9.8;
 
 double true_threshold(const Truth& t, double d, double coh) {
+  const auto f = t.threshold_factor.find({d, coh});
+  const double factor = f == t.threshold_factor.end() ? 1.0 : f->second;
   if (t.power_threshold)
-    return fit::threshold_diameter_powers(t.A_N, t.c_phi, t.n_phi, t.p_d, t.p_d0, d, kRhoP, coh, kRhoF, kG);
-  return t.A_N * fit::shao_lu_regressor(d, kRhoP, coh, kRhoF, kG);
+    return factor * fit::threshold_diameter_powers(t.A_N, t.c_phi, t.n_phi, t.p_d, t.p_d0, d, kRhoP, coh, kRhoF, kG);
+  return factor * t.A_N * fit::shao_lu_regressor(d, kRhoP, coh, kRhoF, kG);
 }
 
 double true_rate(const Truth& t, double u, double ut, double d, double coh) {
@@ -172,6 +177,10 @@ TEST(FormSelection, RecoversAndSelectsTheGeneralisedForms) {
   const auto& thr = law(s, fit::Law::threshold);
   ASSERT_EQ(thr.candidates[thr.selected].form, "eq12-cohesion-power") << thr.reason;
   const auto& tc = thr.candidates[thr.selected];
+  // On one diameter's four nodes the table has one parameter more than the law and wins AIC by
+  // chance here (2 ln L up by 4.8, p = 0.03): the lack-of-fit test at 1% keeps the true law.
+  ASSERT_EQ(thr.candidates.back().form, "threshold-table");
+  EXPECT_LT(thr.candidates.back().aic, tc.aic - 2.0);
   EXPECT_EQ(tc.k, 4);  // three non-zero levels: n_phi fitted
   EXPECT_NEAR(param(tc, "A_N"), 0.2, 0.2 * 0.03);
   EXPECT_NEAR(param(tc, "c_phi"), 1.5, 1.5 * 0.15);
@@ -373,6 +382,79 @@ TEST(FormSelection, SelectsTheDiameterPowersWhenTheCohesionlessGrowFaster) {
     EXPECT_LE(p.estimate.ci.lo, p.estimate.value) << p.name;
     EXPECT_GE(p.estimate.ci.hi, p.estimate.value) << p.name;
   }
+}
+
+// Thresholds that no law follows (a quarter off the generalised Eq. 12 at three of sixteen nodes,
+// in both directions): every law lacks fit, the threshold table is selected, and its nodes are the
+// mean threshold of each node's beds.
+TEST(FormSelection, SelectsTheThresholdTableWhereNoLawFollowsTheNodes) {
+  Truth t;
+  t.power_threshold = true;
+  t.n_phi = 1.2;
+  t.p_d = 0.35;
+  t.ratio_rate = true;
+  t.threshold_factor = {{{4e-4, 2.0}, 1.3}, {{6e-4, 10.0}, 0.75}, {{2e-4, 50.0}, 1.25}};
+  const std::vector<double> diameters{2e-4, 3e-4, 4e-4, 6e-4}, cohesions{0.0, 2.0, 10.0, 50.0};
+  const auto beds = campaign(t, cohesions, 5, 17, diameters);
+  const fit::FormSelection s = select(beds);
+  const auto& thr = law(s, fit::Law::threshold);
+  ASSERT_EQ(thr.candidates[thr.selected].form, "threshold-table") << thr.reason;
+  EXPECT_NE(thr.reason.find("lacks fit"), std::string::npos) << thr.reason;
+  const auto& c = thr.candidates[thr.selected];
+  EXPECT_TRUE(c.tabulated);
+  EXPECT_EQ(c.k, 17);  // 16 nodes and the scatter
+  for (std::size_t i = 0; i < 16; ++i) {
+    const std::string at = "nodes/" + std::to_string(i) + "/";
+    const double d = param(c, at + "d_m"), coh = param(c, at + "cohesion_G");
+    EXPECT_EQ(d, diameters[i / 4]);
+    EXPECT_EQ(coh, cohesions[i % 4]);
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& b : beds)
+      if (b.diameter_m == d && b.cohesion_G == coh) {
+        sum += b.u_star_t_m_s;
+        ++n;
+      }
+    EXPECT_NEAR(param(c, at + "u_star_t_m_s"), sum / n, 1e-12 * sum / n) << d << " m, " << coh << " G";
+    for (const auto& p : c.params)
+      if (p.name == at + "u_star_t_m_s") {
+        EXPECT_LE(p.estimate.ci.lo, p.estimate.value) << p.name;
+        EXPECT_GE(p.estimate.ci.hi, p.estimate.value) << p.name;
+      }
+  }
+  // The rate law is read at the table's thresholds, about which the rate data were drawn: the
+  // ratio power recovers the true m.
+  EXPECT_NEAR(param(law(s, fit::Law::rate).candidates[1], "m"), 1.5, 0.2);
+}
+
+// A bond never lowers the threshold: where a node's beds do (here 10 G at half its law), the
+// table pools it with the weaker bond before it, weighted by beds, so that the table rises with
+// F_phi as the format requires.
+TEST(FormSelection, ThresholdTableNodesRiseWithTheBond) {
+  Truth t;
+  t.power_threshold = true;
+  t.threshold_factor = {{{2e-4, 10.0}, 0.45}};
+  const auto beds = campaign(t, {0.0, 2.0, 10.0, 30.0}, 5, 18, {2e-4, 4e-4});
+  const fit::FormSelection s = select(beds);
+  const auto& table = law(s, fit::Law::threshold).candidates.back();
+  ASSERT_EQ(table.form, "threshold-table");
+  ASSERT_TRUE(table.identifiable);
+  auto mean_at = [&](double coh) {
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& b : beds)
+      if (b.diameter_m == 2e-4 && b.cohesion_G == coh) {
+        sum += b.u_star_t_m_s;
+        ++n;
+      }
+    return sum / n;
+  };
+  ASSERT_LT(mean_at(10.0), mean_at(2.0));  // the data fall
+  const double pooled = 0.5 * (mean_at(2.0) + mean_at(10.0));  // five beds each
+  EXPECT_NEAR(param(table, "nodes/1/u_star_t_m_s"), pooled, 1e-12 * pooled);
+  EXPECT_NEAR(param(table, "nodes/2/u_star_t_m_s"), pooled, 1e-12 * pooled);
+  EXPECT_NEAR(param(table, "nodes/0/u_star_t_m_s"), mean_at(0.0), 1e-12 * mean_at(0.0));
+  EXPECT_NEAR(param(table, "nodes/3/u_star_t_m_s"), mean_at(30.0), 1e-12 * mean_at(30.0));
 }
 
 // Data from the seed's forms: the seed's forms stay, their fits recover the truth.

@@ -627,6 +627,48 @@ TEST(Scheme, AMaterialWithTooFewBedsIsWrittenInTheSeedsFormsBesideNamedOnes) {
   fs::remove_all(dir);
 }
 
+// Thresholds that no law follows (the tiny campaign's beds at 300 um and 5 G held 60% harder)
+// select the threshold table: the writer writes its nodes, libentrain loads them, and a host's
+// threshold at each node is that node's mean over its beds.
+TEST(Scheme, AThresholdTableIsWrittenAndServedAtItsNodes) {
+  const std::string dir = fresh_dir("scheme-threshold-table");
+  const Campaign c = tiny_campaign(4);
+  const ResultStore s = ResultStore::open_or_create(dir, c);
+  execute_some(c, s, [](const CaseSpec&) { return true; });
+  std::vector<CaseResult> results = s.load_all();
+  std::vector<fit::BedRecord> beds;
+  std::map<std::pair<double, double>, std::pair<double, int>> sum;  // (d, F) -> (sum u*t, beds)
+  for (CaseResult& r : results) {
+    if (r.diameter_m > 250e-6 && r.cohesion_G > 0.0) r.u_star_t_m_s *= 1.6;
+    beds.push_back(to_bed_record(r));
+    auto& v = sum[{r.diameter_m, r.cohesion_G}];
+    v.first += r.u_star_t_m_s;
+    v.second += 1;
+  }
+  const fit::SchemeFit sf = fit::fit_scheme(beds, fit_options_of(c));
+  ASSERT_EQ(sf.materials[0].forms.selected(fit::Law::threshold).form, "threshold-table")
+      << sf.materials[0].forms.laws[0].reason;
+  const std::string text =
+      scheme_json(sf, c, results, SchemeWriteInfo{"entrain-calibrate test", "2026-12-22T15:00:00Z", s.hash(), ""}).dump(2);
+  ASSERT_EQ(validate_with_runtime(text), "");
+  const json written = json::parse(text)["materials"]["sand"]["threshold"];
+  EXPECT_EQ(written["form"], "threshold-table");
+  ASSERT_EQ(written["nodes"].size(), 4u);
+  EXPECT_TRUE(written["nodes"][0]["u_star_t_m_s"].contains("ci95"));
+  entrain_scheme* sch = nullptr;
+  entrain_error err{};
+  ASSERT_EQ(entrain_scheme_load_buffer(text.data(), text.size(), &sch, &err), ENTRAIN_OK) << err.message;
+  for (const auto& [node, v] : sum) {
+    double ut = 0.0;
+    ASSERT_EQ(entrain_threshold(sch, 0, node.first, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, node.second, nullptr, &ut, &err),
+              ENTRAIN_OK)
+        << err.message;
+    EXPECT_NEAR(ut, v.first / v.second, 1e-12 * ut) << node.first << " m, " << node.second << " G";
+  }
+  entrain_scheme_free(sch);
+  fs::remove_all(dir);
+}
+
 // A threshold study determines no scheme: its report still has the thresholds beside the
 // published curves, and says there is no scheme.
 TEST(Report, WithoutASchemeKeepsThresholdsAndPublishedCurves) {
