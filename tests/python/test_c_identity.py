@@ -17,6 +17,7 @@ SCHEMES = {
     "table2": source("schemes", "entrain-table2.json"),
     "forms-v2": source("tests", "runtime", "data", "forms-v2.json"),
     "forms-v2-table": source("tests", "runtime", "data", "forms-v2-table.json"),
+    "forms-v2-threshold-table": source("tests", "runtime", "data", "forms-v2-threshold-table.json"),
 }
 
 
