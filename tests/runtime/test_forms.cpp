@@ -346,7 +346,22 @@ TEST(Forms, ThresholdPowerRateMatchesHandValues) {
   EXPECT_NE(std::string(missing.e.json_pointer).find("/materials/all-new/rate"), std::string::npos) << missing.e.json_pointer;
 }
 
-// A version 2 file naming the seed's forms samples exactly what the version 1 file does.
+// A table's nodes that its loader refuses: the status, the pointer and words of the message.
+struct Refusal {
+  std::string nodes, pointer, says;
+  entrain_status st;
+};
+
+// Each case's nodes, in the file `with_nodes` makes of them, are refused as the case says.
+void expect_refusals(std::string (*with_nodes)(const std::string&), const std::vector<Refusal>& cases) {
+  for (const Refusal& c : cases) {
+    Loaded bad(with_nodes(c.nodes));
+    EXPECT_EQ(bad.st, c.st) << c.nodes << ": " << bad.e.message;
+    EXPECT_EQ(std::string(bad.e.json_pointer), c.pointer) << bad.e.message;
+    EXPECT_NE(std::string(bad.e.message).find(c.says), std::string::npos) << bad.e.message;
+  }
+}
+
 // The power table: two diameters with two levels each. At a node it is the node's own power law;
 // between nodes lambda = ln(N_t d^2 sqrt(d/g)) and b are linear in ln T, then in ln d; beyond
 // them the end pair extrapolates. Hand values from the nodes below (g = 9.8).
@@ -401,11 +416,7 @@ TEST(Forms, PowerTableRateMatchesHandValues) {
 
 TEST(Forms, PowerTableRefusesBadNodes) {
   const std::string node = "{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 4.0}";
-  struct Case {
-    std::string nodes, pointer, says;
-    entrain_status st;
-  };
-  const Case cases[] = {
+  const std::vector<Refusal> cases = {
       {"", "/materials/all-new/rate/nodes", "1 to 4096", ENTRAIN_ERR_OUT_OF_RANGE},
       {node + "," + node, "/materials/all-new/rate/nodes/1", "same diameter and threshold", ENTRAIN_ERR_OUT_OF_RANGE},
       {"{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 11}",
@@ -419,12 +430,7 @@ TEST(Forms, PowerTableRefusesBadNodes) {
       {"{\"d_m\": 2e-4, \"threshold_over_sqrt_gd\": 5, \"rate_at_threshold_per_m2_s\": 1e6, \"exponent\": 4, \"xi\": 1}",
        "/materials/all-new/rate/nodes/0/xi", "", ENTRAIN_ERR_UNKNOWN_FIELD},
   };
-  for (const Case& c : cases) {
-    Loaded bad(power_table(c.nodes));
-    EXPECT_EQ(bad.st, c.st) << c.nodes << ": " << bad.e.message;
-    EXPECT_EQ(std::string(bad.e.json_pointer), c.pointer) << bad.e.message;
-    EXPECT_NE(std::string(bad.e.message).find(c.says), std::string::npos) << bad.e.message;
-  }
+  expect_refusals(power_table, cases);
 }
 
 // The threshold table: two diameters, three and two bond levels. ln A = ln(u*t / sqrt(B)), B =
@@ -494,11 +500,7 @@ TEST(Forms, ThresholdTableMatchesHandValues) {
 
 TEST(Forms, ThresholdTableRefusesBadNodes) {
   const std::string node = "{\"d_m\": 2e-4, \"F_phi_over_weight\": 2, \"u_star_t_m_s\": 0.4}";
-  struct Case {
-    std::string nodes, pointer, says;
-    entrain_status st;
-  };
-  const Case cases[] = {
+  const std::vector<Refusal> cases = {
       {"", "/materials/all-new/threshold/nodes", "1 to 4096", ENTRAIN_ERR_OUT_OF_RANGE},
       {node + "," + node, "/materials/all-new/threshold/nodes/1", "same diameter and F_phi_over_weight",
        ENTRAIN_ERR_OUT_OF_RANGE},
@@ -515,12 +517,7 @@ TEST(Forms, ThresholdTableRefusesBadNodes) {
       {"{\"d_m\": 2e-4, \"F_phi_over_weight\": 2, \"u_star_t_m_s\": 0.4, \"A_N\": 0.1}",
        "/materials/all-new/threshold/nodes/0/A_N", "", ENTRAIN_ERR_UNKNOWN_FIELD},
   };
-  for (const Case& c : cases) {
-    Loaded bad(threshold_table(c.nodes));
-    EXPECT_EQ(bad.st, c.st) << c.nodes << ": " << bad.e.message;
-    EXPECT_EQ(std::string(bad.e.json_pointer), c.pointer) << bad.e.message;
-    EXPECT_NE(std::string(bad.e.message).find(c.says), std::string::npos) << bad.e.message;
-  }
+  expect_refusals(threshold_table, cases);
   // The form's fields are its nodes alone.
   std::string stray = threshold_table(node);
   stray.replace(stray.find("\"nodes\""), 7, "\"A_N\": 0.1, \"nodes\"");
@@ -529,6 +526,7 @@ TEST(Forms, ThresholdTableRefusesBadNodes) {
   EXPECT_EQ(std::string(with_A_N.e.json_pointer), "/materials/all-new/threshold/A_N");
 }
 
+// A version 2 file naming the seed's forms samples exactly what the version 1 file does.
 TEST(Forms, SeedFormsInVersion2GiveVersion1Bits) {
   const entrain::Scheme v2 = entrain::Scheme::load_file(kFormsPath);
   std::string v1 = slurp(kFormsPath);
