@@ -66,11 +66,12 @@ const char* kFormsScheme = R"({"format": "entrain-scheme", "version": 2, "name":
   "provenance": {"producer": "bench_launch", "date": "2000-01-01"}, "materials": {)";
 std::string forms_material(const char* name, bool weibull_speed, bool weibull_alpha,
                            const std::string& rate = R"({"form": "shao-2008-eq13", "xi": 0.01})",
-                           const std::string& extra = "") {
+                           const std::string& extra = "",
+                           const std::string& threshold = R"({"form": "jia-wang-eq12", "A_N": {"form": "sqrt", "value": 0.111}})") {
   std::string m = std::string("\"") + name + R"(": {
     "constants": {"particle_density_kg_m3": 2650.0, "air_density_kg_m3": 1.225, "gravity_m_s2": 9.8,
                   "air_kinematic_viscosity_m2_s": 1.5e-5},
-    "threshold": {"form": "jia-wang-eq12", "A_N": {"form": "sqrt", "value": 0.111}},
+    "threshold": )" + threshold + R"(,
     "cohesion": {"rule": "F_phi_over_d", "default_F_phi_over_weight": 0.0},
     "rate": )" + rate + R"(,
     "takeoff_speed": {"distribution": ")";
@@ -188,6 +189,56 @@ void BM_counts_rate_forms(benchmark::State& state) {
 
 void BM_entrain_counts(benchmark::State& state) { counts_loop(state, fixture().s, 1); }
 
+// The threshold by form, on one scheme whose materials differ only in the threshold law: 0 Eq.
+// 12, 1 eq12-diameter-powers, 2 threshold-table (4 diameters x 4 bonds, the kernel interpolating
+// between them). kTotal scalar calls per iteration over a sweep of d 150-650 um and F_phi 0-50 G.
+struct ThresholdFormsFixture {
+  entrain_scheme* s = nullptr;
+  ThresholdFormsFixture() {
+    std::string nodes;
+    const double d_um[] = {200, 300, 400, 600}, f_G[] = {0, 2, 10, 50};
+    for (double d : d_um)
+      for (double f : f_G)
+        nodes += std::string(nodes.empty() ? "" : ",") + R"({"d_m": )" + std::to_string(d * 1e-6) +
+                 R"(, "F_phi_over_weight": )" + std::to_string(f) + R"(, "u_star_t_m_s": )" +
+                 std::to_string(0.2 * std::sqrt(d / 200.0) * (1.0 + 0.1 * f)) + "}";
+    const std::string rate = R"({"form": "shao-2008-eq13", "xi": 0.01})";
+    const std::string text =
+        std::string(kFormsScheme) + forms_material("a-eq12", false, false) + "," +
+        forms_material("b-diameter-powers", false, false, rate, "",
+                       R"({"form": "eq12-diameter-powers", "A_N": {"form": "sqrt", "value": 0.34}, "c_phi": 1.39,
+                           "n_phi": 1.28, "p_d": 0.34, "p_d0": 0.35})") +
+        "," + forms_material("c-threshold-table", false, false, rate, "", R"({"form": "threshold-table", "nodes": [)" + nodes + "]}") +
+        "}}";
+    entrain_error e{};
+    if (entrain_scheme_load_buffer(text.data(), text.size(), &s, &e) != ENTRAIN_OK) std::abort();
+  }
+  ~ThresholdFormsFixture() { entrain_scheme_free(s); }
+};
+
+void BM_threshold_forms(benchmark::State& state) {
+  static ThresholdFormsFixture f;
+  const int m = int(state.range(0));
+  std::vector<double> d(kTotal), F(kTotal);
+  for (int64_t i = 0; i < kTotal; ++i) {
+    d[size_t(i)] = 1.5e-4 + 5e-4 * double(i % 251) / 250.0;
+    F[size_t(i)] = 50.0 * double(i % 97) / 96.0;
+  }
+  double sum = 0.0;
+  for (auto _ : state) {
+    for (int64_t i = 0; i < kTotal; ++i) {
+      double ut = 0.0;
+      entrain_threshold(f.s, m, d[size_t(i)], ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, F[size_t(i)], nullptr, &ut, nullptr);
+      sum += ut;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * kTotal);
+  state.counters["ns_per_call"] = benchmark::Counter(
+      double(state.iterations()) * double(kTotal),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // The domain policies (range(0): 1 extrapolate, 2 clamp, 3 refuse) on a material whose domain
 // holds every element of the loops above (u* = 0.5 m/s, d = 200 um, u*/u*t about 2.2): the cost
 // of placing each element, nothing moved or refused. Launches in batches of 4096.
@@ -227,6 +278,7 @@ BENCHMARK(BM_entrain_exact)->RangeMultiplier(4)->Range(1, kTotal)->UseRealTime()
 BENCHMARK(BM_entrain_fast)->RangeMultiplier(4)->Range(1, kTotal)->UseRealTime();
 BENCHMARK(BM_entrain_counts)->UseRealTime();
 BENCHMARK(BM_counts_rate_forms)->DenseRange(0, 3)->UseRealTime();
+BENCHMARK(BM_threshold_forms)->DenseRange(0, 2)->UseRealTime();
 BENCHMARK(BM_forms_exact)->DenseRange(0, 3)->UseRealTime();
 BENCHMARK(BM_forms_fast)->DenseRange(0, 3)->UseRealTime();
 BENCHMARK(BM_domain_launch_exact)->DenseRange(1, 3)->UseRealTime();
