@@ -11,6 +11,7 @@
 
 #include "calibrate/core/scheme_domain.hpp"
 #include "calibrate/core/scheme_writer.hpp"
+#include "calibrate/fit/form_select.hpp"
 #include "calibrate/fit/stats.hpp"
 #include "entrain/entrain.h"
 
@@ -293,12 +294,17 @@ void summary_threshold_table(std::ostringstream& md, const fit::FormCandidate& c
 }
 
 void summary_form_comparison(std::ostringstream& md, const fit::SchemeFit& sf) {
+  const fit::SelectionRule rule;  // the rule select_forms applies
   md << "## Form comparison\n\n"
         "Each candidate fitted by maximum likelihood to the campaign; held-out error leaving one physical bed out "
         "(and one cohesion level or diameter out where the campaign has more than two); AIC and BIC from the fit's "
         "likelihood; for rates QAIC/QBIC, the likelihood divided by the over-dispersion phi (Pearson chi^2 / (n - k) of "
-        "the largest candidate, >= 1). A candidate replaces the seed's form when the campaign has at least 3 beds, its AIC is at least 2 "
-        "below the seed form's and its held-out error is no larger in every split (docs/calibration.md).\n\n";
+        "the largest candidate, >= 1). A candidate replaces the seed's form when the campaign has at least "
+     << rule.min_physical_beds << " beds, its AIC is at least " << g(rule.min_aic_gain)
+     << " below the seed form's and its held-out error is no larger in every split; a table (threshold-table, "
+        "power-table) then replaces the law so selected only where that law lacks fit against it (likelihood-ratio "
+        "test at p = "
+     << g(rule.table_lack_of_fit_p) << "; docs/calibration.md).\n\n";
   for (const auto& m : sf.materials)
     for (const auto& ls : m.forms.laws) {
       md << "### " << m.material << ": " << law_name(ls.law) << "\n\nHeld-out measure: " << ls.heldout_measure << ". "
