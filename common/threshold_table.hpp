@@ -80,13 +80,15 @@ inline ThresholdTable threshold_table(const std::vector<ThresholdNode>& nodes, d
 // u*t = A sqrt(((rho_p - rho_f)/rho_f) g d) at (d, F), NaN for an empty table. ln A is linear in
 // ln(1 + F) along each diameter's nodes, then linear in ln d between the two diameters that
 // bracket d; beyond the nodes the end pair extrapolates, and a single node (a single diameter)
-// is constant in F (in d). At a node with the material's own constants it is the node's u*t;
-// a host's own constants (air density, g) enter through B, as in every Eq. 12 form.
+// is constant in F (in d). Beyond the first or last diameter the two end diameters' lines in F,
+// continued apart, need not keep the threshold rising with the bond: there ln A is the largest it
+// is at any weaker bond (a stronger bond never holds a grain less), which inside changes nothing.
+// At a node with the material's own constants it is the node's u*t; a host's own constants (air
+// density, g) enter through B, as in every Eq. 12 form.
 inline double threshold_table_m_s(const ThresholdTable& t, double d_m, double F_phi_over_weight,
                                   double density_kg_m3, double rho_f_kg_m3, double g_m_s2) {
   if (t.diameters.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const double x = std::log1p(F_phi_over_weight);
-  auto along = [x](const ThresholdTable::Diameter& dd) {
+  auto along = [](const ThresholdTable::Diameter& dd, double x) {
     std::size_t i0, i1;
     double f;
     table_bracket(dd.levels.size(), [&](std::size_t i) { return dd.levels[i].ln_one_plus_F; }, x, i0, i1, f);
@@ -95,9 +97,23 @@ inline double threshold_table_m_s(const ThresholdTable& t, double d_m, double F_
   std::size_t j0, j1;
   double f;
   table_bracket(t.diameters.size(), [&](std::size_t j) { return t.diameters[j].ln_d; }, std::log(d_m), j0, j1, f);
-  const double a0 = along(t.diameters[j0]), a1 = along(t.diameters[j1]);
+  const ThresholdTable::Diameter &lo = t.diameters[j0], &hi = t.diameters[j1];
+  auto ln_A_at = [&](double x) {
+    const double a0 = along(lo, x), a1 = along(hi, x);
+    return a0 + f * (a1 - a0);
+  };
+  const double x = std::log1p(F_phi_over_weight);
+  double ln_A = ln_A_at(x);
+  if (f < 0.0 || f > 1.0) {
+    // The lines are piecewise linear in x with their corners at the nodes' bonds: the largest
+    // value below x is at a corner or at F = 0.
+    if (x > 0.0) ln_A = std::max(ln_A, ln_A_at(0.0));
+    for (const ThresholdTable::Diameter* dd : {&lo, &hi})
+      for (const ThresholdTable::Level& l : dd->levels)
+        if (l.ln_one_plus_F < x) ln_A = std::max(ln_A, ln_A_at(l.ln_one_plus_F));
+  }
   const double B = threshold_buoyant_m2_s2(density_kg_m3, rho_f_kg_m3, g_m_s2, d_m);
-  return std::exp(a0 + f * (a1 - a0)) * std::sqrt(B);
+  return std::exp(ln_A) * std::sqrt(B);
 }
 
 }  // namespace entrain::common

@@ -476,6 +476,14 @@ TEST(Forms, ThresholdTableMatchesHandValues) {
   // Beyond the nodes: 50 G at 200 um, and 800 um (0.35^2 / 0.2) without a bond.
   near(at(2e-4, 50.0), 1.8133651892408966);
   near(at(8e-4, 0.0), 0.35 * 0.35 / 0.2);
+  // Far beyond the last diameter (12.8 mm, six times the span in ln d) the two diameters' lines
+  // in F continued apart would fall from 5.745 m/s at 0 G to 5.466 at 1 G and 5.310 at 2 G: the
+  // threshold is held at the weaker bond's instead, and rises again where the lines do (10 G:
+  // 1.2^6 / 0.8^5 = 9.1125).
+  near(at(1.28e-2, 0.0), std::pow(0.35, 6) / std::pow(0.2, 5));
+  EXPECT_EQ(at(1.28e-2, 1.0), at(1.28e-2, 0.0));
+  EXPECT_EQ(at(1.28e-2, 2.0), at(1.28e-2, 0.0));
+  near(at(1.28e-2, 10.0), std::pow(1.2, 6) / std::pow(0.8, 5));
   // A host's own air density enters through B, as in every Eq. 12 form.
   entrain_constants c = p.constants;
   c.air_density_kg_m3 = 1.0;

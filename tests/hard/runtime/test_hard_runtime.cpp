@@ -213,3 +213,53 @@ TEST_F(Hard, HundredMillionElements) {
 }
 
 }  // namespace
+
+
+// The tabulated forms far outside their nodes (a threshold table and a power table, d 200-600 um,
+// F_phi 0-50 G): at diameters from 1e-300 m to 0.1 m and bonds up to 1e300 G the threshold is
+// finite, positive and grows with the bond, or the call says it is not finite; the counts with
+// the scheme's own threshold are finite or NaN and counted; nothing escapes as Inf.
+TEST(HardTables, ThresholdAndCountsFarOutsideTheNodes) {
+  std::ifstream f(ENTRAIN_SOURCE_DIR "/tests/runtime/data/forms-v2-threshold-table.json", std::ios::binary);
+  std::stringstream text;
+  text << f.rdbuf();
+  entrain_scheme* s = nullptr;
+  ASSERT_EQ(entrain_scheme_load_buffer(text.str().data(), text.str().size(), &s, nullptr), ENTRAIN_OK);
+  const std::vector<double> ds = {1e-300, 1e-12, 1e-6, 2e-4, 4.5e-4, 6e-4, 1e-2, 0.1};
+  const std::vector<double> fs = {0.0, std::numeric_limits<double>::denorm_min(), 1e-9, 7.0, 50.0, 1e3, 1e6, 1e300};
+  for (double d : ds) {
+    double last = 0.0;
+    for (double F : fs) {
+      double ut = 0.0;
+      entrain_error e{};
+      const entrain_status st = entrain_threshold(s, 0, d, ENTRAIN_COHESION_F_PHI_OVER_WEIGHT, F, nullptr, &ut, &e);
+      if (st == ENTRAIN_OK) {
+        EXPECT_TRUE(std::isfinite(ut) && ut > 0.0) << d << " m, " << F << " G: " << ut;
+        EXPECT_GE(ut, last) << d << " m, " << F << " G";
+        last = ut;
+      } else {
+        EXPECT_EQ(st, ENTRAIN_ERR_INVALID_ARGUMENT) << d << " m, " << F << " G";
+        EXPECT_TRUE(std::isnan(ut));
+        EXPECT_NE(std::string(e.message).find("not finite"), std::string::npos) << e.message;
+      }
+    }
+  }
+  const size_t n = ds.size();
+  std::vector<double> us(n, 1.0), c(n), m(n);
+  const double area = 1e-4;
+  entrain_batch b{n, 1, 0, 1, 0};
+  size_t bad = 0;
+  const entrain_status st = entrain_sample_counts(s, 0, nullptr, 1, 1, &b, {us.data(), 1, 0}, {ds.data(), 1, 0},
+                                                  {nullptr, 0, 0}, {&area, 0, 0}, 1e-3, {c.data(), 1, 0},
+                                                  {m.data(), 1, 0}, &bad, nullptr);
+  EXPECT_EQ(st, bad ? ENTRAIN_BAD_ELEMENTS : ENTRAIN_OK);
+  size_t nan = 0;
+  for (size_t i = 0; i < n; ++i) {
+    EXPECT_TRUE((std::isfinite(c[i]) && c[i] >= 0.0) || std::isnan(c[i])) << ds[i] << ": " << c[i];
+    EXPECT_FALSE(std::isinf(m[i])) << ds[i];
+    nan += std::isnan(c[i]);
+  }
+  EXPECT_EQ(nan, bad);
+  EXPECT_TRUE(std::isfinite(c[3]) && std::isfinite(c[4]));  // at and between the nodes
+  entrain_scheme_free(s);
+}
