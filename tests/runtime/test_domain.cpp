@@ -33,6 +33,7 @@ std::string slurp(const std::string& path) {
 
 const std::string kForms = slurp(ENTRAIN_TEST_DATA_DIR "/forms-v2.json");
 const std::string kTable = slurp(ENTRAIN_TEST_DATA_DIR "/forms-v2-table.json");
+const std::string kThresholdTable = slurp(ENTRAIN_TEST_DATA_DIR "/forms-v2-threshold-table.json");
 const std::string kVersion1 = slurp(ENTRAIN_TEST_DATA_DIR "/table3-version1.json");
 
 // `text` with its first `from` replaced by `to`.
@@ -66,7 +67,7 @@ std::vector<Form> threshold_forms() {
                         "\"n_phi\": 0.5", "\"n_phi\": 0.5, \"p_d\": 0.3"),
                    "all-new"));
   f.push_back(form("eq12-diameter-powers", kTable, "table-and-powers"));
-  f.push_back(form("threshold-table", slurp(ENTRAIN_TEST_DATA_DIR "/forms-v2-threshold-table.json"), "threshold-table"));
+  f.push_back(form("threshold-table", kThresholdTable, "threshold-table"));
   return f;
 }
 
@@ -79,6 +80,7 @@ std::vector<Form> rate_forms() {
                         "\"m\": 2.0", "\"m\": 2.0, \"q\": 0.5"),
                    "all-new"));
   f.push_back(form("power-table", kTable, "table-and-powers"));
+  f.push_back(form("power-table, threshold-table", kThresholdTable, "threshold-table"));
   return f;
 }
 
@@ -212,7 +214,7 @@ TEST(Domain, RateUnderEachPolicyForEveryForm) {
   };
   const Out outside[] = {{{1e-3, 0, 1, 1.5}, "diameter_m = 0.001 m"},
                          {{1e-4, 10, 1, 1.5}, "diameter_m = 0.0001 m"},
-                         {{3e-4, 10, 1, 3.0}, "u_star_m_s / u_star_t_m_s = 3 is"},
+                         {{3e-4, 10, 1, 3.0}, "u_star_m_s / u_star_t_m_s = 3"},
                          {{3e-4, 50, 1.5, 1.6}, "u_star_t_m_s = "},
                          {{3e-4, 0, 0.5, 1.6}, "u_star_t_m_s = "}};
   for (const Form& f : rate_forms()) {
