@@ -21,7 +21,7 @@ trap 'rm -rf "$check"' EXIT
 cp -r data/table2-nearbed "$check/t2"
 "$calib" fit --out "$check/t2" >/dev/null
 scripts/scheme-criteria.awk "$check/t2/report/fig_scheme_vs_dem.csv" >&2 || [ -n "${FORCE:-}" ] \
-  || { echo "swap-table2: the near-bed scheme misses the criteria; nothing moved (FORCE=1 swaps anyway)" >&2; exit 3; }
+  || { echo "swap-table2: the near-bed scheme misses the criteria; nothing moved (FORCE=1 swaps anyway; docs/calibration.md, \"Table 2 on the near-bed flow\", says why and what is to decide)" >&2; exit 3; }
 git mv data/table2 data/table2-seed
 git mv schemes/entrain-table2.json schemes/entrain-table2-seed.json
 git mv docs/calibration/table2 docs/calibration/table2-seed
