@@ -251,13 +251,6 @@ std::string law_name(fit::Law l) {
   return "";
 }
 
-// A table form's parameter `name` ("nodes/<i>/<value>"); nullptr where it has none.
-const fit::Estimate* table_value(const fit::FormCandidate& c, const std::string& name) {
-  for (const auto& p : c.params)
-    if (p.name == name) return &p.estimate;
-  return nullptr;
-}
-
 std::string with_ci(const fit::Estimate& e) {
   if (!std::isfinite(e.value)) return "not determined";
   return std::isfinite(e.ci.lo) ? g(e.value) + " [" + g(e.ci.lo) + ", " + g(e.ci.hi) + "]" : g(e.value);
@@ -268,14 +261,13 @@ std::string with_ci(const fit::Estimate& e) {
 void summary_rate_table(std::ostringstream& md, const fit::FormCandidate& c) {
   md << "power-table nodes:\n\n| d (um) | F_phi (G) | u*t / sqrt(g d) | N_t (m^-2 s^-1) [95%] | power of u*/u*t [95%] |\n"
         "|---|---|---|---|---|\n";
-  for (std::size_t i = 0;; ++i) {
+  for (std::size_t i = 0, n = c.table_nodes(); i < n; ++i) {
     const std::string at = "nodes/" + std::to_string(i) + "/";
-    const fit::Estimate* d = table_value(c, at + "d_m");
-    if (!d) break;
-    md << "| " << g(d->value * 1e6) << " | " << g(table_value(c, at + "cohesion_G")->value) << " | "
-       << g(table_value(c, at + "threshold_over_sqrt_gd")->value) << " | "
-       << with_ci(*table_value(c, at + "rate_at_threshold_per_m2_s")) << " | "
-       << with_ci(*table_value(c, at + "exponent")) << " |\n";
+    const fit::Estimate* d = c.parameter(at + "d_m");
+    md << "| " << g(d->value * 1e6) << " | " << g(c.parameter(at + "cohesion_G")->value) << " | "
+       << g(c.parameter(at + "threshold_over_sqrt_gd")->value) << " | "
+       << with_ci(*c.parameter(at + "rate_at_threshold_per_m2_s")) << " | "
+       << with_ci(*c.parameter(at + "exponent")) << " |\n";
   }
   md << "\n";
 }
@@ -283,12 +275,11 @@ void summary_rate_table(std::ostringstream& md, const fit::FormCandidate& c) {
 // The threshold table's nodes: where each sits and its threshold, with its interval.
 void summary_threshold_table(std::ostringstream& md, const fit::FormCandidate& c) {
   md << "threshold-table nodes:\n\n| d (um) | F_phi (G) | u*t (m/s) [95%] |\n|---|---|---|\n";
-  for (std::size_t i = 0;; ++i) {
+  for (std::size_t i = 0, n = c.table_nodes(); i < n; ++i) {
     const std::string at = "nodes/" + std::to_string(i) + "/";
-    const fit::Estimate* d = table_value(c, at + "d_m");
-    if (!d) break;
-    md << "| " << g(d->value * 1e6) << " | " << g(table_value(c, at + "cohesion_G")->value) << " | "
-       << with_ci(*table_value(c, at + "u_star_t_m_s")) << " |\n";
+    const fit::Estimate* d = c.parameter(at + "d_m");
+    md << "| " << g(d->value * 1e6) << " | " << g(c.parameter(at + "cohesion_G")->value) << " | "
+       << with_ci(*c.parameter(at + "u_star_t_m_s")) << " |\n";
   }
   md << "\n";
 }

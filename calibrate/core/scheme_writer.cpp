@@ -107,8 +107,7 @@ json material_json(const fit::MaterialFit& m, const fit::FitOptions& o) {
 // ---- version 2: the selected forms ------------------------------------------------------------
 
 const fit::Estimate& param(const fit::FormCandidate& c, const std::string& name) {
-  for (const fit::FormParameter& p : c.params)
-    if (p.name == name) return p.estimate;
+  if (const fit::Estimate* e = c.parameter(name)) return *e;
   throw std::runtime_error("cannot write the scheme: form " + c.form + " has no parameter " + name);
 }
 
@@ -124,21 +123,11 @@ bool seed_form_fit_written(const fit::MaterialFit& m, fit::Law law) {
   return m.forms.laws.empty() || !m.forms.selected(law).identifiable;
 }
 
-// How many nodes a table form's candidate has (its parameters "nodes/<i>/...").
-std::size_t table_nodes(const fit::FormCandidate& c) {
-  std::size_t n = 0;
-  while (std::any_of(c.params.begin(), c.params.end(), [&](const fit::FormParameter& p) {
-    return p.name.rfind("nodes/" + std::to_string(n) + "/", 0) == 0;
-  }))
-    ++n;
-  return n;
-}
-
 // The threshold table's determined nodes (fit: threshold_table_model): where each sits and its
 // threshold with its interval (the count n of a node's beds is not kept).
 json threshold_table_v2(const std::string& material, const fit::FormCandidate& c) {
   json nodes = json::array();
-  for (std::size_t i = 0, n = table_nodes(c); i < n; ++i) {
+  for (std::size_t i = 0, n = c.table_nodes(); i < n; ++i) {
     const std::string at = "nodes/" + std::to_string(i) + "/";
     fit::Estimate ut = param(c, at + "u_star_t_m_s");
     if (!std::isfinite(ut.value)) continue;
@@ -179,7 +168,7 @@ json threshold_v2(const fit::MaterialFit& m) {
 // threshold and its power, with their intervals (the count n of a node's points is not kept).
 json rate_table_v2(const std::string& material, const fit::FormCandidate& c) {
   json nodes = json::array();
-  for (std::size_t i = 0, n = table_nodes(c); i < n; ++i) {
+  for (std::size_t i = 0, n = c.table_nodes(); i < n; ++i) {
     const std::string at = "nodes/" + std::to_string(i) + "/";
     fit::Estimate n_t = param(c, at + "rate_at_threshold_per_m2_s"), b = param(c, at + "exponent");
     if (!std::isfinite(n_t.value) || !std::isfinite(b.value)) continue;

@@ -103,6 +103,19 @@ struct FormCandidate {
   // level, one diameter in turn; NaN where the campaign has too few beds or levels.
   double heldout_bed = 0.0, heldout_cohesion = 0.0, heldout_diameter = 0.0;
   double ks_p = -1.0;  // shapes: KS p-value against the fitted distribution
+
+  // The parameter `name` (a table's "nodes/<i>/<value>"); nullptr where the form has none.
+  const Estimate* parameter(const std::string& name) const {
+    for (const FormParameter& p : params)
+      if (p.name == name) return &p.estimate;
+    return nullptr;
+  }
+  // How many nodes a table form has (its parameters "nodes/<i>/..."; 0 for a law).
+  std::size_t table_nodes() const {
+    std::size_t n = 0;
+    while (parameter("nodes/" + std::to_string(n) + "/d_m")) ++n;
+    return n;
+  }
 };
 
 struct LawSelection {
